@@ -1,0 +1,63 @@
+// gregfold/evaluate.h: points, partial derivatives and normals of a Gregory patch.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "gregfold/patch.h"
+#include "gregfold/result.h"
+
+namespace gregfold {
+
+struct SurfacePoint {
+    glm::vec3 position{0.0f};
+    glm::vec3 du{0.0f};     // dS/du, analytic (including the rational blend's derivative)
+    glm::vec3 dv{0.0f};     // dS/dv
+    glm::vec3 normal{0.0f}; // unit du x dv; see evaluate() for degenerate points
+};
+
+// S(u, v) of spec section 2 for (u, v) in [0,1]^2 (clamped), with both first
+// partials and the unit normal. Finite and continuous everywhere, corners
+// included. Where du x dv vanishes (a collapsed edge at a corner) the normal
+// is the limit taken from slightly inside the patch; where the whole patch is
+// degenerate it is zero. Non-finite control points give non-finite output.
+SurfacePoint evaluate(const Patch& patch, float u, float v);
+
+// The same evaluation in double precision, for measurements (lengths, areas,
+// G1 error) that need more than float's seven digits.
+struct SurfacePointD {
+    glm::dvec3 position{0.0};
+    glm::dvec3 du{0.0};
+    glm::dvec3 dv{0.0};
+    glm::dvec3 normal{0.0};
+};
+SurfacePointD evaluate_precise(const Patch& patch, double u, double v);
+
+// Evaluation on a fixed grid of samples, shared by every patch: because the
+// Gregory weights depend only on (u, v), each sample is a fixed linear
+// combination of the 20 points and the grid's weights are computed once.
+//
+// Sample s = i + nu*j lies at (u, v) = (i/(nu-1), j/(nv-1)).
+struct GridBasis {
+    int nu = 0;
+    int nv = 0;
+    // Weights laid out for the batch kernel (blocks of samples, three weight
+    // sets of 20 each); opaque to callers.
+    std::vector<float> weights;
+};
+
+// Weights of an nu x nv grid; nu, nv in [2, 1025].
+Result<GridBasis> make_grid_basis(int nu, int nv);
+
+// Positions and unit normals of every grid sample of every patch.
+// positions and normals must each hold patches.size() * nu * nv entries and
+// are written patch-major: entry p * nu * nv + s. Single-threaded; call it on
+// disjoint sub-spans from several threads to go wider. Returns an error (and
+// writes nothing) when a span has the wrong size.
+Status evaluate_grid(const GridBasis& basis, std::span<const Patch> patches,
+                     std::span<glm::vec3> positions, std::span<glm::vec3> normals);
+
+} // namespace gregfold

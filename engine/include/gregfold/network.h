@@ -1,0 +1,53 @@
+// gregfold/network.h: a garment's patches and the edges they share.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "gregfold/connect.h"
+#include "gregfold/patch.h"
+#include "gregfold/result.h"
+
+namespace gregfold {
+
+// Edge ea of patch a is edge eb of patch b; `reversed` when they run in
+// opposite directions (the point at t on a is at 1 - t on b).
+struct SharedEdge {
+    std::uint32_t a = 0;
+    Edge ea = Edge::u1;
+    std::uint32_t b = 0;
+    Edge eb = Edge::u0;
+    bool reversed = false;
+};
+
+struct PatchNetwork {
+    std::vector<Patch> patches;
+    std::vector<SharedEdge> edges;
+};
+
+// Checks indices (patches in range, no patch edge shared twice, no edge
+// shared with itself), finite control points and that every shared edge's
+// boundary points coincide. The message names the edge or patch at fault.
+Status validate(const PatchNetwork& network);
+
+struct ConnectReport {
+    int shared_vertices = 0;         // vertices where two or more patches meet
+    int degenerate_vertices = 0;     // of those, with no tangent plane (left as they were)
+    double max_vertex_move = 0.0;    // largest move of an edge point onto its vertex's tangent plane
+    int least_squares_edges = 0;     // edges whose end points still needed a least-squares fit
+};
+
+// Makes every shared edge G1. First, at each vertex where patches meet, the
+// edge points around it (the boundary points next to the vertex on every
+// incident edge) are projected onto one tangent plane, the sign-aligned mean
+// of the patches' corner planes, so that each edge's b0 lies in the plane of
+// its a0 and c0 and no connection has to move a shared point. Then
+// connect_g1 runs on every shared edge; each edge is governed by its own
+// twins, so the order does not matter. On error the network may be partly
+// connected; call validate() first to rule out bad input.
+Result<ConnectReport> connect_all(PatchNetwork& network);
+
+// The largest g1_error_degrees over all shared edges (0 with no edges).
+Result<double> max_g1_error_degrees(const PatchNetwork& network);
+
+} // namespace gregfold

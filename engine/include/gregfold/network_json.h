@@ -1,0 +1,43 @@
+// gregfold/network_json.h: the patch network's JSON file format.
+//
+// The interchange format written by the fold sample and the glTF importer,
+// simple enough to check with any JSON tool:
+//
+//   {
+//     "patches": [ [[x,y,z], ... 20 points in canonical order], ... ],
+//     "edges": [ {"a": 0, "ea": "u1", "b": 1, "eb": "u0", "reversed": false}, ... ]
+//   }
+//
+// - Points are in gregfold/patch.h's canonical order (spec section 2), as
+//   numbers that round-trip float exactly.
+// - "a", "b" index "patches"; "ea", "eb" name edges: "u0" is the edge u=0 run
+//   along v, "u1" the edge u=1 along v, "v0" the edge v=0 along u, "v1" the
+//   edge v=1 along u. "reversed" (optional, default false) says the edge runs
+//   in opposite directions on the two patches: the point at parameter t on a
+//   is at 1 - t on b.
+// - Other top-level keys are ignored, so writers may add their own
+//   (e.g. the fold sample's drive value).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "gregfold/network.h"
+#include "gregfold/result.h"
+
+namespace gregfold {
+
+std::string to_json(const PatchNetwork& network);
+
+// Parses the format above. Errors name `source` (a file name, for messages)
+// and the offending element, e.g. "garment.json: patches[3][7]: ...".
+// Only structure and values are checked; call validate() for topology.
+Result<PatchNetwork> from_json(std::string_view text, std::string_view source = "<json>");
+
+Status save_json(const PatchNetwork& network, const std::filesystem::path& path);
+
+// Reads and parses a file; files over 1 GiB are refused rather than read.
+Result<PatchNetwork> load_json(const std::filesystem::path& path);
+
+} // namespace gregfold

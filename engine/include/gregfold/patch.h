@@ -1,0 +1,92 @@
+// gregfold/patch.h: the bicubic Gregory patch and its 20 control points.
+//
+// Canonical order (spec section 2; also the GPU upload order):
+//
+//     v
+//     ^   12 ---- 13 ---- 14 ---- 15        index = i + 4*j on the 4x4 grid,
+//     |    |       |       |       |        i along u, j along v.
+//     |    8 -- 9/18 -- 10/19 -- 11         Interior grid slots 5, 6, 9, 10 hold
+//     |    |       |       |       |        the k=0 twins P110 P210 P120 P220;
+//     |    4 -- 5/16 --  6/17 --  7         16..19 hold the k=1 twins
+//     |    |       |       |       |        P111 P211 P121 P221.
+//     |    0 ----  1 ----  2 ----  3
+//     +---------------------------------> u
+//
+// The k=0 twins set the cross-boundary derivative on the v=0 and v=1 edges,
+// the k=1 twins on the u=0 and u=1 edges. With every pair equal the patch is
+// the bicubic Bezier patch of its 4x4 grid.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include <glm/vec3.hpp>
+
+namespace gregfold {
+
+inline constexpr int kPatchPoints = 20;
+
+// Index of P_ijk in the canonical order. k matters only for the four interior
+// points (i, j in {1, 2}); boundary points ignore it.
+constexpr int point_index(int i, int j, int k = 0) {
+    const bool interior = (i == 1 || i == 2) && (j == 1 || j == 2);
+    if (!interior || k == 0) return i + 4 * j;
+    return 16 + (i - 1) + 2 * (j - 1);
+}
+
+struct Patch {
+    std::array<glm::vec3, kPatchPoints> points{}; // canonical order, see above
+
+    glm::vec3& at(int i, int j, int k = 0) { return points[point_index(i, j, k)]; }
+    const glm::vec3& at(int i, int j, int k = 0) const { return points[point_index(i, j, k)]; }
+};
+static_assert(sizeof(Patch) == kPatchPoints * 3 * sizeof(float), "Patch must pack as 20 vec3 for upload");
+
+// The four boundary edges. u0 is the edge u=0 run along v (parameter t = v),
+// v1 the edge v=1 run along u (t = u), and so on.
+enum class Edge : std::uint8_t { u0, u1, v0, v1 };
+
+const char* to_string(Edge edge);
+
+// A cubic Bezier curve, e.g. a patch boundary.
+struct CubicBezier {
+    std::array<glm::vec3, 4> points{};
+};
+
+struct Bounds {
+    glm::vec3 min{0.0f};
+    glm::vec3 max{0.0f};
+};
+
+// The Gregory patch equal to the bicubic Bezier patch of grid[i + 4*j]: each
+// interior twin pair gets the grid's interior point.
+Patch make_bezier_patch(const std::array<glm::vec3, 16>& grid);
+
+// True when every interior twin pair is equal (the patch is a Bezier patch).
+bool is_bezier(const Patch& patch);
+
+// The boundary curve of one edge, ordered by increasing edge parameter t.
+CubicBezier boundary_curve(const Patch& patch, Edge edge);
+
+// Axis-aligned bounds of the 20 control points. The surface lies in their
+// convex hull (the basis is non-negative and sums to one), hence in these bounds.
+Bounds control_bounds(const Patch& patch);
+
+// (u, v) of the point at parameter t along an edge.
+struct UV {
+    float u;
+    float v;
+};
+UV edge_uv(Edge edge, float t);
+
+// Canonical indices of one edge, ordered by increasing edge parameter t:
+// boundary[i] are its four boundary points V_i, inner[i] the points next to
+// them across the edge (inner[0] and inner[3] are boundary points of the
+// crossing edges, inner[1] and inner[2] the twins that govern this edge).
+struct EdgeIndices {
+    std::array<int, 4> boundary;
+    std::array<int, 4> inner;
+};
+EdgeIndices edge_indices(Edge edge);
+
+} // namespace gregfold

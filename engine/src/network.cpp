@@ -1,0 +1,187 @@
+#include "gregfold/network.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+namespace gregfold {
+namespace {
+
+using dvec3 = glm::dvec3;
+
+bool valid_edge(Edge e) { return e == Edge::u0 || e == Edge::u1 || e == Edge::v0 || e == Edge::v1; }
+
+std::string describe(const SharedEdge& e, std::size_t index) {
+    return "edges[" + std::to_string(index) + "] (patch " + std::to_string(e.a) + " " + to_string(e.ea) +
+           ", patch " + std::to_string(e.b) + " " + to_string(e.eb) + ")";
+}
+
+// Corners 0..3 at (u,v) = (0,0), (1,0), (1,1), (0,1).
+constexpr int kCornerPoint[4] = {point_index(0, 0), point_index(3, 0), point_index(3, 3), point_index(0, 3)};
+// The corner's edge points: along u (on a v edge), along v (on a u edge).
+constexpr int kCornerEdgePoint[4][2] = {{point_index(1, 0), point_index(0, 1)},
+                                        {point_index(2, 0), point_index(3, 1)},
+                                        {point_index(2, 3), point_index(3, 2)},
+                                        {point_index(1, 3), point_index(0, 2)}};
+
+// Corners at t = 0 and t = 1 of an edge.
+void edge_corners(Edge e, int& start, int& end) {
+    switch (e) {
+    case Edge::u0: start = 0; end = 3; return;
+    case Edge::u1: start = 1; end = 2; return;
+    case Edge::v0: start = 0; end = 1; return;
+    case Edge::v1: start = 3; end = 2; return;
+    }
+}
+
+// The corner's du x dv direction, from its edge points.
+dvec3 corner_normal(const Patch& p, int corner) {
+    const dvec3 v(p.points[kCornerPoint[corner]]);
+    const dvec3 eu(p.points[kCornerEdgePoint[corner][0]]);
+    const dvec3 ev(p.points[kCornerEdgePoint[corner][1]]);
+    // du points away from the corner at u = 0, towards it at u = 1; likewise dv.
+    const dvec3 du = (corner == 0 || corner == 3) ? eu - v : v - eu;
+    const dvec3 dv = (corner == 0 || corner == 1) ? ev - v : v - ev;
+    return glm::cross(du, dv);
+}
+
+struct DisjointSets {
+    std::vector<std::uint32_t> parent;
+    explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+    std::uint32_t find(std::uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    }
+    void unite(std::uint32_t x, std::uint32_t y) { parent[find(x)] = find(y); }
+};
+
+} // namespace
+
+Status validate(const PatchNetwork& network) {
+    const std::size_t n = network.patches.size();
+    for (std::size_t p = 0; p < n; ++p) {
+        for (int k = 0; k < kPatchPoints; ++k) {
+            const glm::vec3& q = network.patches[p].points[k];
+            if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) {
+                return Error{ErrorCode::non_finite, "patches[" + std::to_string(p) + "] point " + std::to_string(k) +
+                                                        " is not finite"};
+            }
+        }
+    }
+    // Which shared edge claimed each patch edge first (4 slots per patch).
+    std::vector<std::int64_t> owner(n * 4, -1);
+    for (std::size_t i = 0; i < network.edges.size(); ++i) {
+        const SharedEdge& e = network.edges[i];
+        if (e.a >= n || e.b >= n) {
+            return Error{ErrorCode::invalid_argument, describe(e, i) + ": patch index out of range (" +
+                                                          std::to_string(n) + " patches)"};
+        }
+        if (!valid_edge(e.ea) || !valid_edge(e.eb)) {
+            return Error{ErrorCode::invalid_argument, "edges[" + std::to_string(i) + "]: invalid edge value"};
+        }
+        if (e.a == e.b && e.ea == e.eb) {
+            return Error{ErrorCode::invalid_argument, describe(e, i) + ": an edge cannot be shared with itself"};
+        }
+        for (auto [patch, edge] : {std::pair{e.a, e.ea}, std::pair{e.b, e.eb}}) {
+            std::int64_t& slot = owner[patch * 4 + std::size_t(edge)];
+            if (slot >= 0) {
+                return Error{ErrorCode::invalid_argument, describe(e, i) + ": edge " + to_string(edge) + " of patch " +
+                                                              std::to_string(patch) + " is already shared by edges[" +
+                                                              std::to_string(slot) + "] (non-manifold)"};
+            }
+            slot = std::int64_t(i);
+        }
+        const EdgeIndices ia = edge_indices(e.ea), ib = edge_indices(e.eb);
+        const Patch &pa = network.patches[e.a], &pb = network.patches[e.b];
+        double polygon = 0.0, gap = 0.0;
+        for (int t = 0; t < 4; ++t) {
+            if (t > 0) polygon += glm::length(dvec3(pa.points[ia.boundary[t]] - pa.points[ia.boundary[t - 1]]));
+            const int tb = e.reversed ? 3 - t : t;
+            gap = std::max(gap, glm::length(dvec3(pa.points[ia.boundary[t]] - pb.points[ib.boundary[tb]])));
+        }
+        if (gap > 1e-5 * polygon) {
+            return Error{ErrorCode::not_watertight, describe(e, i) + (e.reversed ? " reversed" : "") +
+                                                        ": boundary points differ by up to " + std::to_string(gap)};
+        }
+    }
+    return {};
+}
+
+Result<ConnectReport> connect_all(PatchNetwork& network) {
+    if (Status s = validate(network); !s) return s.error();
+    const std::size_t n = network.patches.size();
+
+    // Vertices: corners glued by the shared edges.
+    DisjointSets sets(n * 4);
+    for (const SharedEdge& e : network.edges) {
+        int a0 = 0, a1 = 0, b0 = 0, b1 = 0;
+        edge_corners(e.ea, a0, a1);
+        edge_corners(e.eb, b0, b1);
+        if (e.reversed) std::swap(b0, b1);
+        sets.unite(std::uint32_t(e.a * 4 + a0), std::uint32_t(e.b * 4 + b0));
+        sets.unite(std::uint32_t(e.a * 4 + a1), std::uint32_t(e.b * 4 + b1));
+    }
+    std::vector<std::vector<std::uint32_t>> members(n * 4);
+    for (std::uint32_t c = 0; c < n * 4; ++c) members[sets.find(c)].push_back(c);
+
+    ConnectReport report;
+    for (const std::vector<std::uint32_t>& corners : members) {
+        if (corners.size() < 2) continue;
+        ++report.shared_vertices;
+        const dvec3 v(network.patches[corners[0] / 4].points[kCornerPoint[corners[0] % 4]]);
+        dvec3 normal(0.0), first(0.0);
+        for (std::uint32_t c : corners) {
+            dvec3 nc = corner_normal(network.patches[c / 4], int(c % 4));
+            const double len = glm::length(nc);
+            if (!(len > 0.0)) continue;
+            nc /= len;
+            if (first == dvec3(0.0)) first = nc;
+            normal += glm::dot(nc, first) < 0.0 ? -nc : nc; // mirrored patches still vote for one plane
+        }
+        const double len = glm::length(normal);
+        if (!(len > 1e-9)) {
+            ++report.degenerate_vertices;
+            continue;
+        }
+        normal /= len;
+        for (std::uint32_t c : corners) {
+            Patch& p = network.patches[c / 4];
+            for (int idx : kCornerEdgePoint[c % 4]) {
+                const dvec3 e(p.points[idx]);
+                const double off = glm::dot(e - v, normal);
+                report.max_vertex_move = std::max(report.max_vertex_move, std::abs(off));
+                p.points[idx] = glm::vec3(e - off * normal);
+            }
+        }
+    }
+
+    for (std::size_t i = 0; i < network.edges.size(); ++i) {
+        const SharedEdge& e = network.edges[i];
+        // Patch a and b may be the same patch (a cylinder closed on itself).
+        Patch& pa = network.patches[e.a];
+        Patch& pb = network.patches[e.b];
+        Result<G1Connection> r = connect_g1(pa, e.ea, pb, e.eb, e.reversed);
+        if (!r) return Error{r.error().code, describe(e, i) + ": " + r.error().message};
+        if (r.value().least_squares) ++report.least_squares_edges;
+    }
+    return report;
+}
+
+Result<double> max_g1_error_degrees(const PatchNetwork& network) {
+    double worst = 0.0;
+    for (std::size_t i = 0; i < network.edges.size(); ++i) {
+        const SharedEdge& e = network.edges[i];
+        if (e.a >= network.patches.size() || e.b >= network.patches.size()) {
+            return Error{ErrorCode::invalid_argument, describe(e, i) + ": patch index out of range"};
+        }
+        Result<double> r = g1_error_degrees(network.patches[e.a], e.ea, network.patches[e.b], e.eb, e.reversed);
+        if (!r) return Error{r.error().code, describe(e, i) + ": " + r.error().message};
+        worst = std::max(worst, r.value());
+    }
+    return worst;
+}
+
+} // namespace gregfold
