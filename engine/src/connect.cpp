@@ -14,8 +14,6 @@ namespace {
 
 using dvec3 = glm::dvec3;
 
-bool finite(const glm::vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
-
 std::string edge_name(const char* which, Edge e) { return std::string(which) + " edge " + to_string(e); }
 
 // b ~ k a + h c in the least-squares sense (the normal equations of eq. 3.9).
@@ -51,11 +49,10 @@ Result<G1Connection> connect_g1(Patch& a, Edge edge_a, Patch& b, Edge edge_b, bo
         std::reverse(ib.boundary.begin(), ib.boundary.end());
         std::reverse(ib.inner.begin(), ib.inner.end());
     }
-    for (int i = 0; i < 4; ++i) {
-        if (!finite(a.points[ia.boundary[i]]) || !finite(a.points[ia.inner[i]]) || !finite(b.points[ib.boundary[i]]) ||
-            !finite(b.points[ib.inner[i]])) {
-            return Error{ErrorCode::non_finite, "connect_g1: non-finite control point next to " +
-                                                    edge_name("a's", edge_a) + " / " + edge_name("b's", edge_b)};
+    for (const Patch* p : {&a, &b}) {
+        if (Status s = check_finite(*p); !s) {
+            return Error{ErrorCode::non_finite, std::string("connect_g1: patch ") + (p == &a ? "a" : "b") + ": " +
+                                                    s.error().message};
         }
     }
 
@@ -107,6 +104,7 @@ Result<G1Connection> connect_g1(Patch& a, Edge edge_a, Patch& b, Edge edge_b, bo
     const bool move0 = f0.residual > tol0 || options.smooth_crossing_curves;
     const bool move3 = f3.residual > tol3 || options.smooth_crossing_curves;
     out.least_squares = f0.residual > tol0 || f3.residual > tol3;
+    out.folded = !(out.k0 < 0.0) || !(out.k1 < 0.0);
     out.moved = std::max(move0 ? f0.residual : 0.0, move3 ? f3.residual : 0.0);
     if (move0) b0 = f0.k * a0 + f0.h * c[0];
     if (move3) b3 = f3.k * a3 + f3.h * c[2];

@@ -20,13 +20,18 @@ template <class Real>
 Eval<Real> eval_partials(const Patch& patch, Real u, Real v) {
     Real w[20], wu[20], wv[20];
     gf_gregory_basis<Real>(u, v, w, wu, wv);
+    // Relative to P0: the weights sum to 1 (and their derivatives to 0), so
+    // this is the same sum without the rounding a far-off origin adds, and a
+    // patch of equal points gets exactly zero derivatives.
+    const glm::vec<3, Real> origin(patch.points[0]);
     Eval<Real> e{glm::vec<3, Real>(0), glm::vec<3, Real>(0), glm::vec<3, Real>(0)};
-    for (int k = 0; k < kPatchPoints; ++k) {
-        const glm::vec<3, Real> p(patch.points[k]);
+    for (int k = 1; k < kPatchPoints; ++k) {
+        const glm::vec<3, Real> p = glm::vec<3, Real>(patch.points[k]) - origin;
         e.position += w[k] * p;
         e.du += wu[k] * p;
         e.dv += wv[k] * p;
     }
+    e.position += origin;
     return e;
 }
 
@@ -112,7 +117,10 @@ void grid_kernel(const float* __restrict weights, int samples, const Patch* __re
     const int blocks = (samples + kBlock - 1) / kBlock;
     int degenerate = 0;
     for (std::size_t p = 0; p < patch_count; ++p) {
-        const glm::vec3* pts = patches[p].points.data();
+        // Relative to P0, as in eval_partials().
+        const glm::vec3 origin = patches[p].points[0];
+        glm::vec3 pts[kPatchPoints];
+        for (int k = 0; k < kPatchPoints; ++k) pts[k] = patches[p].points[k] - origin;
         glm::vec3* out_pos = positions + p * samples;
         glm::vec3* out_nrm = normals + p * samples;
         for (int b = 0; b < blocks; ++b) {
@@ -161,7 +169,7 @@ void grid_kernel(const float* __restrict weights, int samples, const Patch* __re
             const int base = b * kBlock;
             const int count = std::min(kBlock, samples - base);
             for (int s = 0; s < count; ++s) {
-                out_pos[base + s] = glm::vec3(px[s], py[s], pz[s]);
+                out_pos[base + s] = origin + glm::vec3(px[s], py[s], pz[s]);
                 // Same test as normal_defined(): sin(angle(du, dv)) > 1e-6.
                 if (len2[s] > 1e-12f * ulen2[s] * vlen2[s] && len2[s] > 0.0f) {
                     const float inv = 1.0f / std::sqrt(len2[s]);
@@ -219,11 +227,16 @@ Status evaluate_grid(const GridBasis& basis, std::span<const Patch> patches, std
                          " samples need " + std::to_string(needed) + " positions and normals, got " +
                          std::to_string(positions.size()) + " and " + std::to_string(normals.size())};
     }
+    for (std::size_t p = 0; p < patches.size(); ++p) {
+        if (Status s = check_finite(patches[p]); !s) {
+            return Error{ErrorCode::non_finite, "evaluate_grid: patches[" + std::to_string(p) + "]: " + s.error().message};
+        }
+    }
     int degenerate = 0;
     grid_kernel(basis.weights.data(), int(samples), patches.data(), patches.size(), positions.data(),
                 normals.data(), &degenerate);
     if (degenerate > 0) {
-        // Rare (collapsed edges, NaN input): give those samples evaluate()'s normal.
+        // Rare (collapsed edges): give those samples evaluate()'s normal.
         for (std::size_t p = 0; p < patches.size(); ++p) {
             for (std::size_t s = 0; s < samples; ++s) {
                 glm::vec3& n = normals[p * samples + s];

@@ -1,6 +1,8 @@
 #include "gregfold/network.h"
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -60,15 +62,53 @@ struct DisjointSets {
 
 } // namespace
 
+SharedEdgeSearch find_shared_edges(std::span<const Patch> patches) {
+    // Key: the curve's points in a canonical direction (the lexicographically
+    // smaller end first), so both runs of a shared curve meet in one bucket.
+    using Key = std::array<float, 12>;
+    struct Use {
+        std::uint32_t patch;
+        Edge edge;
+        bool flipped;
+    };
+    std::map<Key, std::vector<Use>> buckets;
+    for (std::size_t p = 0; p < patches.size(); ++p) {
+        for (Edge e : {Edge::u0, Edge::u1, Edge::v0, Edge::v1}) {
+            const EdgeIndices idx = edge_indices(e);
+            Key fwd{}, back{};
+            for (int i = 0; i < 4; ++i) {
+                for (int c = 0; c < 3; ++c) {
+                    fwd[i * 3 + c] = patches[p].points[idx.boundary[i]][c];
+                    back[i * 3 + c] = patches[p].points[idx.boundary[3 - i]][c];
+                }
+            }
+            if (fwd == back && patches[p].points[idx.boundary[0]] == patches[p].points[idx.boundary[1]]) {
+                continue; // a collapsed edge (a pole) is a point, not a curve to share
+            }
+            const bool flipped = back < fwd;
+            buckets[flipped ? back : fwd].push_back({std::uint32_t(p), e, flipped});
+        }
+    }
+    SharedEdgeSearch found;
+    for (const auto& [key, uses] : buckets) {
+        if (uses.size() == 2) {
+            found.edges.push_back({uses[0].patch, uses[0].edge, uses[1].patch, uses[1].edge,
+                                   uses[0].flipped != uses[1].flipped});
+        } else if (uses.size() > 2) {
+            ++found.non_manifold;
+        }
+    }
+    std::sort(found.edges.begin(), found.edges.end(), [](const SharedEdge& x, const SharedEdge& y) {
+        return std::pair(x.a, int(x.ea)) < std::pair(y.a, int(y.ea));
+    });
+    return found;
+}
+
 Status validate(const PatchNetwork& network) {
     const std::size_t n = network.patches.size();
     for (std::size_t p = 0; p < n; ++p) {
-        for (int k = 0; k < kPatchPoints; ++k) {
-            const glm::vec3& q = network.patches[p].points[k];
-            if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) {
-                return Error{ErrorCode::non_finite, "patches[" + std::to_string(p) + "] point " + std::to_string(k) +
-                                                        " is not finite"};
-            }
+        if (Status s = check_finite(network.patches[p]); !s) {
+            return Error{ErrorCode::non_finite, "patches[" + std::to_string(p) + "]: " + s.error().message};
         }
     }
     // Which shared edge claimed each patch edge first (4 slots per patch).
@@ -115,31 +155,59 @@ Result<ConnectReport> connect_all(PatchNetwork& network) {
     const std::size_t n = network.patches.size();
 
     // Vertices: corners glued by the shared edges.
+    // Each glued corner pair remembers whether the patches' orientations
+    // agree, so the corner planes can be given one orientation per vertex.
+    struct Glue {
+        std::uint32_t other;
+        bool same_orientation;
+    };
     DisjointSets sets(n * 4);
+    std::vector<std::vector<Glue>> glued(n * 4);
     for (const SharedEdge& e : network.edges) {
         int a0 = 0, a1 = 0, b0 = 0, b1 = 0;
         edge_corners(e.ea, a0, a1);
         edge_corners(e.eb, b0, b1);
         if (e.reversed) std::swap(b0, b1);
-        sets.unite(std::uint32_t(e.a * 4 + a0), std::uint32_t(e.b * 4 + b0));
-        sets.unite(std::uint32_t(e.a * 4 + a1), std::uint32_t(e.b * 4 + b1));
+        const bool same = consistent_orientation(e.ea, e.eb, e.reversed);
+        for (auto [ca, cb] : {std::pair{a0, b0}, std::pair{a1, b1}}) {
+            const std::uint32_t x = std::uint32_t(e.a * 4 + std::size_t(ca)), y = std::uint32_t(e.b * 4 + std::size_t(cb));
+            sets.unite(x, y);
+            glued[x].push_back({y, same});
+            glued[y].push_back({x, same});
+        }
     }
     std::vector<std::vector<std::uint32_t>> members(n * 4);
     for (std::uint32_t c = 0; c < n * 4; ++c) members[sets.find(c)].push_back(c);
+    // +1 / -1 per corner: its orientation relative to the first corner of its
+    // vertex, walked along the glued pairs (a non-orientable loop keeps the
+    // first sign found).
+    std::vector<int> orientation(n * 4, 0);
+    std::vector<std::uint32_t> stack;
+    for (std::uint32_t c = 0; c < n * 4; ++c) {
+        if (orientation[c] != 0) continue;
+        orientation[c] = 1;
+        stack.assign(1, c);
+        while (!stack.empty()) {
+            const std::uint32_t x = stack.back();
+            stack.pop_back();
+            for (const Glue& g : glued[x]) {
+                if (orientation[g.other] != 0) continue;
+                orientation[g.other] = g.same_orientation ? orientation[x] : -orientation[x];
+                stack.push_back(g.other);
+            }
+        }
+    }
 
     ConnectReport report;
     for (const std::vector<std::uint32_t>& corners : members) {
         if (corners.size() < 2) continue;
         ++report.shared_vertices;
         const dvec3 v(network.patches[corners[0] / 4].points[kCornerPoint[corners[0] % 4]]);
-        dvec3 normal(0.0), first(0.0);
+        dvec3 normal(0.0);
         for (std::uint32_t c : corners) {
-            dvec3 nc = corner_normal(network.patches[c / 4], int(c % 4));
+            const dvec3 nc = corner_normal(network.patches[c / 4], int(c % 4));
             const double len = glm::length(nc);
-            if (!(len > 0.0)) continue;
-            nc /= len;
-            if (first == dvec3(0.0)) first = nc;
-            normal += glm::dot(nc, first) < 0.0 ? -nc : nc; // mirrored patches still vote for one plane
+            if (len > 0.0) normal += double(orientation[c]) / len * nc; // mirrored patches vote for one plane
         }
         const double len = glm::length(normal);
         if (!(len > 1e-9)) {

@@ -1,5 +1,8 @@
 #include "gregfold/patch.h"
 
+#include <cmath>
+#include <string>
+
 #include <glm/common.hpp>
 
 namespace gregfold {
@@ -64,6 +67,16 @@ Bounds control_bounds(const Patch& patch) {
         b.max = glm::max(b.max, p);
     }
     return b;
+}
+
+Status check_finite(const Patch& patch) {
+    for (int k = 0; k < kPatchPoints; ++k) {
+        const glm::vec3& p = patch.points[k];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+            return Error{ErrorCode::non_finite, "control point " + std::to_string(k) + " is not finite"};
+        }
+    }
+    return {};
 }
 
 UV edge_uv(Edge edge, float t) {

@@ -28,6 +28,10 @@ struct G1Connection {
     // (this moves a boundary point of the crossing edge of b).
     bool least_squares = false;
     double moved = 0.0;
+    // k0 or k1 >= 0: at that end b's side of the surface doubles back over
+    // a's. The tangent planes still agree, but the surface folds there (the
+    // G1 error, which compares oriented normals, reads near 180 degrees).
+    bool folded = false;
 };
 
 // Makes the tangent planes of a and b agree along their shared edge: sets a's

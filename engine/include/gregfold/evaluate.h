@@ -56,7 +56,8 @@ Result<GridBasis> make_grid_basis(int nu, int nv);
 // positions and normals must each hold patches.size() * nu * nv entries and
 // are written patch-major: entry p * nu * nv + s. Single-threaded; call it on
 // disjoint sub-spans from several threads to go wider. Returns an error (and
-// writes nothing) when a span has the wrong size.
+// writes nothing) when a span has the wrong size or a patch has a non-finite
+// point (named in the message). Degenerate normals follow evaluate().
 Status evaluate_grid(const GridBasis& basis, std::span<const Patch> patches,
                      std::span<glm::vec3> positions, std::span<glm::vec3> normals);
 

@@ -1,7 +1,9 @@
 // gregfold/network.h: a garment's patches and the edges they share.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "gregfold/connect.h"
@@ -25,6 +27,16 @@ struct PatchNetwork {
     std::vector<SharedEdge> edges;
 };
 
+struct SharedEdgeSearch {
+    std::vector<SharedEdge> edges;
+    std::size_t non_manifold = 0; // boundary curves found on three or more patch edges, left out
+};
+
+// The shared edges of patches whose boundary curves have bitwise-equal
+// control points (in the same or the opposite order), as a mesh-to-patch
+// builder or a copy produces them. O(n log n).
+SharedEdgeSearch find_shared_edges(std::span<const Patch> patches);
+
 // Checks indices (patches in range, no patch edge shared twice, no edge
 // shared with itself), finite control points and that every shared edge's
 // boundary points coincide. The message names the edge or patch at fault.
@@ -39,9 +51,10 @@ struct ConnectReport {
 
 // Makes every shared edge G1. First, at each vertex where patches meet, the
 // edge points around it (the boundary points next to the vertex on every
-// incident edge) are projected onto one tangent plane, the sign-aligned mean
-// of the patches' corner planes, so that each edge's b0 lies in the plane of
-// its a0 and c0 and no connection has to move a shared point. Then
+// incident edge) are projected onto one tangent plane, the mean of the
+// patches' corner planes (each oriented through the shared edges), so that
+// each edge's b0 lies in the plane of its a0 and c0 and no connection has to
+// move a shared point. Then
 // connect_g1 runs on every shared edge; each edge is governed by its own
 // twins, so the order does not matter. On error the network may be partly
 // connected; call validate() first to rule out bad input.

@@ -22,6 +22,8 @@
 
 #include <glm/vec3.hpp>
 
+#include "gregfold/result.h"
+
 namespace gregfold {
 
 inline constexpr int kPatchPoints = 20;
@@ -71,6 +73,11 @@ CubicBezier boundary_curve(const Patch& patch, Edge edge);
 // Axis-aligned bounds of the 20 control points. The surface lies in their
 // convex hull (the basis is non-negative and sums to one), hence in these bounds.
 Bounds control_bounds(const Patch& patch);
+
+// ErrorCode::non_finite naming the first NaN or infinite control point, if
+// any. evaluate() does not check (NaN in, NaN out); the functions that can
+// fail do, through this.
+Status check_finite(const Patch& patch);
 
 // (u, v) of the point at parameter t along an edge.
 struct UV {
