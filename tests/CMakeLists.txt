@@ -6,6 +6,7 @@ add_executable(gregfold_core_tests
   test_evaluate.cpp
   test_measure.cpp
   test_network.cpp
+  test_network_json.cpp
   test_patch.cpp
 )
 target_link_libraries(gregfold_core_tests PRIVATE gregfold::core gregfold_warnings GTest::gtest_main)

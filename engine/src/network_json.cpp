@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <system_error>
@@ -13,9 +14,11 @@
 namespace gregfold {
 namespace {
 
-// float as the number type, so numbers print as the shortest text that
-// reads back to the same float.
-using Json = nlohmann::basic_json<std::map, std::vector, std::string, bool, std::int64_t, std::uint64_t, float>;
+// Written with float as the number type, so numbers print as the shortest
+// text that reads back to the same float; read as double, so a value out of
+// float's range gets an error naming its element.
+using FloatJson = nlohmann::basic_json<std::map, std::vector, std::string, bool, std::int64_t, std::uint64_t, float>;
+using Json = nlohmann::json;
 
 constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t(1) << 30;
 
@@ -42,7 +45,7 @@ std::string to_json(const PatchNetwork& network) {
         for (int k = 0; k < kPatchPoints; ++k) {
             const glm::vec3& q = network.patches[p].points[k];
             out += k == 0 ? "[" : ", [";
-            out += Json(q.x).dump() + ", " + Json(q.y).dump() + ", " + Json(q.z).dump() + "]";
+            out += FloatJson(q.x).dump() + ", " + FloatJson(q.y).dump() + ", " + FloatJson(q.z).dump() + "]";
         }
         out += "]";
     }
@@ -86,11 +89,11 @@ Result<PatchNetwork> from_json(std::string_view text, std::string_view source) {
             for (int c = 0; c < 3; ++c) {
                 const Json& x = q[std::size_t(c)];
                 if (!x.is_number()) return parse_error(source, wq, "coordinate " + std::to_string(c) + " is not a number");
-                const float value = x.get<float>();
-                if (!std::isfinite(value)) {
+                const double wide = x.get<double>();
+                if (!(std::abs(wide) <= double(std::numeric_limits<float>::max()))) {
                     return parse_error(source, wq, "coordinate " + std::to_string(c) + " is not a finite float");
                 }
-                patch.points[k][c] = value;
+                patch.points[k][c] = float(wide);
             }
         }
         network.patches.push_back(patch);
