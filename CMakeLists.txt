@@ -28,3 +28,7 @@ if(GREGFOLD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+if(GREGFOLD_BUILD_BENCHMARKS)
+  add_subdirectory(tests/benchmarks)
+endif()

@@ -11,3 +11,20 @@ add_executable(gregfold_core_tests
 )
 target_link_libraries(gregfold_core_tests PRIVATE gregfold::core gregfold_warnings GTest::gtest_main)
 gtest_discover_tests(gregfold_core_tests DISCOVERY_TIMEOUT 60)
+
+# The installed package and the source tree are consumable by a separate project.
+foreach(mode install subdirectory)
+  add_test(NAME Package.ConsumableBy_${mode}
+    COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
+  set_tests_properties(Package.ConsumableBy_${mode} PROPERTIES TIMEOUT 300)
+endforeach()
+
+# The demo runs and its connected seam is G1 (< 0.01 degrees).
+if(TARGET gregfold-g1-demo)
+  add_test(NAME Samples.G1DemoRuns
+    COMMAND gregfold-g1-demo --out ${CMAKE_CURRENT_BINARY_DIR}/g1_demo_out)
+  set_tests_properties(Samples.G1DemoRuns PROPERTIES
+    PASS_REGULAR_EXPRESSION "connect_all \\(spec section 3\\): +seam G1 error +0\\.00")
+endif()

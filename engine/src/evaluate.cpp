@@ -102,8 +102,10 @@ typedef float vfloat __attribute__((vector_size(kBlock * sizeof(float))));
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__has_attribute)
 #if __has_attribute(target_clones)
-// One build serves every x86-64 machine; AVX2+FMA is picked at load time where present.
-#define GF_CLONES __attribute__((target_clones("arch=haswell", "default")))
+// One build serves every x86-64 machine; the x86-64-v3 clone (AVX2, FMA) is
+// picked at load time by CPU features. ("arch=haswell" would test the CPU
+// model and never match an AMD CPU.)
+#define GF_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
 #endif
 #ifndef GF_CLONES
@@ -121,6 +123,13 @@ void grid_kernel(const float* __restrict weights, int samples, const Patch* __re
         const glm::vec3 origin = patches[p].points[0];
         glm::vec3 pts[kPatchPoints];
         for (int k = 0; k < kPatchPoints; ++k) pts[k] = patches[p].points[k] - origin;
+#ifdef GF_HAVE_VECTOR_EXT
+        // Each coordinate broadcast once per patch, not once per block.
+        vfloat splat[3 * kPatchPoints];
+        for (int k = 0; k < kPatchPoints; ++k) {
+            for (int c = 0; c < 3; ++c) splat[3 * k + c] = vfloat{} + pts[k][c];
+        }
+#endif
         glm::vec3* out_pos = positions + p * samples;
         glm::vec3* out_nrm = normals + p * samples;
         for (int b = 0; b < blocks; ++b) {
@@ -132,7 +141,7 @@ void grid_kernel(const float* __restrict weights, int samples, const Patch* __re
                 __builtin_memcpy(&wp, w + k * kBlock, sizeof(vfloat));
                 __builtin_memcpy(&wu, w + (kPatchPoints + k) * kBlock, sizeof(vfloat));
                 __builtin_memcpy(&wv, w + (2 * kPatchPoints + k) * kBlock, sizeof(vfloat));
-                const float x = pts[k].x, y = pts[k].y, z = pts[k].z;
+                const vfloat x = splat[3 * k], y = splat[3 * k + 1], z = splat[3 * k + 2];
                 px += wp * x; py += wp * y; pz += wp * z;
                 ux += wu * x; uy += wu * y; uz += wu * z;
                 vx += wv * x; vy += wv * y; vz += wv * z;
