@@ -28,3 +28,13 @@ if(TARGET gregfold-g1-demo)
   set_tests_properties(Samples.G1DemoRuns PROPERTIES
     PASS_REGULAR_EXPRESSION "connect_all \\(spec section 3\\): +seam G1 error +0\\.00")
 endif()
+
+# The shared Gregory basis compiles as GLSL (the TES includes it).
+find_program(GREGFOLD_GLSLANG glslangValidator)
+if(GREGFOLD_GLSLANG)
+  add_test(NAME Shaders.GregoryBasisCompilesAsGlsl
+    COMMAND ${GREGFOLD_GLSLANG} -V --target-env vulkan1.3 -I${PROJECT_SOURCE_DIR}/engine/src
+            ${CMAKE_CURRENT_SOURCE_DIR}/glsl/gregory_basis.comp -o ${CMAKE_CURRENT_BINARY_DIR}/gregory_basis.comp.spv)
+else()
+  message(STATUS "Gregfold: glslangValidator not found (glslang-tools); the GLSL check of the basis is skipped")
+endif()
