@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include <gregfold/measure.h>
 #include <gregfold/patch.h>
 
 #include "test_util.h"
@@ -107,6 +108,20 @@ TEST(Patch, ReparameterizedPatchIsTheSameSurface) {
                 const glm::vec3 a = evaluate(q, u, v).position, b = evaluate(p, o.u, o.v).position;
                 EXPECT_LT(glm::length(a - b), 1e-5f) << "symmetry " << code << " at " << u << "," << v;
             }
+        }
+    }
+}
+
+TEST(Patch, SurfaceBoundariesAreTheBoundaryCurves) {
+    std::mt19937 rng(5);
+    const Patch p = test::random_patch(rng, 0.0f, 0.8f);
+    for (Edge e : {Edge::u0, Edge::u1, Edge::v0, Edge::v1}) {
+        const CubicBezier c = boundary_curve(p, e);
+        for (int i = 0; i <= 20; ++i) {
+            const float t = float(i) / 20.0f;
+            const UV uv = edge_uv(e, t);
+            const glm::dvec3 on_surface = evaluate_precise(p, uv.u, uv.v).position;
+            EXPECT_LT(glm::length(on_surface - evaluate(c, double(t))), 1e-12) << to_string(e) << " t " << t;
         }
     }
 }
