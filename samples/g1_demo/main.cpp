@@ -21,14 +21,15 @@ using namespace gregfold;
 
 namespace {
 
-// A 4x4 Bezier grid over [x0, x0+3] x [0, 3] bent along a cylinder, with a
+// A 4x4 Bezier grid over [x0, x0+3] x [0, 3] bent and twisted (so the seam
+// curves out of any one plane, where eq. 3.8 as printed shows its error), with a
 // bump so the seam is not trivially flat.
 Patch bent_patch(float x0, float bump) {
     std::array<glm::vec3, 16> grid;
     for (int j = 0; j < 4; ++j) {
         for (int i = 0; i < 4; ++i) {
             const float x = x0 + float(i), y = float(j);
-            grid[i + 4 * j] = glm::vec3(x, y, 0.08f * x * x + 0.05f * y * y);
+            grid[i + 4 * j] = glm::vec3(x, y, 0.08f * x * x + 0.05f * y * y + 0.04f * x * y * y);
         }
     }
     Patch p = make_bezier_patch(grid);
