@@ -4,6 +4,7 @@ project(Gregfold VERSION 0.1.0 DESCRIPTION "Gregory-patch garments with anime fo
 option(GREGFOLD_BUILD_TESTS "Build Gregfold's tests" ${PROJECT_IS_TOP_LEVEL})
 option(GREGFOLD_BUILD_SAMPLES "Build Gregfold's samples" ${PROJECT_IS_TOP_LEVEL})
 option(GREGFOLD_BUILD_BENCHMARKS "Build Gregfold's benchmarks (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+option(GREGFOLD_BUILD_VULKAN "Build gregfold::vulkan (needs the Vulkan headers and loader, glslang)" ON)
 option(GREGFOLD_INSTALL "Generate Gregfold's install rules" ${PROJECT_IS_TOP_LEVEL})
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -19,6 +20,11 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 add_subdirectory(engine)
+
+# The headless host (samples/common) serves samples, tests and benchmarks.
+if(GREGFOLD_BUILD_VULKAN AND (GREGFOLD_BUILD_SAMPLES OR GREGFOLD_BUILD_TESTS OR GREGFOLD_BUILD_BENCHMARKS))
+  add_subdirectory(samples/common)
+endif()
 
 if(GREGFOLD_BUILD_SAMPLES)
   add_subdirectory(samples)

@@ -38,3 +38,19 @@ if(GREGFOLD_GLSLANG)
 else()
   message(STATUS "Gregfold: glslangValidator not found (glslang-tools); the GLSL check of the basis is skipped")
 endif()
+
+# Vulkan layer tests, headless, validation on. Lavapipe is forced when it is
+# installed: the goldens are lavapipe's pictures (it is deterministic).
+if(GREGFOLD_BUILD_VULKAN)
+  add_executable(gregfold_vulkan_tests vulkan/test_renderer.cpp)
+  target_link_libraries(gregfold_vulkan_tests PRIVATE gregfold_headless gregfold_warnings GTest::gtest_main)
+  target_compile_options(gregfold_vulkan_tests PRIVATE -Wno-missing-field-initializers)
+  target_compile_definitions(gregfold_vulkan_tests PRIVATE
+    GREGFOLD_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+    GREGFOLD_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/vulkan_output")
+  set(vulkan_env "XDG_RUNTIME_DIR=/tmp")
+  if(EXISTS /usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
+    list(APPEND vulkan_env "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json")
+  endif()
+  gtest_discover_tests(gregfold_vulkan_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${vulkan_env}" TIMEOUT 600)
+endif()

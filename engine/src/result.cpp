@@ -10,6 +10,8 @@ const char* to_string(ErrorCode code) {
     case ErrorCode::not_watertight: return "not watertight";
     case ErrorCode::io: return "i/o error";
     case ErrorCode::parse: return "parse error";
+    case ErrorCode::unsupported: return "unsupported";
+    case ErrorCode::graphics_api: return "graphics API error";
     }
     return "unknown error";
 }

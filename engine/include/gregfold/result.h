@@ -18,6 +18,8 @@ enum class ErrorCode {
     not_watertight,   // two patches said to share an edge do not share its points
     io,               // a file could not be opened, read or written
     parse,            // a file's contents do not follow the documented format
+    unsupported,      // the device lacks a feature or limit the call needs
+    graphics_api,     // a graphics API call failed (its result code is in Error::api_result)
 };
 
 const char* to_string(ErrorCode code);
@@ -25,6 +27,7 @@ const char* to_string(ErrorCode code);
 struct Error {
     ErrorCode code;
     std::string message;
+    int api_result = 0; // with ErrorCode::graphics_api: the API's result code (a VkResult)
 };
 
 // A value or an Error. Check ok() (or operator bool) before value().

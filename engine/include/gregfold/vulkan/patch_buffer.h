@@ -1,0 +1,47 @@
+// gregfold/vulkan/patch_buffer.h: control cages on their way to the GPU.
+//
+// A PatchBuffer is one persistently mapped, host-visible, host-coherent
+// buffer split into one region per frame in flight. upload() writes the
+// frame's region only, so writing frame N+1 never waits for the GPU reading
+// frame N: the host's usual per-frame fence (the one that guards its command
+// buffer for that frame slot) is all the synchronisation needed.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "gregfold/patch.h"
+#include "gregfold/result.h"
+#include "gregfold/vulkan/context.h"
+
+namespace gregfold::vk {
+
+struct PatchBufferCreateInfo {
+    std::uint32_t max_patches = 0;     // capacity of each frame's region
+    std::uint32_t frames_in_flight = 2; // 1..8
+};
+
+struct PatchBuffer; // opaque
+
+Result<PatchBuffer*> create_patch_buffer(const Context& context, const PatchBufferCreateInfo& info);
+
+// Waits for nothing; the host must have retired the GPU work using this
+// buffer (e.g. vkDeviceWaitIdle at shutdown). Null is ignored.
+void destroy_patch_buffer(const Context& context, PatchBuffer* buffer);
+
+// Copies the patches (20 points each, canonical order, 240 bytes a patch)
+// into the region of frame `frame % frames_in_flight` and makes it the one
+// record_draw() draws for that frame. More patches than max_patches is an
+// error, and nothing is written.
+Status upload(PatchBuffer& buffer, std::uint64_t frame, std::span<const Patch> patches);
+
+struct UploadStats {
+    std::uint32_t patches = 0;          // in the latest upload
+    std::uint64_t bytes_last_upload = 0; // bytes written by the latest upload
+    std::uint64_t bytes_total = 0;       // since creation
+    std::uint32_t frames_in_flight = 0;
+    std::uint32_t max_patches = 0;
+};
+UploadStats upload_stats(const PatchBuffer& buffer);
+
+} // namespace gregfold::vk

@@ -1,0 +1,118 @@
+#include "gregfold/vulkan/patch_buffer.h"
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "patch_buffer_impl.h"
+#include "vk_util.h"
+
+namespace gregfold::vk {
+namespace {
+
+// A host-visible, host-coherent buffer, mapped.
+Status create_mapped_buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, VkBuffer& buffer,
+                            VkDeviceMemory& memory, void** mapped) {
+    VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    bi.size = size;
+    bi.usage = usage;
+    bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    GF_VK_TRY(vkCreateBuffer(ctx.device, &bi, ctx.allocator, &buffer));
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(ctx.device, buffer, &req);
+    const int type = detail::find_memory_type(ctx.physical_device, req.memoryTypeBits,
+                                              VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+    if (type < 0) return Error{ErrorCode::unsupported, "no host-visible, host-coherent memory type for the patch buffer"};
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = std::uint32_t(type);
+    GF_VK_TRY(vkAllocateMemory(ctx.device, &ai, ctx.allocator, &memory));
+    GF_VK_TRY(vkBindBufferMemory(ctx.device, buffer, memory, 0));
+    GF_VK_TRY(vkMapMemory(ctx.device, memory, 0, VK_WHOLE_SIZE, 0, mapped));
+    return {};
+}
+
+// Cage lines of one patch, as canonical point indices.
+std::vector<std::uint32_t> cage_lines() {
+    std::vector<std::uint32_t> lines;
+    for (int j = 0; j < 4; ++j) {
+        for (int i = 0; i < 3; ++i) {
+            lines.push_back(std::uint32_t(point_index(i, j)));
+            lines.push_back(std::uint32_t(point_index(i + 1, j)));
+            lines.push_back(std::uint32_t(point_index(j, i)));
+            lines.push_back(std::uint32_t(point_index(j, i + 1)));
+        }
+    }
+    for (int j = 1; j <= 2; ++j) {
+        for (int i = 1; i <= 2; ++i) {
+            lines.push_back(std::uint32_t(point_index(i, j, 0)));
+            lines.push_back(std::uint32_t(point_index(i, j, 1)));
+        }
+    }
+    return lines;
+}
+
+} // namespace
+
+Result<PatchBuffer*> create_patch_buffer(const Context& ctx, const PatchBufferCreateInfo& info) {
+    if (info.max_patches == 0 || info.frames_in_flight == 0 || info.frames_in_flight > kMaxFramesInFlight) {
+        return Error{ErrorCode::invalid_argument, "create_patch_buffer: max_patches must be > 0 and frames_in_flight in [1, 8] (got " +
+                                                      std::to_string(info.max_patches) + ", " +
+                                                      std::to_string(info.frames_in_flight) + ")"};
+    }
+    auto* pb = new PatchBuffer;
+    pb->max_patches = info.max_patches;
+    pb->frames_in_flight = info.frames_in_flight;
+    pb->region_bytes = VkDeviceSize(info.max_patches) * sizeof(Patch);
+    pb->stats.frames_in_flight = info.frames_in_flight;
+    pb->stats.max_patches = info.max_patches;
+    Status s = create_mapped_buffer(ctx, pb->region_bytes * info.frames_in_flight, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                    pb->buffer, pb->memory, &pb->mapped);
+    void* cage_mapped = nullptr;
+    if (s) {
+        s = create_mapped_buffer(ctx, VkDeviceSize(info.max_patches) * kCageIndicesPerPatch * sizeof(std::uint32_t),
+                                 VK_BUFFER_USAGE_INDEX_BUFFER_BIT, pb->cage_indices, pb->cage_memory, &cage_mapped);
+    }
+    if (!s) {
+        destroy_patch_buffer(ctx, pb);
+        return s.error();
+    }
+    const std::vector<std::uint32_t> lines = cage_lines();
+    auto* out = static_cast<std::uint32_t*>(cage_mapped);
+    for (std::uint32_t p = 0; p < info.max_patches; ++p) {
+        for (std::uint32_t k = 0; k < kCageIndicesPerPatch; ++k) *out++ = p * kPatchPoints + lines[k];
+    }
+    vkUnmapMemory(ctx.device, pb->cage_memory);
+    return pb;
+}
+
+void destroy_patch_buffer(const Context& ctx, PatchBuffer* pb) {
+    if (!pb) return;
+    if (pb->mapped) vkUnmapMemory(ctx.device, pb->memory);
+    vkDestroyBuffer(ctx.device, pb->buffer, ctx.allocator);
+    vkFreeMemory(ctx.device, pb->memory, ctx.allocator);
+    vkDestroyBuffer(ctx.device, pb->cage_indices, ctx.allocator);
+    vkFreeMemory(ctx.device, pb->cage_memory, ctx.allocator);
+    delete pb;
+}
+
+Status upload(PatchBuffer& pb, std::uint64_t frame, std::span<const Patch> patches) {
+    if (patches.size() > pb.max_patches) {
+        return Error{ErrorCode::invalid_argument, "upload: " + std::to_string(patches.size()) +
+                                                      " patches exceed the buffer's max_patches of " +
+                                                      std::to_string(pb.max_patches)};
+    }
+    const std::uint32_t slot = std::uint32_t(frame % pb.frames_in_flight);
+    const std::size_t bytes = patches.size_bytes();
+    if (bytes > 0) std::memcpy(static_cast<char*>(pb.mapped) + slot * pb.region_bytes, patches.data(), bytes);
+    pb.patch_count[slot] = std::uint32_t(patches.size());
+    pb.uploaded[slot] = true;
+    pb.stats.patches = std::uint32_t(patches.size());
+    pb.stats.bytes_last_upload = bytes;
+    pb.stats.bytes_total += bytes;
+    return {};
+}
+
+UploadStats upload_stats(const PatchBuffer& pb) { return pb.stats; }
+
+} // namespace gregfold::vk

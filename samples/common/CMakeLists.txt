@@ -1,0 +1,20 @@
+# The headless host used by tests, benchmarks and samples (not for engines):
+# device and offscreen target, PNG I/O, and the host's own mesh drawing.
+set(spv_dir ${CMAKE_CURRENT_BINARY_DIR}/spv)
+file(MAKE_DIRECTORY ${spv_dir})
+set(host_spv)
+foreach(stage vert frag)
+  set(out ${spv_dir}/mesh.${stage}.spv.h)
+  add_custom_command(OUTPUT ${out}
+    COMMAND ${GREGFOLD_GLSLANG_VALIDATOR} -V --target-env vulkan1.3 --vn gf_spv_mesh_${stage}
+            -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/mesh.${stage}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mesh.${stage}
+    COMMENT "glslang: mesh.${stage}"
+    VERBATIM)
+  list(APPEND host_spv ${out})
+endforeach()
+
+add_library(gregfold_headless STATIC headless.cpp mesh_renderer.cpp ${host_spv})
+target_include_directories(gregfold_headless PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${spv_dir})
+target_link_libraries(gregfold_headless PUBLIC gregfold::vulkan PRIVATE gregfold_warnings)
+target_compile_options(gregfold_headless PRIVATE -Wno-missing-field-initializers)

@@ -1,0 +1,49 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Two-tone cel shading with a rim light, the look of anime cloth; and the
+// debug views (normals, uv, patch id) and a flat colour for wireframe.
+#include "gregfold_push.glsl"
+
+layout(location = 0) in vec3 t_world;
+layout(location = 1) in vec3 t_normal;
+layout(location = 2) in vec2 t_uv;
+layout(location = 3) flat in uint t_patch;
+layout(location = 0) out vec4 out_color;
+
+vec3 patch_color(uint id) {
+    uint h = id * 2654435761u;
+    return vec3(float((h >> 8) & 255u), float((h >> 16) & 255u), float((h >> 24) & 255u)) / 255.0 * 0.8 + 0.2;
+}
+
+void main() {
+    uint mode = pc.misc.z;
+    if (mode == GF_SHADE_FLAT) {
+        out_color = vec4(pc.base_color.rgb, 1.0);
+        return;
+    }
+    // Cloth is seen from both sides (the inside of a sleeve): light the side facing us.
+    vec3 n = normalize(t_normal);
+    if (!gl_FrontFacing) n = -n;
+    if (mode == GF_SHADE_NORMALS) {
+        out_color = vec4(n * 0.5 + 0.5, 1.0);
+        return;
+    }
+    if (mode == GF_SHADE_UV) {
+        out_color = vec4(t_uv, 0.0, 1.0);
+        return;
+    }
+    if (mode == GF_SHADE_PATCH_ID) {
+        out_color = vec4(patch_color(t_patch), 1.0);
+        return;
+    }
+    vec3 base = pc.base_color.rgb;
+    vec3 to_eye = normalize(pc.camera.xyz - t_world);
+    float ndl = dot(n, pc.light.xyz);
+    // Hard terminator between the lit tone and a cooler shadow tone.
+    vec3 shadow = base * vec3(0.55, 0.52, 0.68);
+    vec3 color = ndl > 0.15 ? base : shadow;
+    // Rim: a thin bright band where the surface turns away, on the lit side.
+    float rim = 1.0 - max(dot(n, to_eye), 0.0);
+    if (rim > 0.72 && ndl > -0.2) color = mix(color, vec3(1.0), 0.45);
+    out_color = vec4(color, 1.0);
+}

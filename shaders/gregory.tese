@@ -1,0 +1,87 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Evaluates the Gregory patch at the tessellator's (u, v) with the same basis
+// the CPU core uses (engine/src/gregory_basis.h, spec section 2), relative to
+// P0 as the core does. The pipeline sets the domain origin to lower-left, so
+// (u, v) = gl_TessCoord.xy and ccw triangles wind counter-clockwise in
+// (u, v): the front face is the side du x dv points to.
+//
+// Built twice: as is, and with GF_CAPTURE, where every evaluated vertex is
+// also appended to a storage buffer (for the GPU-equals-CPU test and any
+// host that wants the tessellated surface back).
+#define GF_GLSL
+#include "gregory_basis.h"
+#include "gregfold_push.glsl"
+
+layout(quads, equal_spacing, ccw) in;
+layout(location = 0) in vec3 c_position[];
+
+layout(location = 0) out vec3 t_world;
+layout(location = 1) out vec3 t_normal;
+layout(location = 2) out vec2 t_uv;
+layout(location = 3) flat out uint t_patch;
+
+#ifdef GF_CAPTURE
+struct CapturedVertex {
+    vec4 position_u; // xyz position, w u
+    vec4 normal_v;   // xyz unit normal, w v
+    uvec4 patch_id;  // x patch id
+};
+layout(std430, set = 0, binding = 0) buffer Capture {
+    uint count;
+    uint capacity;
+    uint pad0;
+    uint pad1;
+    CapturedVertex vertices[];
+} capture;
+#endif
+
+void evaluate(float u, float v, out vec3 position, out vec3 du, out vec3 dv) {
+    float w[20];
+    float wu[20];
+    float wv[20];
+    gf_gregory_basis(u, v, w, wu, wv);
+    vec3 origin = c_position[0];
+    position = vec3(0.0);
+    du = vec3(0.0);
+    dv = vec3(0.0);
+    for (int k = 1; k < 20; ++k) {
+        vec3 d = c_position[k] - origin;
+        position += w[k] * d;
+        du += wu[k] * d;
+        dv += wv[k] * d;
+    }
+    position += origin;
+}
+
+void main() {
+    float u = gl_TessCoord.x;
+    float v = gl_TessCoord.y;
+    vec3 position, du, dv;
+    evaluate(u, v, position, du, dv);
+    vec3 n = cross(du, dv);
+    if (!(length(n) > 1e-6 * length(du) * length(dv))) {
+        // A collapsed edge: take the normal from just inside the patch, as
+        // the CPU core does (its first step).
+        vec3 p2, du2, dv2;
+        evaluate(u + 1e-4 * (0.5 - u), v + 1e-4 * (0.5 - v), p2, du2, dv2);
+        n = cross(du2, dv2);
+    }
+    float len = length(n);
+    n = len > 0.0 ? n / len : vec3(0.0);
+
+    t_world = position;
+    t_normal = n;
+    t_uv = vec2(u, v);
+    t_patch = pc.misc.w + uint(gl_PrimitiveID);
+    gl_Position = pc.view_proj * vec4(position, 1.0);
+
+#ifdef GF_CAPTURE
+    uint slot = atomicAdd(capture.count, 1u);
+    if (slot < capture.capacity) {
+        capture.vertices[slot].position_u = vec4(position, u);
+        capture.vertices[slot].normal_v = vec4(n, v);
+        capture.vertices[slot].patch_id = uvec4(t_patch, 0u, 0u, 0u);
+    }
+#endif
+}

@@ -1,0 +1,400 @@
+#include <cstdlib>
+#include <map>
+#include <random>
+#include <set>
+
+#include <gregfold/evaluate.h>
+#include <gregfold/network.h>
+
+#include "../test_util.h"
+#include "capture.h"
+#include "mesh_renderer.h"
+#include "vulkan_fixture.h"
+
+using namespace gregfold;
+using test::VulkanTest;
+
+namespace {
+
+constexpr std::uint32_t kW = 256, kH = 256;
+
+double patch_size(const Patch& p) {
+    const Bounds b = control_bounds(p);
+    return glm::length(glm::dvec3(b.max - b.min));
+}
+
+// A Gregory patch facing +z around the origin, wavy and with distinct twins.
+Patch facing_patch(std::mt19937& rng, float x0 = -1.5f, float y0 = -1.5f) {
+    Patch p = test::random_patch(rng, 0.0f, 0.25f);
+    for (glm::vec3& q : p.points) q = glm::vec3(q.x + x0, q.y + y0, q.z);
+    return p;
+}
+
+struct Frame {
+    headless::Target* target = nullptr;
+    ~Frame() = default;
+};
+
+} // namespace
+
+class Renderer : public VulkanTest {};
+
+TEST_F(Renderer, GpuEqualsCpuAtLevels1_7_16_64) {
+    std::mt19937 rng(70);
+    std::vector<Patch> patches{facing_patch(rng), facing_patch(rng, 2.0f, -1.0f), facing_patch(rng, -4.0f, 0.5f)};
+    patches.push_back(make_bezier_patch([&] {
+        std::array<glm::vec3, 16> g;
+        for (int k = 0; k < 16; ++k) g[k] = glm::vec3(float(k % 4), float(k / 4), 0.3f * float((k * 7) % 5)) - 1.5f;
+        return g;
+    }()));
+    vk::Renderer* r = make_renderer();
+    vk::PatchBuffer* pb = make_patch_buffer(patches);
+    ASSERT_TRUE(r && pb);
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    for (float level : {1.0f, 7.0f, 16.0f, 64.0f}) {
+        const std::uint32_t per_patch = std::uint32_t((level + 1) * (level + 1));
+        test::CaptureBuffer cap = test::make_capture(device(), std::uint32_t(patches.size()) * per_patch * 3);
+        ASSERT_TRUE(vk::set_capture_buffer(*r, cap.buffer.buffer, 0, cap.buffer.size));
+        vk::DrawSettings s;
+        s.view_proj = test::view_projection({0, 0, 12}, {0, 0, 0}, 45.0f, 1.0f);
+        s.width = kW;
+        s.height = kH;
+        s.tess_level = level;
+        s.capture = true;
+        ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
+            Result<vk::DrawStats> st = vk::record_draw(*r, cmd, *pb, 0, s);
+            if (!st) return st.error();
+            return {};
+        }));
+        const std::vector<test::CapturedVertex> verts = cap.vertices();
+        ASSERT_LE(cap.count(), cap.capacity) << "capture overflowed";
+        std::map<std::uint32_t, std::set<std::pair<float, float>>> seen;
+        double worst_pos = 0.0, worst_angle = 0.0;
+        for (const test::CapturedVertex& cv : verts) {
+            ASSERT_LT(cv.patch, patches.size());
+            const Patch& p = patches[cv.patch];
+            const SurfacePointD ref = evaluate_precise(p, cv.u, cv.v);
+            worst_pos = std::max(worst_pos, glm::length(glm::dvec3(cv.position) - ref.position) / patch_size(p));
+            const glm::dvec3 n(cv.normal);
+            worst_angle = std::max(worst_angle, std::atan2(glm::length(glm::cross(n, ref.normal)), glm::dot(n, ref.normal)));
+            seen[cv.patch].insert({cv.u, cv.v});
+        }
+        EXPECT_LT(worst_pos, 1e-5) << "level " << level;
+        EXPECT_LT(worst_angle * 180.0 / 3.14159265358979, 0.01) << "level " << level;
+        for (std::uint32_t p = 0; p < patches.size(); ++p) {
+            EXPECT_EQ(seen[p].size(), per_patch) << "patch " << p << " level " << level;
+            for (auto corner : {std::pair{0.0f, 0.0f}, std::pair{1.0f, 0.0f}, std::pair{0.0f, 1.0f}, std::pair{1.0f, 1.0f}}) {
+                EXPECT_EQ(seen[p].count(corner), 1u) << "corner evaluated, patch " << p;
+            }
+        }
+        std::printf("  level %2.0f: %zu vertices, max position error %.2e of patch size, max normal error %.2e deg\n",
+                    level, verts.size(), worst_pos, worst_angle * 180.0 / 3.14159265358979);
+        headless::destroy_buffer(device(), cap.buffer);
+    }
+    headless::destroy_target(device(), t);
+    vk::destroy_patch_buffer(device().context(), pb);
+    vk::destroy_renderer(r);
+}
+
+TEST_F(Renderer, SharedEdgeGetsIdenticalVerticesWithAdaptiveLevels) {
+    // Two patches sharing an edge, B reparameterised so the edge runs the
+    // other way on it; seen in perspective so the two ends differ in size.
+    std::mt19937 rng(71);
+    Patch a = facing_patch(rng, -3.0f, -1.5f);
+    Patch b = facing_patch(rng, 0.0f, -1.5f);
+    for (int j = 0; j < 4; ++j) b.at(0, j) = a.at(3, j);
+    b = test::reparameterize(b, {false, true, false}); // flip v: the shared edge is reversed
+    PatchNetwork net{{a, b}, {}};
+    net.edges = find_shared_edges(net.patches).edges;
+    ASSERT_EQ(net.edges.size(), 1u);
+    ASSERT_TRUE(net.edges[0].reversed);
+    ASSERT_TRUE(connect_all(net));
+
+    vk::Renderer* r = make_renderer();
+    vk::PatchBuffer* pb = make_patch_buffer(net.patches);
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    test::CaptureBuffer cap = test::make_capture(device(), 2 * 65 * 65 * 3);
+    ASSERT_TRUE(vk::set_capture_buffer(*r, cap.buffer.buffer, 0, cap.buffer.size));
+    vk::DrawSettings s;
+    s.view_proj = test::view_projection({-4.0f, 3.5f, 2.5f}, {0, 0, 0}, 60.0f, 1.0f);
+    s.width = kW;
+    s.height = kH;
+    s.tess_level = 0.0f; // adaptive
+    s.pixels_per_segment = 6.0f;
+    s.capture = true;
+    ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
+        Result<vk::DrawStats> st = vk::record_draw(*r, cmd, *pb, 0, s);
+        return st ? Status{} : Status{st.error()};
+    }));
+    const SharedEdge& e = net.edges[0];
+    std::vector<glm::vec3> on_a, on_b;
+    std::set<float> levels_a;
+    for (const test::CapturedVertex& cv : cap.vertices()) {
+        const UV uv{cv.u, cv.v};
+        auto on_edge = [&](Edge edge) {
+            return (edge == Edge::u0 && uv.u == 0.0f) || (edge == Edge::u1 && uv.u == 1.0f) ||
+                   (edge == Edge::v0 && uv.v == 0.0f) || (edge == Edge::v1 && uv.v == 1.0f);
+        };
+        if (cv.patch == e.a && on_edge(e.ea)) on_a.push_back(cv.position);
+        if (cv.patch == e.b && on_edge(e.eb)) on_b.push_back(cv.position);
+    }
+    auto unique = [](std::vector<glm::vec3> v) {
+        std::vector<glm::vec3> out;
+        for (const glm::vec3& p : v) {
+            bool dup = false;
+            for (const glm::vec3& q : out) dup = dup || glm::length(p - q) < 1e-6f;
+            if (!dup) out.push_back(p);
+        }
+        return out;
+    };
+    on_a = unique(on_a);
+    on_b = unique(on_b);
+    EXPECT_GT(on_a.size(), 3u) << "adaptive level above 2 on the shared edge";
+    EXPECT_EQ(on_a.size(), on_b.size()) << "both sides tessellate the shared edge alike";
+    double worst = 0.0;
+    for (const glm::vec3& p : on_a) {
+        double nearest = 1e9;
+        for (const glm::vec3& q : on_b) nearest = std::min(nearest, double(glm::length(p - q)));
+        worst = std::max(worst, nearest);
+    }
+    EXPECT_LT(worst, 1e-6 * patch_size(a)) << "every vertex of A's edge is one of B's";
+    std::printf("  shared edge: %zu vertices each side, largest gap %.2e (patch size %.2f)\n", on_a.size(), worst,
+                patch_size(a));
+    headless::destroy_buffer(device(), cap.buffer);
+    headless::destroy_target(device(), t);
+    vk::destroy_patch_buffer(device().context(), pb);
+    vk::destroy_renderer(r);
+}
+
+namespace {
+
+// Fraction of pixels that differ from the clear colour.
+double coverage(const headless::Target& t) {
+    std::size_t covered = 0;
+    for (std::size_t i = 0; i < std::size_t(t.width) * t.height; ++i) covered += t.pixels[4 * i + 3] != 0 ? 1 : 0;
+    return double(covered) / (double(t.width) * t.height);
+}
+
+} // namespace
+
+TEST_F(Renderer, FrontFaceIsTheSideDuCrossDvPointsTo) {
+    std::mt19937 rng(72);
+    const Patch front = facing_patch(rng); // du x dv ~ +z, towards the camera at +z
+    const Patch back = test::reparameterize(front, {false, false, true}); // swap u, v: du x dv ~ -z
+    vk::Renderer* r = make_renderer();
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    for (bool flipped : {false, true}) {
+        const Patch& p = flipped ? back : front;
+        ASSERT_GT(evaluate(p, 0.5f, 0.5f).normal.z * (flipped ? -1.0f : 1.0f), 0.5f);
+        vk::PatchBuffer* pb = make_patch_buffer(std::span<const Patch>(&p, 1));
+        for (bool cull : {false, true}) {
+            vk::DrawSettings s;
+            s.view_proj = test::view_projection({0, 0, 8}, {0, 0, 0}, 45.0f, 1.0f);
+            s.width = kW;
+            s.height = kH;
+            s.cull_back_faces = cull;
+            ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
+                Result<vk::DrawStats> st = vk::record_draw(*r, cmd, *pb, 0, s);
+                return st ? Status{} : Status{st.error()};
+            }));
+            const double cov = coverage(*t);
+            if (cull && flipped) {
+                EXPECT_EQ(cov, 0.0) << "a patch whose du x dv faces away is culled";
+            } else {
+                EXPECT_GT(cov, 0.05) << "flipped " << flipped << " cull " << cull;
+            }
+        }
+        vk::destroy_patch_buffer(device().context(), pb);
+    }
+    headless::destroy_target(device(), t);
+    vk::destroy_renderer(r);
+}
+
+TEST_F(Renderer, HostMeshAndPatchesOccludeEachOtherInOneDepthBuffer) {
+    // A flat patch at z = 0 and a host quad tilted through it: left of x = 0
+    // the quad is in front, right of it the patch is.
+    std::array<glm::vec3, 16> grid;
+    for (int k = 0; k < 16; ++k) grid[k] = glm::vec3(-2.0f + 4.0f / 3.0f * float(k % 4), -2.0f + 4.0f / 3.0f * float(k / 4), 0.0f);
+    const Patch flat = make_bezier_patch(grid);
+    vk::Renderer* r = make_renderer();
+    vk::PatchBuffer* pb = make_patch_buffer(std::span<const Patch>(&flat, 1));
+    headless::MeshRenderer host = headless::create_mesh_renderer(device(), VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_D32_SFLOAT).value();
+    const glm::vec3 n = glm::normalize(glm::vec3(1, 0, 1));
+    headless::Mesh quad = headless::create_mesh(device(),
+                                                {{{-2, -1, 1}, n}, {{2, -1, -1}, n}, {{2, 1, -1}, n}, {{-2, 1, 1}, n}},
+                                                {0, 1, 2, 0, 2, 3})
+                              .value();
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    vk::DrawSettings s;
+    s.view_proj = test::view_projection({0, 0, 6}, {0, 0, 0}, 50.0f, 1.0f);
+    s.camera_position = {0, 0, 6};
+    s.width = kW;
+    s.height = kH;
+    s.shading = vk::Shading::patch_id;
+    ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
+        // The host draws first, then Gregfold, then the host again: state is rebound each time.
+        headless::draw_mesh(cmd, host, quad, s.view_proj, {0, 0, 1}, {0, 0, 1}, kW, kH);
+        Result<vk::DrawStats> st = vk::record_draw(*r, cmd, *pb, 0, s);
+        if (!st) return st.error();
+        return {};
+    }));
+    auto pixel = [&](int x, int y) {
+        const std::uint8_t* p = t->pixels + 4 * (std::size_t(y) * kW + std::size_t(x));
+        return glm::ivec3(p[0], p[1], p[2]);
+    };
+    const glm::ivec3 left = pixel(kW / 2 - 40, kH / 2), right = pixel(kW / 2 + 40, kH / 2);
+    const glm::ivec3 above = pixel(kW / 2, kH / 2 - 70); // outside the quad's band: patch only
+    EXPECT_EQ(left, glm::ivec3(0, 0, 255)) << "the host quad is in front on the left";
+    EXPECT_EQ(right, above) << "the patch is in front on the right";
+    EXPECT_NE(right, glm::ivec3(0, 0, 255));
+    headless::destroy_target(device(), t);
+    headless::destroy_mesh(device(), quad);
+    headless::destroy_mesh_renderer(device(), host);
+    vk::destroy_patch_buffer(device().context(), pb);
+    vk::destroy_renderer(r);
+}
+
+TEST_F(Renderer, ManyPatchesAtLevel64AreSplitIntoSafeDraws) {
+    // Lavapipe (Mesa 22.3) breaks when one draw's chunk of 204 patches makes
+    // more than 65535 vertices. 300 patches at level 64 must come out the
+    // same as drawn one patch per draw.
+    std::vector<Patch> patches;
+    for (int i = 0; i < 300; ++i) {
+        std::array<glm::vec3, 16> g;
+        const float x0 = float(i % 20) - 10.0f, y0 = float(i / 20) - 7.5f;
+        for (int k = 0; k < 16; ++k) {
+            g[k] = glm::vec3(x0 + 0.9f / 3.0f * float(k % 4), y0 + 0.9f / 3.0f * float(k / 4),
+                             0.2f * std::sin(float(k + i)));
+        }
+        patches.push_back(make_bezier_patch(g));
+    }
+    vk::Renderer* split = make_renderer();
+    vk::Renderer* single = make_renderer(65 * 65); // exactly one patch per draw at level 64
+    EXPECT_EQ(vk::patches_per_draw(*split, 64.0f), 15u);
+    EXPECT_EQ(vk::patches_per_draw(*single, 64.0f), 1u);
+    vk::PatchBuffer* pb = make_patch_buffer(patches);
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    vk::DrawSettings s;
+    s.view_proj = test::view_projection({0, 0, 22}, {0, 0, 0}, 45.0f, 1.0f);
+    s.width = kW;
+    s.height = kH;
+    s.tess_level = 64.0f;
+    s.shading = vk::Shading::patch_id;
+    std::vector<headless::Image> images;
+    for (vk::Renderer* r : {split, single}) {
+        vk::DrawStats stats;
+        ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
+            Result<vk::DrawStats> st = vk::record_draw(*r, cmd, *pb, 0, s);
+            if (!st) return st.error();
+            stats = st.value();
+            return {};
+        }));
+        EXPECT_EQ(stats.patches, 300u);
+        images.push_back(headless::copy_pixels(*t));
+    }
+    EXPECT_EQ(images[0].rgba, images[1].rgba) << "split draws render exactly like one patch per draw";
+    if (std::getenv("GREGFOLD_SHOW_UNSPLIT")) {
+        // Diagnostic: the same frame in one unsplit draw, to see the driver fault.
+        vk::Renderer* unsplit = make_renderer(1u << 30);
+        ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
+            Result<vk::DrawStats> st = vk::record_draw(*unsplit, cmd, *pb, 0, s);
+            return st ? Status{} : Status{st.error()};
+        }));
+        const headless::Image img = headless::copy_pixels(*t);
+        std::size_t diff = 0;
+        for (std::size_t i = 0; i < img.rgba.size(); ++i) diff += img.rgba[i] != images[0].rgba[i] ? 1 : 0;
+        std::printf("  unsplit draw: %zu of %zu bytes differ from the split draws\n", diff, img.rgba.size());
+        vk::destroy_renderer(unsplit);
+    }
+    headless::destroy_target(device(), t);
+    vk::destroy_patch_buffer(device().context(), pb);
+    vk::destroy_renderer(split);
+    vk::destroy_renderer(single);
+}
+
+TEST_F(Renderer, EachFrameInFlightKeepsItsOwnUpload) {
+    std::mt19937 rng(73);
+    const std::vector<Patch> one{facing_patch(rng)};
+    const std::vector<Patch> three{facing_patch(rng, -4, -1), facing_patch(rng, -1.5f, -1), facing_patch(rng, 1, -1)};
+    Result<vk::PatchBuffer*> pbr = vk::create_patch_buffer(device().context(), {8, 2});
+    ASSERT_TRUE(pbr);
+    vk::PatchBuffer* pb = pbr.value();
+    ASSERT_TRUE(vk::upload(*pb, 0, one));
+    ASSERT_TRUE(vk::upload(*pb, 1, three));
+    const vk::UploadStats st = vk::upload_stats(*pb);
+    EXPECT_EQ(st.bytes_last_upload, 3u * 240u);
+    EXPECT_EQ(st.bytes_total, 4u * 240u);
+    vk::Renderer* r = make_renderer();
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    auto draw_frame = [&](std::uint64_t frame) {
+        vk::DrawStats stats;
+        vk::DrawSettings s;
+        s.view_proj = test::view_projection({0, 0, 12}, {0, 0, 0}, 45.0f, 1.0f);
+        s.width = kW;
+        s.height = kH;
+        EXPECT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
+            Result<vk::DrawStats> res = vk::record_draw(*r, cmd, *pb, frame, s);
+            if (!res) return res.error();
+            stats = res.value();
+            return {};
+        }));
+        return stats.patches;
+    };
+    EXPECT_EQ(draw_frame(0), 1u);
+    EXPECT_EQ(draw_frame(1), 3u);
+    EXPECT_EQ(draw_frame(2), 1u) << "frame 2 reuses frame 0's region";
+    EXPECT_FALSE(vk::upload(*pb, 0, std::vector<Patch>(9))) << "over capacity";
+    headless::destroy_target(device(), t);
+    vk::destroy_renderer(r);
+    vk::destroy_patch_buffer(device().context(), pb);
+}
+
+TEST_F(Renderer, BadSettingsAreErrorsNotCrashes) {
+    std::mt19937 rng(74);
+    const std::vector<Patch> one{facing_patch(rng)};
+    vk::Renderer* r = make_renderer();
+    vk::PatchBuffer* pb = make_patch_buffer(one);
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    auto draw_error = [&](vk::DrawSettings s, std::uint64_t frame) {
+        std::string message;
+        EXPECT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
+            Result<vk::DrawStats> res = vk::record_draw(*r, cmd, *pb, frame, s);
+            if (!res) message = res.error().message;
+            return {};
+        }));
+        return message;
+    };
+    vk::DrawSettings ok;
+    ok.width = kW;
+    ok.height = kH;
+    vk::DrawSettings s = ok;
+    s.tess_level = 65.0f;
+    EXPECT_NE(draw_error(s, 0).find("tess_level"), std::string::npos);
+    s = ok;
+    s.width = 0;
+    EXPECT_NE(draw_error(s, 0).find("width"), std::string::npos);
+    EXPECT_NE(draw_error(ok, 1).find("nothing uploaded"), std::string::npos);
+    s = ok;
+    s.capture = true;
+    EXPECT_NE(draw_error(s, 0).find("capture"), std::string::npos) << "no capture buffer set";
+    vk::RendererCreateInfo bad;
+    EXPECT_FALSE(vk::create_renderer(bad));
+    EXPECT_FALSE(vk::create_patch_buffer(device().context(), {0, 2}));
+    EXPECT_FALSE(vk::create_patch_buffer(device().context(), {4, 9}));
+    headless::destroy_target(device(), t);
+    vk::destroy_patch_buffer(device().context(), pb);
+    vk::destroy_renderer(r);
+}
+
+TEST_F(Renderer, ValidationLayerIsLive) {
+    // Proves the fixture would see a validation error: anisotropic filtering
+    // without the samplerAnisotropy feature enabled is invalid usage.
+    VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    si.anisotropyEnable = VK_TRUE;
+    si.maxAnisotropy = 4.0f;
+    VkSampler sampler = VK_NULL_HANDLE;
+    vkCreateSampler(device().device, &si, nullptr, &sampler);
+    if (sampler) vkDestroySampler(device().device, sampler, nullptr);
+    EXPECT_FALSE(device().messages.empty()) << "the validation layer reported nothing";
+    device().messages.clear();
+}
