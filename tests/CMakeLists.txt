@@ -42,7 +42,7 @@ endif()
 # Vulkan layer tests, headless, validation on. Lavapipe is forced when it is
 # installed: the goldens are lavapipe's pictures (it is deterministic).
 if(GREGFOLD_BUILD_VULKAN)
-  add_executable(gregfold_vulkan_tests vulkan/test_renderer.cpp)
+  add_executable(gregfold_vulkan_tests vulkan/test_renderer.cpp vulkan/test_golden.cpp)
   target_link_libraries(gregfold_vulkan_tests PRIVATE gregfold_headless gregfold_warnings GTest::gtest_main)
   target_compile_options(gregfold_vulkan_tests PRIVATE -Wno-missing-field-initializers)
   target_compile_definitions(gregfold_vulkan_tests PRIVATE

@@ -1,0 +1,151 @@
+// Image-diff tests: scenes rendered on lavapipe and compared with the PNGs in
+// tests/golden/.
+//
+// Metric: a pixel differs when any channel differs by more than 16 (of 255);
+// a scene passes when at most 0.5% of its pixels differ. On failure the
+// actual image, the expected one and a diff (differing pixels red, the rest
+// dimmed) are written to <build>/tests/vulkan_output/.
+//
+// Regenerate the goldens (after reviewing the change!):
+//   GREGFOLD_UPDATE_GOLDENS=1 ctest --test-dir build -R Golden
+#include <cstdlib>
+#include <random>
+
+#include <gregfold/network.h>
+
+#include "../test_util.h"
+#include "vulkan_fixture.h"
+
+using namespace gregfold;
+
+namespace {
+
+constexpr std::uint32_t kW = 320, kH = 240;
+constexpr int kChannelThreshold = 16;
+constexpr double kMaxDifferingFraction = 0.005;
+
+void compare_with_golden(const std::string& name, const headless::Image& actual) {
+    const std::filesystem::path golden = std::filesystem::path(GREGFOLD_GOLDEN_DIR) / (name + ".png");
+    const std::filesystem::path out = GREGFOLD_TEST_OUTPUT_DIR;
+    if (std::getenv("GREGFOLD_UPDATE_GOLDENS")) {
+        ASSERT_TRUE(headless::write_png(golden, actual));
+        std::printf("  wrote golden %s\n", golden.string().c_str());
+        return;
+    }
+    Result<headless::Image> expected = headless::read_png(golden);
+    if (!expected) {
+        (void)headless::write_png(out / (name + ".actual.png"), actual);
+        FAIL() << expected.error().message << " (actual written to " << (out / (name + ".actual.png")).string()
+               << "; see the header of test_golden.cpp to regenerate)";
+    }
+    const headless::Image& e = expected.value();
+    ASSERT_EQ(e.width, actual.width);
+    ASSERT_EQ(e.height, actual.height);
+    headless::Image diff = actual;
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < std::size_t(e.width) * e.height; ++i) {
+        int worst = 0;
+        for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(int(actual.rgba[4 * i + c]) - int(e.rgba[4 * i + c])));
+        const bool differs = worst > kChannelThreshold;
+        differing += differs ? 1 : 0;
+        for (int c = 0; c < 3; ++c) diff.rgba[4 * i + c] = differs ? (c == 0 ? 255 : 0) : std::uint8_t(e.rgba[4 * i + c] / 4);
+        diff.rgba[4 * i + 3] = 255;
+    }
+    const double fraction = double(differing) / (double(e.width) * e.height);
+    std::printf("  %s: %.3f%% of pixels differ (limit %.1f%%)\n", name.c_str(), 100.0 * fraction,
+                100.0 * kMaxDifferingFraction);
+    if (fraction > kMaxDifferingFraction) {
+        (void)headless::write_png(out / (name + ".actual.png"), actual);
+        (void)headless::write_png(out / (name + ".expected.png"), e);
+        (void)headless::write_png(out / (name + ".diff.png"), diff);
+        ADD_FAILURE() << name << ": " << differing << " pixels differ; images in " << out.string();
+    }
+}
+
+Patch wavy_patch() {
+    std::mt19937 rng(80);
+    Patch p = test::random_patch(rng, 0.0f, 0.35f);
+    for (glm::vec3& q : p.points) q -= glm::vec3(1.5f, 1.5f, 0.0f);
+    return p;
+}
+
+PatchNetwork curved_g1_pair() {
+    PatchNetwork net;
+    for (int side = 0; side < 2; ++side) {
+        std::array<glm::vec3, 16> g;
+        for (int k = 0; k < 16; ++k) {
+            const float x = float(3 * side + k % 4) - 3.0f, y = float(k / 4) - 1.5f;
+            g[k] = glm::vec3(x, y, 0.9f * std::cos(0.6f * x) + 0.15f * y * y - 0.8f);
+        }
+        Patch p = make_bezier_patch(g);
+        p.at(1, 1, 0).z += side ? -0.6f : 0.7f; // a crease that connect_all removes
+        p.at(2, 2, 1).z += side ? 0.5f : -0.5f;
+        net.patches.push_back(p);
+    }
+    net.edges = find_shared_edges(net.patches).edges;
+    EXPECT_TRUE(connect_all(net));
+    EXPECT_LT(max_g1_error_degrees(net).value(), 0.01);
+    return net;
+}
+
+} // namespace
+
+class Golden : public test::VulkanTest {
+protected:
+    headless::Image render_scene(std::span<const Patch> patches, const vk::DrawSettings& settings) {
+        vk::Renderer* r = make_renderer();
+        vk::PatchBuffer* pb = make_patch_buffer(patches);
+        headless::Target* t = headless::create_target(device(), kW, kH).value();
+        EXPECT_TRUE(headless::render(device(), *t, glm::vec4(0.93f, 0.93f, 0.96f, 1.0f), [&](VkCommandBuffer cmd) -> Status {
+            Result<vk::DrawStats> st = vk::record_draw(*r, cmd, *pb, 0, settings);
+            return st ? Status{} : Status{st.error()};
+        }));
+        headless::Image img = headless::copy_pixels(*t);
+        headless::destroy_target(device(), t);
+        vk::destroy_patch_buffer(device().context(), pb);
+        vk::destroy_renderer(r);
+        return img;
+    }
+    static vk::DrawSettings camera(const glm::vec3& eye) {
+        vk::DrawSettings s;
+        s.view_proj = test::view_projection(eye, {0, 0, 0}, 45.0f, float(kW) / float(kH));
+        s.camera_position = eye;
+        s.width = kW;
+        s.height = kH;
+        s.tess_level = 24.0f;
+        s.light_direction = {0.9f, 0.3f, 0.35f}; // grazing, so both cel tones and the rim show
+        return s;
+    }
+};
+
+TEST_F(Golden, OnePatchCelShaded) {
+    const Patch p = wavy_patch();
+    compare_with_golden("one_patch", render_scene(std::span<const Patch>(&p, 1), camera({2.0f, -4.0f, 5.5f})));
+}
+
+TEST_F(Golden, BezierEquivalentPatch) {
+    std::array<glm::vec3, 16> g;
+    for (int k = 0; k < 16; ++k) {
+        const float x = float(k % 4) - 1.5f, y = float(k / 4) - 1.5f;
+        g[k] = glm::vec3(x, y, 0.35f * (x * x - y * y));
+    }
+    const Patch p = make_bezier_patch(g);
+    vk::DrawSettings s = camera({3.0f, -3.5f, 4.5f});
+    s.shading = vk::Shading::normals;
+    compare_with_golden("bezier_patch", render_scene(std::span<const Patch>(&p, 1), s));
+}
+
+TEST_F(Golden, CurvedG1Pair) {
+    const PatchNetwork net = curved_g1_pair();
+    compare_with_golden("g1_pair", render_scene(net.patches, camera({1.0f, -6.0f, 5.0f})));
+}
+
+TEST_F(Golden, WireframeAndCage) {
+    if (!device().features.fill_mode_non_solid) GTEST_SKIP() << "device lacks fillModeNonSolid";
+    const PatchNetwork net = curved_g1_pair();
+    vk::DrawSettings s = camera({1.0f, -6.0f, 5.0f});
+    s.tess_level = 8.0f;
+    s.wireframe = true;
+    s.cage = true;
+    compare_with_golden("wireframe_cage", render_scene(net.patches, s));
+}
