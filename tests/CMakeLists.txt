@@ -54,3 +54,20 @@ if(GREGFOLD_BUILD_VULKAN)
   endif()
   gtest_discover_tests(gregfold_vulkan_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${vulkan_env}" TIMEOUT 600)
 endif()
+
+# With no Vulkan driver at all the tests say so clearly instead of crashing.
+if(GREGFOLD_BUILD_VULKAN)
+  add_test(NAME Vulkan.NoDeviceGivesAClearMessage
+    COMMAND gregfold_vulkan_tests --gtest_filter=Renderer.BadSettingsAreErrorsNotCrashes)
+  set_tests_properties(Vulkan.NoDeviceGivesAClearMessage PROPERTIES
+    ENVIRONMENT "XDG_RUNTIME_DIR=/tmp;VK_DRIVER_FILES=/nonexistent/gregfold_no_driver.json;VK_ICD_FILENAMES=/nonexistent/gregfold_no_driver.json"
+    PASS_REGULAR_EXPRESSION "no Vulkan device: (no Vulkan driver|no Vulkan 1.3 device)")
+endif()
+
+# The render benchmark runs end to end (a functional check; its timings are
+# not asserted: speed is read from its printed figures).
+if(TARGET gregfold_bench_render)
+  add_test(NAME Benchmarks.RenderBenchmarkRuns COMMAND gregfold_bench_render --patches 4 --levels 4 --seconds 0)
+  set_tests_properties(Benchmarks.RenderBenchmarkRuns PROPERTIES ENVIRONMENT "${vulkan_env}"
+    PASS_REGULAR_EXPRESSION "mesh CPU tessellation")
+endif()

@@ -20,3 +20,8 @@ if(GREGFOLD_OSD_INCLUDE_DIR AND GREGFOLD_OSD_CPU_LIBRARY)
 else()
   message(STATUS "Gregfold: OpenSubdiv not found (libosd-dev); the evaluation benchmark runs without it")
 endif()
+
+if(TARGET gregfold_headless)
+  add_executable(gregfold_bench_render bench_render.cpp)
+  target_link_libraries(gregfold_bench_render PRIVATE gregfold_headless gregfold_warnings)
+endif()

@@ -398,3 +398,154 @@ TEST_F(Renderer, ValidationLayerIsLive) {
     EXPECT_FALSE(device().messages.empty()) << "the validation layer reported nothing";
     device().messages.clear();
 }
+
+TEST_F(Renderer, DrawsInsideAHostRenderPassLikeWithDynamicRendering) {
+    // The host's own VkRenderPass and framebuffer instead of dynamic rendering.
+    std::mt19937 rng(75);
+    const std::vector<Patch> patches{facing_patch(rng)};
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    VkAttachmentDescription att[2] = {};
+    att[0].format = t->color_format;
+    att[0].samples = VK_SAMPLE_COUNT_1_BIT;
+    att[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    att[0].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    att[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    att[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    att[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    att[0].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    att[1] = att[0];
+    att[1].format = t->depth_format;
+    att[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    att[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+    const VkAttachmentReference color_ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+    const VkAttachmentReference depth_ref{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+    VkSubpassDescription sub{};
+    sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+    sub.colorAttachmentCount = 1;
+    sub.pColorAttachments = &color_ref;
+    sub.pDepthStencilAttachment = &depth_ref;
+    VkSubpassDependency deps[2] = {};
+    deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
+    deps[0].dstSubpass = 0;
+    deps[0].srcStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+    deps[0].srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+    deps[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT;
+    deps[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+                            VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT;
+    deps[1].srcSubpass = 0;
+    deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
+    deps[1].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+    deps[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+    deps[1].dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
+    deps[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+    VkRenderPassCreateInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+    rp.attachmentCount = 2;
+    rp.pAttachments = att;
+    rp.subpassCount = 1;
+    rp.pSubpasses = &sub;
+    rp.dependencyCount = 2;
+    rp.pDependencies = deps;
+    VkRenderPass pass = VK_NULL_HANDLE;
+    ASSERT_EQ(vkCreateRenderPass(device().device, &rp, nullptr, &pass), VK_SUCCESS);
+    const VkImageView views[2] = {t->color_view, t->depth_view};
+    VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+    fi.renderPass = pass;
+    fi.attachmentCount = 2;
+    fi.pAttachments = views;
+    fi.width = kW;
+    fi.height = kH;
+    fi.layers = 1;
+    VkFramebuffer fb = VK_NULL_HANDLE;
+    ASSERT_EQ(vkCreateFramebuffer(device().device, &fi, nullptr, &fb), VK_SUCCESS);
+
+    vk::RendererCreateInfo info;
+    info.context = device().context();
+    info.features = device().features;
+    info.render_pass = pass;
+    info.subpass = 0;
+    Result<vk::Renderer*> in_pass = vk::create_renderer(info);
+    ASSERT_TRUE(in_pass) << in_pass.error().message;
+    vk::Renderer* dynamic = make_renderer();
+    vk::PatchBuffer* pb = make_patch_buffer(patches);
+    vk::DrawSettings s;
+    s.view_proj = test::view_projection({1, -2, 7}, {0, 0, 0}, 45.0f, 1.0f);
+    s.width = kW;
+    s.height = kH;
+
+    ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
+        Result<vk::DrawStats> st = vk::record_draw(*dynamic, cmd, *pb, 0, s);
+        return st ? Status{} : Status{st.error()};
+    }));
+    const headless::Image with_dynamic = headless::copy_pixels(*t);
+
+    Status drawn;
+    ASSERT_TRUE(headless::submit_and_wait(device(), [&](VkCommandBuffer cmd) {
+        VkClearValue clears[2] = {};
+        clears[1].depthStencil = {1.0f, 0};
+        VkRenderPassBeginInfo bi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+        bi.renderPass = pass;
+        bi.framebuffer = fb;
+        bi.renderArea = {{0, 0}, {kW, kH}};
+        bi.clearValueCount = 2;
+        bi.pClearValues = clears;
+        vkCmdBeginRenderPass(cmd, &bi, VK_SUBPASS_CONTENTS_INLINE);
+        Result<vk::DrawStats> st = vk::record_draw(*in_pass.value(), cmd, *pb, 0, s);
+        if (!st) drawn = st.error();
+        vkCmdEndRenderPass(cmd);
+        VkBufferImageCopy region{};
+        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.imageExtent = {kW, kH, 1};
+        vkCmdCopyImageToBuffer(cmd, t->color, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t->readback, 1, &region);
+        VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+        mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+        mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+    }));
+    ASSERT_TRUE(drawn) << drawn.error().message;
+    const headless::Image with_pass = headless::copy_pixels(*t);
+    EXPECT_GT(coverage(*t), 0.05);
+    EXPECT_EQ(with_pass.rgba, with_dynamic.rgba) << "same picture inside the host's render pass";
+
+    vk::destroy_patch_buffer(device().context(), pb);
+    vk::destroy_renderer(dynamic);
+    vk::destroy_renderer(in_pass.value());
+    vkDestroyFramebuffer(device().device, fb, nullptr);
+    vkDestroyRenderPass(device().device, pass, nullptr);
+    headless::destroy_target(device(), t);
+}
+
+TEST_F(Renderer, TwoRenderersAndBuffersLiveSideBySide) {
+    std::mt19937 rng(76);
+    const std::vector<Patch> left{facing_patch(rng, -4.0f, -1.5f)}, right{facing_patch(rng, 1.0f, -1.5f)};
+    vk::Renderer* r1 = make_renderer();
+    vk::Renderer* r2 = make_renderer();
+    vk::PatchBuffer* b1 = make_patch_buffer(left);
+    vk::PatchBuffer* b2 = make_patch_buffer(right);
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    vk::DrawSettings s;
+    s.view_proj = test::view_projection({0, 0, 12}, {0, 0, 0}, 45.0f, 1.0f);
+    s.width = kW;
+    s.height = kH;
+    s.shading = vk::Shading::patch_id;
+    ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
+        if (Result<vk::DrawStats> a = vk::record_draw(*r1, cmd, *b1, 0, s); !a) return a.error();
+        vk::DrawSettings s2 = s;
+        s2.shading = vk::Shading::uv;
+        if (Result<vk::DrawStats> b = vk::record_draw(*r2, cmd, *b2, 0, s2); !b) return b.error();
+        return {};
+    }));
+    auto covered = [&](int x0, int x1) {
+        int n = 0;
+        for (int y = 0; y < int(kH); ++y) {
+            for (int x = x0; x < x1; ++x) n += t->pixels[4 * (std::size_t(y) * kW + std::size_t(x)) + 3] != 0;
+        }
+        return n;
+    };
+    EXPECT_GT(covered(0, kW / 2 - 10), 1000);
+    EXPECT_GT(covered(kW / 2 + 10, kW), 1000);
+    headless::destroy_target(device(), t);
+    vk::destroy_patch_buffer(device().context(), b1);
+    vk::destroy_patch_buffer(device().context(), b2);
+    vk::destroy_renderer(r1);
+    vk::destroy_renderer(r2);
+}
