@@ -64,10 +64,3 @@ if(GREGFOLD_BUILD_VULKAN)
     PASS_REGULAR_EXPRESSION "no Vulkan device: (no Vulkan driver|no Vulkan 1.3 device)")
 endif()
 
-# The render benchmark runs end to end (a functional check; its timings are
-# not asserted: speed is read from its printed figures).
-if(TARGET gregfold_bench_render)
-  add_test(NAME Benchmarks.RenderBenchmarkRuns COMMAND gregfold_bench_render --patches 4 --levels 4 --seconds 0)
-  set_tests_properties(Benchmarks.RenderBenchmarkRuns PROPERTIES ENVIRONMENT "${vulkan_env}"
-    PASS_REGULAR_EXPRESSION "mesh CPU tessellation")
-endif()

@@ -24,4 +24,16 @@ endif()
 if(TARGET gregfold_headless)
   add_executable(gregfold_bench_render bench_render.cpp)
   target_link_libraries(gregfold_bench_render PRIVATE gregfold_headless gregfold_warnings)
+
+  # The render benchmark runs end to end (a functional check; its timings are
+  # not asserted: speed is read from its printed figures).
+  if(GREGFOLD_BUILD_TESTS)
+    set(bench_env "XDG_RUNTIME_DIR=/tmp")
+    if(EXISTS /usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
+      list(APPEND bench_env "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json")
+    endif()
+    add_test(NAME Benchmarks.RenderBenchmarkRuns COMMAND gregfold_bench_render --patches 4 --levels 4 --seconds 0)
+    set_tests_properties(Benchmarks.RenderBenchmarkRuns PROPERTIES ENVIRONMENT "${bench_env}"
+      PASS_REGULAR_EXPRESSION "mesh CPU tessellation")
+  endif()
 endif()
