@@ -6,6 +6,7 @@ find_package(nlohmann_json 3 CONFIG REQUIRED)
 add_library(gregfold_core
   src/connect.cpp
   src/evaluate.cpp
+  src/fold.cpp
   src/measure.cpp
   src/network.cpp
   src/network_json.cpp

@@ -101,8 +101,8 @@ Result<G1Connection> connect_g1(Patch& a, Edge edge_a, Patch& b, Edge edge_b, bo
     // that b0 was really off the plane.
     const double tol0 = 1e-5 * (glm::length(b0) + glm::length(a0) + glm::length(c[0]));
     const double tol3 = 1e-5 * (glm::length(b3) + glm::length(a3) + glm::length(c[2]));
-    const bool move0 = f0.residual > tol0 || options.smooth_crossing_curves;
-    const bool move3 = f3.residual > tol3 || options.smooth_crossing_curves;
+    const bool move0 = (f0.residual > tol0 && options.project_end_points) || options.smooth_crossing_curves;
+    const bool move3 = (f3.residual > tol3 && options.project_end_points) || options.smooth_crossing_curves;
     out.least_squares = f0.residual > tol0 || f3.residual > tol3;
     out.folded = !(out.k0 < 0.0) || !(out.k1 < 0.0);
     out.moved = std::max(move0 ? f0.residual : 0.0, move3 ? f3.residual : 0.0);

@@ -18,6 +18,11 @@ struct G1Options {
     // (spec section 3, last paragraph): b0 is set opposite to a0 and b3
     // opposite to a3, keeping their lengths (then h0 = h1 = 0, k0, k1 < 0).
     bool smooth_crossing_curves = false;
+    // Move b0 / b3 onto the plane of a0, c0 / a3, c2 when they are off it
+    // (see G1Connection::least_squares). false keeps them where they are, as
+    // the seed's uncorrected seam does (fig. 5.2): the twins still follow the
+    // least-squares k, h, and the edge's end points are not G1.
+    bool project_end_points = true;
 };
 
 // The coefficients of b(t) = k(t) a(t) + h(t) c(t) (spec eq. 3.9).
