@@ -65,3 +65,17 @@ if(GREGFOLD_BUILD_VULKAN)
     PASS_REGULAR_EXPRESSION "no Vulkan device: (no Vulkan driver|no Vulkan 1.3 device)")
 endif()
 
+
+# The shoulder sample runs headless, writes its pictures and its patch dumps,
+# and each dumped network has the JSON format of network_json.h.
+if(TARGET shoulder)
+  add_test(NAME Samples.ShoulderRunsHeadless
+    COMMAND ${CMAKE_COMMAND} -E env ${vulkan_env}
+            $<TARGET_FILE:shoulder> --frames 4 --size 160x100
+            --out ${CMAKE_CURRENT_BINARY_DIR}/shoulder_out --dump-patches ${CMAKE_CURRENT_BINARY_DIR}/shoulder_out/patches)
+  set_tests_properties(Samples.ShoulderRunsHeadless PROPERTIES
+    PASS_REGULAR_EXPRESSION "over the motion: max G1 error 0\\.00")
+  add_test(NAME Samples.ShoulderDumpsAreNetworkJson
+    COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_BINARY_DIR}/shoulder_out -P ${CMAKE_CURRENT_SOURCE_DIR}/check_shoulder_output.cmake)
+  set_tests_properties(Samples.ShoulderDumpsAreNetworkJson PROPERTIES DEPENDS Samples.ShoulderRunsHeadless)
+endif()

@@ -14,7 +14,7 @@ foreach(stage vert frag)
   list(APPEND host_spv ${out})
 endforeach()
 
-add_library(gregfold_headless STATIC headless.cpp mesh_renderer.cpp ${host_spv})
+add_library(gregfold_headless STATIC headless.cpp mesh_renderer.cpp shapes.cpp ${host_spv})
 target_include_directories(gregfold_headless PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${spv_dir})
 target_link_libraries(gregfold_headless PUBLIC gregfold::vulkan PRIVATE gregfold_warnings)
 target_compile_options(gregfold_headless PRIVATE -Wno-missing-field-initializers)

@@ -1,0 +1,16 @@
+# Checks what `shoulder --frames 4 --dump-patches` wrote: pictures and
+# per-frame networks in the core's JSON format with the drive value.
+foreach(f contact_sheet.png seam_correction.png frames/frame_000.png frames/frame_003.png)
+  if(NOT EXISTS "${DIR}/${f}")
+    message(FATAL_ERROR "shoulder did not write ${DIR}/${f}")
+  endif()
+endforeach()
+file(READ "${DIR}/patches/frame_002.json" json)
+string(JSON drive GET "${json}" drive)
+string(JSON patches LENGTH "${json}" patches)
+string(JSON points LENGTH "${json}" patches 0)
+string(JSON edge_a GET "${json}" edges 0 ea)
+if(NOT patches EQUAL 2 OR NOT points EQUAL 20 OR NOT edge_a STREQUAL "u1")
+  message(FATAL_ERROR "unexpected network in frame_002.json: ${patches} patches, ${points} points, edge ${edge_a}")
+endif()
+message(STATUS "frame_002.json: drive ${drive} degrees, ${patches} patches")
