@@ -150,13 +150,13 @@ Status validate(const PatchNetwork& network) {
     return {};
 }
 
-Result<ConnectReport> connect_all(PatchNetwork& network) {
+Result<ConnectPlan> make_connect_plan(const PatchNetwork& network) {
     if (Status s = validate(network); !s) return s.error();
     const std::size_t n = network.patches.size();
 
-    // Vertices: corners glued by the shared edges.
-    // Each glued corner pair remembers whether the patches' orientations
-    // agree, so the corner planes can be given one orientation per vertex.
+    // Vertices: corners glued by the shared edges. Each glued corner pair
+    // remembers whether the patches' orientations agree, so the corner planes
+    // can be given one orientation per vertex.
     struct Glue {
         std::uint32_t other;
         bool same_orientation;
@@ -197,17 +197,41 @@ Result<ConnectReport> connect_all(PatchNetwork& network) {
             }
         }
     }
-
-    ConnectReport report;
+    ConnectPlan plan;
+    plan.patch_count = n;
+    plan.edge_count = network.edges.size();
+    plan.vertex_start.push_back(0);
     for (const std::vector<std::uint32_t>& corners : members) {
         if (corners.size() < 2) continue;
-        ++report.shared_vertices;
-        const dvec3 v(network.patches[corners[0] / 4].points[kCornerPoint[corners[0] % 4]]);
-        dvec3 normal(0.0);
         for (std::uint32_t c : corners) {
+            plan.corners.push_back(c);
+            plan.orientation.push_back(std::int8_t(orientation[c]));
+        }
+        plan.vertex_start.push_back(std::uint32_t(plan.corners.size()));
+    }
+    return plan;
+}
+
+Result<ConnectReport> connect_all(PatchNetwork& network, const ConnectPlan& plan) {
+    if (plan.patch_count != network.patches.size() || plan.edge_count != network.edges.size()) {
+        return Error{ErrorCode::invalid_argument, "connect_all: the plan was made for " +
+                                                      std::to_string(plan.patch_count) + " patches and " +
+                                                      std::to_string(plan.edge_count) + " edges, the network has " +
+                                                      std::to_string(network.patches.size()) + " and " +
+                                                      std::to_string(network.edges.size())};
+    }
+    ConnectReport report;
+    for (std::size_t vtx = 0; vtx + 1 < plan.vertex_start.size(); ++vtx) {
+        const std::uint32_t first = plan.vertex_start[vtx], last = plan.vertex_start[vtx + 1];
+        ++report.shared_vertices;
+        const std::uint32_t c0 = plan.corners[first];
+        const dvec3 v(network.patches[c0 / 4].points[kCornerPoint[c0 % 4]]);
+        dvec3 normal(0.0);
+        for (std::uint32_t i = first; i < last; ++i) {
+            const std::uint32_t c = plan.corners[i];
             const dvec3 nc = corner_normal(network.patches[c / 4], int(c % 4));
             const double len = glm::length(nc);
-            if (len > 0.0) normal += double(orientation[c]) / len * nc; // mirrored patches vote for one plane
+            if (len > 0.0) normal += double(plan.orientation[i]) / len * nc; // mirrored patches vote for one plane
         }
         const double len = glm::length(normal);
         if (!(len > 1e-9)) {
@@ -215,7 +239,8 @@ Result<ConnectReport> connect_all(PatchNetwork& network) {
             continue;
         }
         normal /= len;
-        for (std::uint32_t c : corners) {
+        for (std::uint32_t i = first; i < last; ++i) {
+            const std::uint32_t c = plan.corners[i];
             Patch& p = network.patches[c / 4];
             for (int idx : kCornerEdgePoint[c % 4]) {
                 const dvec3 e(p.points[idx]);
@@ -236,6 +261,12 @@ Result<ConnectReport> connect_all(PatchNetwork& network) {
         if (r.value().least_squares) ++report.least_squares_edges;
     }
     return report;
+}
+
+Result<ConnectReport> connect_all(PatchNetwork& network) {
+    Result<ConnectPlan> plan = make_connect_plan(network);
+    if (!plan) return plan.error();
+    return connect_all(network, plan.value());
 }
 
 Result<double> max_g1_error_degrees(const PatchNetwork& network) {

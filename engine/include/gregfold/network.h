@@ -60,6 +60,25 @@ struct ConnectReport {
 // connected; call validate() first to rule out bad input.
 Result<ConnectReport> connect_all(PatchNetwork& network);
 
+// connect_all's topology, computed once for networks whose points move but
+// whose patches and edges stay (a garment's per-frame update): which patch
+// corners meet at each vertex and how they are oriented.
+struct ConnectPlan {
+    std::vector<std::uint32_t> vertex_start; // vertex v's corners: [vertex_start[v], vertex_start[v+1])
+    std::vector<std::uint32_t> corners;      // patch * 4 + corner, corners 0..3 at (0,0), (1,0), (1,1), (0,1)
+    std::vector<std::int8_t> orientation;    // +1 / -1 per corner, relative to its vertex's first
+    std::size_t patch_count = 0;
+    std::size_t edge_count = 0;
+};
+
+// Validates the network (see validate()) and builds its plan.
+Result<ConnectPlan> make_connect_plan(const PatchNetwork& network);
+
+// connect_all with a plan made for this network's topology: allocates
+// nothing, for per-frame use. The per-edge watertightness check of
+// connect_g1 still applies.
+Result<ConnectReport> connect_all(PatchNetwork& network, const ConnectPlan& plan);
+
 // The largest g1_error_degrees over all shared edges (0 with no edges).
 Result<double> max_g1_error_degrees(const PatchNetwork& network);
 
