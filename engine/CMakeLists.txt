@@ -12,6 +12,7 @@ add_library(gregfold_core
   src/network_json.cpp
   src/patch.cpp
   src/result.cpp
+  src/sleeve.cpp
 )
 add_library(gregfold::core ALIAS gregfold_core)
 set_target_properties(gregfold_core PROPERTIES

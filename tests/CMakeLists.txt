@@ -9,6 +9,7 @@ add_executable(gregfold_core_tests
   test_network.cpp
   test_network_json.cpp
   test_patch.cpp
+  test_sleeve.cpp
 )
 target_link_libraries(gregfold_core_tests PRIVATE gregfold::core gregfold_warnings GTest::gtest_main)
 gtest_discover_tests(gregfold_core_tests DISCOVERY_TIMEOUT 60)

@@ -256,7 +256,12 @@ Result<ConnectReport> connect_all(PatchNetwork& network, const ConnectPlan& plan
         // Patch a and b may be the same patch (a cylinder closed on itself).
         Patch& pa = network.patches[e.a];
         Patch& pb = network.patches[e.b];
-        Result<G1Connection> r = connect_g1(pa, e.ea, pb, e.eb, e.reversed);
+        // The vertices are coplanar already; a residual is rounding or a
+        // degenerate vertex, and moving b's shared end points would open the
+        // edges they lie on.
+        G1Options keep_points;
+        keep_points.project_end_points = false;
+        Result<G1Connection> r = connect_g1(pa, e.ea, pb, e.eb, e.reversed, keep_points);
         if (!r) return Error{r.error().code, describe(e, i) + ": " + r.error().message};
         if (r.value().least_squares) ++report.least_squares_edges;
     }

@@ -46,7 +46,7 @@ struct ConnectReport {
     int shared_vertices = 0;         // vertices where two or more patches meet
     int degenerate_vertices = 0;     // of those, with no tangent plane (left as they were)
     double max_vertex_move = 0.0;    // largest move of an edge point onto its vertex's tangent plane
-    int least_squares_edges = 0;     // edges whose end points still needed a least-squares fit
+    int least_squares_edges = 0;     // edges whose end points were still off their planes (left in place)
 };
 
 // Makes every shared edge G1. First, at each vertex where patches meet, the
@@ -55,7 +55,8 @@ struct ConnectReport {
 // patches' corner planes (each oriented through the shared edges), so that
 // each edge's b0 lies in the plane of its a0 and c0 and no connection has to
 // move a shared point. Then
-// connect_g1 runs on every shared edge; each edge is governed by its own
+// connect_g1 runs on every shared edge, never moving a boundary point (the
+// network stays watertight); each edge is governed by its own
 // twins, so the order does not matter. On error the network may be partly
 // connected; call validate() first to rule out bad input.
 Result<ConnectReport> connect_all(PatchNetwork& network);

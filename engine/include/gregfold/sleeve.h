@@ -1,0 +1,88 @@
+// gregfold/sleeve.h: a sleeve garment that follows the arm and folds at the
+// shoulder, past the seed's limits (spec section 4's "more patches and more
+// moved points"): a closed tube of Gregory patches around a rounded arm, a
+// fold seam along a whole ring of shared edges, the seed's treatment applied
+// per seam vertex in the surface's own frame, the fold amount varying
+// smoothly around the arm, and the cloth's area held to its rest value.
+//
+// Per frame, update_sleeve() (allocation-free):
+//   1. follows the body: every control point is rotated about the shoulder
+//      joint by its skin weight times the arm's raise angle (a rotation
+//      about one joint, so blending angles never collapses the tube);
+//   2. folds: at each seam vertex V with S0-side crossing point A (the row
+//      above) and S1-side B (the row below), A moves by
+//      t_k |A - V| (d + lift_ratio n), d the unit cross-seam tangent from S0
+//      into S1, n the outward normal; then B = 2V - A (the seam correction,
+//      b0 = -a0). t_k = max_fold * drive * ((1 + cos theta_k) / 2)^fold_spread,
+//      theta_k the angle of the vertex from the `lateral` side;
+//   3. holds the area: the rings beyond the two seam rows slide towards the
+//      seam along the arm by lambda, solved by the secant method so that the
+//      seam rows' area equals its rest value (the seed's one-step length
+//      correction leaves several percent);
+//   4. reconnects every shared edge G1 (connect_all with a precomputed plan).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "gregfold/network.h"
+#include "gregfold/result.h"
+
+namespace gregfold {
+
+struct SleeveDesc {
+    glm::vec3 top_center{0.0f, -0.3f, 0.0f}; // centre of the shoulder-end ring, rest pose
+    glm::vec3 axis{0.0f, -1.0f, 0.0f};       // unit, from the shoulder down the arm at rest
+    glm::vec3 lateral{1.0f, 0.0f, 0.0f};     // unit, normal to axis: where the fold is deepest
+    float radius = 1.0f;
+    float length = 4.0f;
+    int around = 8;   // patches around the arm, >= 4
+    int along = 3;    // rows along it, >= 2
+    int fold_row = 1; // the seam is the ring between rows fold_row - 1 (lifts) and fold_row (tucks), 1..along-1
+    float lift_ratio = 0.2f; // the seed's x : y = 5 : 1
+    float max_fold = 2.0f;   // fold amount at drive 1, in units of |A - V|
+    float fold_spread = 2.0f;
+    // Skinning: weight top_weight at the shoulder-end ring rising smoothly to
+    // 1 over blend_length along the arm (the rows past the seam must be at 1).
+    float skin_top_weight = 0.75f;
+    float skin_blend_length = 2.0f;
+};
+
+struct ArmPose {
+    glm::vec3 joint{0.0f};                  // the shoulder joint
+    glm::vec3 rotation_axis{0.0f, 0.0f, 1.0f}; // unit
+    float angle = 0.0f;                     // radians; the raise
+};
+
+struct Sleeve {
+    SleeveDesc desc;
+    int rings = 0, columns = 0;          // lattice of 4x4 control points: (3 along + 1) x (3 around)
+    std::vector<glm::vec3> rest;         // lattice at rest, ring-major
+    std::vector<glm::vec3> lattice;      // this frame's lattice
+    std::vector<float> ring_weight;      // skin weight per ring
+    std::vector<float> fold_weight;      // per seam vertex (around)
+    PatchNetwork network;                // this frame's patches, patch = row * around + column
+    ConnectPlan plan;
+    double rest_area = 0.0;              // area of rows 0..fold_row at rest
+
+    int around() const { return desc.around; }
+};
+
+// Builds the sleeve at rest: a tube of Bezier patches (cubic arcs around)
+// and its shared edges. Errors name the field out of range.
+Result<Sleeve> make_sleeve(const SleeveDesc& desc);
+
+struct SleeveUpdate {
+    double fold_amount = 0.0;  // max_fold * drive
+    double slide = 0.0;        // lambda of step 3
+    int area_iterations = 0;
+    double area_drift = 0.0;   // (area - rest) / rest of rows 0..fold_row, after step 3
+};
+
+// One frame: body, fold (drive in [0, 1], clamped), area, reconnection.
+// The result is in sleeve.network.
+Result<SleeveUpdate> update_sleeve(Sleeve& sleeve, const ArmPose& pose, double drive);
+
+} // namespace gregfold

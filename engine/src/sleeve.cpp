@@ -1,0 +1,207 @@
+#include "gregfold/sleeve.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "gregfold/measure.h"
+
+namespace gregfold {
+namespace {
+
+// Rodrigues' rotation of v about the unit axis k by angle a.
+glm::vec3 rotate(const glm::vec3& v, const glm::vec3& k, float c, float s) {
+    return v * c + glm::cross(k, v) * s + k * (glm::dot(k, v) * (1.0f - c));
+}
+
+float smoothstep01(float x) {
+    x = std::clamp(x, 0.0f, 1.0f);
+    return x * x * (3.0f - 2.0f * x);
+}
+
+glm::vec3& at(Sleeve& s, int ring, int column) {
+    return s.lattice[std::size_t(ring) * std::size_t(s.columns) + std::size_t((column % s.columns + s.columns) % s.columns)];
+}
+
+// Patches from the lattice: patch (row q, column k) takes P(i, j) from lattice
+// (3q + j, 3k + i); interior twins start equal (connect_all sets them).
+void pack(Sleeve& s) {
+    const int around = s.desc.around;
+    for (int q = 0; q < s.desc.along; ++q) {
+        for (int k = 0; k < around; ++k) {
+            Patch& p = s.network.patches[std::size_t(q * around + k)];
+            for (int j = 0; j < 4; ++j) {
+                for (int i = 0; i < 4; ++i) {
+                    const glm::vec3& v = at(s, 3 * q + j, 3 * k + i);
+                    p.at(i, j, 0) = v;
+                    if ((i == 1 || i == 2) && (j == 1 || j == 2)) p.at(i, j, 1) = v;
+                }
+            }
+        }
+    }
+}
+
+double seam_rows_area(const Sleeve& s) {
+    double area = 0.0;
+    const std::size_t n = std::size_t((s.desc.fold_row + 1) * s.desc.around);
+    for (std::size_t p = 0; p < n; ++p) area += patch_area(s.network.patches[p], 4, 2);
+    return area;
+}
+
+Error bad(const std::string& what) { return Error{ErrorCode::invalid_argument, "make_sleeve: " + what}; }
+
+} // namespace
+
+Result<Sleeve> make_sleeve(const SleeveDesc& d) {
+    if (d.around < 4) return bad("around must be at least 4");
+    if (d.along < 2) return bad("along must be at least 2");
+    if (d.fold_row < 1 || d.fold_row >= d.along) return bad("fold_row must be in [1, along - 1]");
+    if (!(d.radius > 0.0f) || !(d.length > 0.0f)) return bad("radius and length must be positive");
+    if (std::abs(glm::length(d.axis) - 1.0f) > 1e-3f || std::abs(glm::length(d.lateral) - 1.0f) > 1e-3f ||
+        std::abs(glm::dot(d.axis, d.lateral)) > 1e-3f) {
+        return bad("axis and lateral must be orthogonal unit vectors");
+    }
+    if (!(d.skin_blend_length > 0.0f) || d.skin_top_weight < 0.0f || d.skin_top_weight > 1.0f) {
+        return bad("skin_top_weight must be in [0, 1] and skin_blend_length positive");
+    }
+    const float row_length = d.length / float(d.along);
+    if (d.skin_blend_length > row_length * float(d.fold_row + 1) + 1e-4f) {
+        return bad("skin_blend_length must end by the ring below the seam rows, so the rows past them move rigidly");
+    }
+    Sleeve s;
+    s.desc = d;
+    s.rings = 3 * d.along + 1;
+    s.columns = 3 * d.around;
+    const glm::vec3 side = glm::cross(d.axis, d.lateral); // lateral x side = -axis: around runs so du x dv points out
+    // Cubic arcs: handle length 4/3 tan(pi / (2 around)) of the radius.
+    const float h = 4.0f / 3.0f * std::tan(std::numbers::pi_v<float> / (2.0f * float(d.around)));
+    std::vector<glm::vec3> ring(std::size_t(s.columns));
+    for (int k = 0; k < d.around; ++k) {
+        const float t0 = 2.0f * std::numbers::pi_v<float> * float(k) / float(d.around);
+        const float t1 = 2.0f * std::numbers::pi_v<float> * float(k + 1) / float(d.around);
+        const glm::vec3 r0 = std::cos(t0) * d.lateral + std::sin(t0) * side;
+        const glm::vec3 r1 = std::cos(t1) * d.lateral + std::sin(t1) * side;
+        const glm::vec3 g0 = -std::sin(t0) * d.lateral + std::cos(t0) * side;
+        const glm::vec3 g1 = -std::sin(t1) * d.lateral + std::cos(t1) * side;
+        ring[std::size_t(3 * k)] = d.radius * r0;
+        ring[std::size_t(3 * k + 1)] = d.radius * (r0 + h * g0);
+        ring[std::size_t(3 * k + 2)] = d.radius * (r1 - h * g1);
+        s.fold_weight.push_back(float(std::pow(0.5 * (1.0 + std::cos(double(t0))), double(d.fold_spread))));
+    }
+    s.rest.resize(std::size_t(s.rings) * std::size_t(s.columns));
+    for (int r = 0; r < s.rings; ++r) {
+        const float along = d.length * float(r) / float(s.rings - 1);
+        for (int c = 0; c < s.columns; ++c) {
+            s.rest[std::size_t(r) * std::size_t(s.columns) + std::size_t(c)] = d.top_center + along * d.axis + ring[std::size_t(c)];
+        }
+        s.ring_weight.push_back(d.skin_top_weight + (1.0f - d.skin_top_weight) * smoothstep01(along / d.skin_blend_length));
+    }
+    s.lattice = s.rest;
+    s.network.patches.resize(std::size_t(d.along * d.around));
+    for (int q = 0; q < d.along; ++q) {
+        for (int k = 0; k < d.around; ++k) {
+            const std::uint32_t p = std::uint32_t(q * d.around + k);
+            const std::uint32_t next = std::uint32_t(q * d.around + (k + 1) % d.around);
+            s.network.edges.push_back({p, Edge::u1, next, Edge::u0, false});
+            if (q + 1 < d.along) s.network.edges.push_back({p, Edge::v1, p + std::uint32_t(d.around), Edge::v0, false});
+        }
+    }
+    pack(s);
+    Result<ConnectPlan> plan = make_connect_plan(s.network);
+    if (!plan) return Error{plan.error().code, "make_sleeve: " + plan.error().message};
+    s.plan = std::move(plan.value());
+    if (Result<ConnectReport> r = connect_all(s.network, s.plan); !r) return r.error();
+    s.rest_area = seam_rows_area(s);
+    return s;
+}
+
+Result<SleeveUpdate> update_sleeve(Sleeve& s, const ArmPose& pose, double drive) {
+    if (!std::isfinite(drive) || !std::isfinite(pose.angle)) {
+        return Error{ErrorCode::non_finite, "update_sleeve: drive or pose angle is not finite"};
+    }
+    const float axis_len = glm::length(pose.rotation_axis);
+    if (!(axis_len > 0.0f)) return Error{ErrorCode::invalid_argument, "update_sleeve: rotation_axis is zero"};
+    const SleeveDesc& d = s.desc;
+    const glm::vec3 k = pose.rotation_axis / axis_len;
+    SleeveUpdate out;
+    out.fold_amount = double(d.max_fold) * std::clamp(drive, 0.0, 1.0);
+
+    // 1. Follow the body.
+    for (int r = 0; r < s.rings; ++r) {
+        const float a = s.ring_weight[std::size_t(r)] * pose.angle;
+        const float c = std::cos(a), sn = std::sin(a);
+        for (int col = 0; col < s.columns; ++col) {
+            const std::size_t i = std::size_t(r) * std::size_t(s.columns) + std::size_t(col);
+            s.lattice[i] = pose.joint + rotate(s.rest[i] - pose.joint, k, c, sn);
+        }
+    }
+    const int seam = 3 * d.fold_row;
+    const float ca = std::cos(pose.angle), sa = std::sin(pose.angle);
+    const glm::vec3 arm_axis = rotate(d.axis, k, ca, sa); // the rows past the seam have weight 1
+
+    // 2. Fold at every seam vertex, in its own frame.
+    for (int v = 0; v < d.around; ++v) {
+        const int col = 3 * v;
+        const glm::vec3 V = at(s, seam, col), A = at(s, seam - 1, col), B = at(s, seam + 1, col);
+        const glm::vec3 ring_tangent = at(s, seam, col + 1) - at(s, seam, col - 1);
+        const glm::vec3 across = B - A;
+        glm::vec3 n = glm::cross(ring_tangent, across);
+        const float nl = glm::length(n);
+        if (!(nl > 0.0f)) return Error{ErrorCode::degenerate, "update_sleeve: no tangent plane at seam vertex " + std::to_string(v)};
+        n /= nl;
+        const glm::vec3 dir = glm::normalize(across - glm::dot(across, n) * n);
+        const float t = float(out.fold_amount) * s.fold_weight[std::size_t(v)];
+        const glm::vec3 moved = A + t * glm::length(A - V) * (dir + d.lift_ratio * n);
+        at(s, seam - 1, col) = moved;
+        at(s, seam + 1, col) = 2.0f * V - moved; // b0 = -a0: the seam correction
+    }
+
+    // 3. Hold the area: slide the rings beyond the seam rows towards the seam.
+    const std::size_t ring_size = std::size_t(s.columns);
+    auto apply_slide = [&](double lambda, double previous) {
+        const glm::vec3 step = float(lambda - previous) * arm_axis;
+        for (int r = 0; r <= seam - 3; ++r) {
+            for (std::size_t c = 0; c < ring_size; ++c) s.lattice[std::size_t(r) * ring_size + c] += step;
+        }
+        for (int r = seam + 3; r < s.rings; ++r) {
+            for (std::size_t c = 0; c < ring_size; ++c) s.lattice[std::size_t(r) * ring_size + c] -= step;
+        }
+    };
+    auto area_error = [&]() -> Result<double> {
+        pack(s);
+        if (Result<ConnectReport> r = connect_all(s.network, s.plan); !r) return r.error();
+        return (seam_rows_area(s) - s.rest_area) / s.rest_area;
+    };
+    double l0 = 0.0;
+    Result<double> e0 = area_error();
+    if (!e0) return e0.error();
+    double f0 = e0.value();
+    // The seam rows lose about two ring lengths of area per unit of slide.
+    const double circumference = 2.0 * std::numbers::pi * double(d.radius);
+    double l1 = f0 * s.rest_area / (2.0 * circumference);
+    double current = 0.0, f1 = f0;
+    out.area_iterations = 1;
+    for (int it = 0; it < 8 && std::abs(f1) > 2e-5; ++it) {
+        apply_slide(l1, current);
+        current = l1;
+        Result<double> e1 = area_error();
+        if (!e1) return e1.error();
+        f1 = e1.value();
+        ++out.area_iterations;
+        if (std::abs(f1) <= 2e-5 || f1 == f0) break;
+        // Secant step, kept within half a row so a bad step cannot fold the tube.
+        const double limit = 0.5 * double(d.length) / double(d.along);
+        const double next = std::clamp(l1 - f1 * (l1 - l0) / (f1 - f0), -limit, limit);
+        l0 = l1;
+        f0 = f1;
+        l1 = next;
+    }
+    out.slide = current;
+    out.area_drift = f1;
+    return out;
+}
+
+} // namespace gregfold
