@@ -80,3 +80,8 @@ if(TARGET shoulder)
     COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_BINARY_DIR}/shoulder_out -P ${CMAKE_CURRENT_SOURCE_DIR}/check_shoulder_output.cmake)
   set_tests_properties(Samples.ShoulderDumpsAreNetworkJson PROPERTIES DEPENDS Samples.ShoulderRunsHeadless)
 endif()
+
+# Its own binary: it replaces the global operator new to count allocations.
+add_executable(gregfold_allocation_tests test_allocations.cpp)
+target_link_libraries(gregfold_allocation_tests PRIVATE gregfold::core gregfold_warnings GTest::gtest_main)
+gtest_discover_tests(gregfold_allocation_tests DISCOVERY_TIMEOUT 60)
