@@ -1,19 +1,20 @@
 // shoulder: the sample shoulder scene, headless by default.
 //
 // A stylised torso and arm, drawn by the sample itself as ordinary meshes
-// (the way a host engine draws its own geometry), and the cloth on top of
-// the shoulder as Gregory patches drawn by gregfold::vulkan. The arm rises
-// and falls; its raise angle (0..180 degrees) drives the fold: the cloth by
-// the seam lifts and overhangs, the neighbouring cloth tucks in under it.
-// The fold is the seed's two-patch method (spec section 4) for now; the
-// sleeve network that follows the arm's roundness is the next step.
+// (the way a host engine draws its own geometry), wearing a sleeve of 8 x 3
+// Gregory patches drawn by gregfold::vulkan. The arm rises and falls; the
+// sleeve follows it (its control points rotate with the shoulder joint) and
+// the raise angle (0..180 degrees) drives the fold along the ring seam near
+// the shoulder: the upper row lifts and overhangs, the row below tucks in
+// under it, deepest on the outer side of the arm (gregfold/sleeve.h).
 //
 //   shoulder [--out DIR] [--frames N] [--size WxH] [--dump-patches DIR]
 //
 // Writes DIR/frames/frame_NNN.png, DIR/contact_sheet.png (the fold forming
 // over the motion, the seed's fig. 5.1 as one picture), DIR/seam_correction.png
-// (the seam without and with the correction, figs. 5.2 / 5.3) and prints per
-// frame: max G1 error (deg), area drift (%), CPU update time (us), frame time (ms).
+// (the seed's two-patch seam without and with the correction, figs. 5.2 /
+// 5.3) and prints per frame: max G1 error (deg), area drift (%), CPU update
+// time (us), frame time (ms).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -30,6 +31,7 @@
 #include <gregfold/measure.h>
 #include <gregfold/network.h>
 #include <gregfold/network_json.h>
+#include <gregfold/sleeve.h>
 #include <gregfold/vulkan/renderer.h>
 
 #include "headless.h"
@@ -62,13 +64,31 @@ glm::mat4 vulkan_view_proj(const glm::vec3& eye, const glm::vec3& target, float 
 headless::MeshData body_mesh(double raise_deg) {
     const float a = float(glm::radians(raise_deg));
     const glm::vec3 dir(std::sin(a), -std::cos(a), 0.0f);
-    // The cloth rests above the torso and the shoulder (y = 0 is its rest
-    // plane), with room below for the tucked cloth (about 0.45 deep).
     headless::MeshData m = headless::make_capsule({0.5f, -7.0f, -1.5f}, {0.5f, -2.4f, -1.5f}, 2.3f); // torso
     headless::append(m, headless::make_capsule({1.0f, -1.25f, -1.5f}, {5.6f, -1.25f, -1.5f}, 0.72f)); // shoulder
     headless::append(m, headless::make_capsule({5.6f, -1.25f, -1.5f}, kShoulderJoint, 0.8f));         // joint
-    headless::append(m, headless::make_capsule(kShoulderJoint, kShoulderJoint + 4.2f * dir, 0.8f));   // arm
+    headless::append(m, headless::make_capsule(kShoulderJoint, kShoulderJoint + 4.4f * dir, 0.72f));  // arm
+    headless::append(m, headless::make_capsule({0.5f, -1.0f, -1.5f}, {0.5f, 1.2f, -1.5f}, 0.6f));     // neck
     return m;
+}
+
+SleeveDesc sleeve_desc() {
+    SleeveDesc d;
+    d.top_center = kShoulderJoint + glm::vec3(0.0f, -0.3f, 0.0f);
+    d.axis = {0.0f, -1.0f, 0.0f};
+    d.lateral = {1.0f, 0.0f, 0.0f}; // the outer side of the arm faces up once raised
+    d.radius = 1.05f;
+    d.length = 4.2f;
+    d.skin_blend_length = 2.8f;
+    return d;
+}
+
+ArmPose pose_of(double raise_deg) {
+    ArmPose p;
+    p.joint = kShoulderJoint;
+    p.rotation_axis = {0.0f, 0.0f, 1.0f};
+    p.angle = float(glm::radians(raise_deg));
+    return p;
 }
 
 PatchNetwork fold_network(const TwoPatchFold& rest, double t, const SeedFoldOptions& opts) {
@@ -156,13 +176,19 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "shoulder: %s\n", renderer.error().message.c_str());
         return 1;
     }
-    vk::PatchBuffer* cages = vk::create_patch_buffer(d.context(), {16, 2}).value();
+    vk::PatchBuffer* cages = vk::create_patch_buffer(d.context(), {64, 2}).value();
     headless::MeshRenderer host = headless::create_mesh_renderer(d, target->color_format, target->depth_format, true).value();
     headless::MeshData body = body_mesh(0.0);
     headless::Mesh body_gpu = headless::create_mesh(d, body.vertices, body.indices).value();
 
     const TwoPatchFold rest = seed_rest_pair(3.0f, 3.0f);
-    const double rest_area = patch_area(rest.s0) + patch_area(rest.s1);
+    Result<Sleeve> made = make_sleeve(sleeve_desc());
+    if (!made) {
+        std::fprintf(stderr, "shoulder: %s\n", made.error().message.c_str());
+        return 1;
+    }
+    Sleeve sleeve = std::move(made.value());
+    const double rest_area = total_area(sleeve.network);
     std::error_code ec;
     std::filesystem::create_directories(opt.out / "frames", ec);
     if (!opt.dump.empty()) std::filesystem::create_directories(opt.dump, ec);
@@ -198,17 +224,26 @@ int main(int argc, char** argv) {
         return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     };
 
-    const glm::vec3 front_eye{4.5f, 3.0f, 7.5f}, look{3.5f, -0.8f, -1.5f};
-    std::printf("%6s %8s %8s %14s %12s %16s %14s\n", "frame", "raise", "fold t", "max G1 (deg)", "area drift", "CPU update (us)",
+    const glm::vec3 front_eye{5.0f, 1.0f, 15.0f}, look{5.0f, -0.8f, -1.5f};
+    std::printf("%6s %8s %8s %14s %12s %16s %14s\n", "frame", "raise", "fold", "max G1 (deg)", "area drift", "CPU update (us)",
                 "frame (ms)");
     double worst_g1 = 0.0, worst_drift = 0.0;
+    auto update = [&](double raise, double& update_us) {
+        const Clock::time_point u0 = Clock::now();
+        Result<SleeveUpdate> u = update_sleeve(sleeve, pose_of(raise), raise / 180.0);
+        update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
+        if (!u) {
+            std::fprintf(stderr, "shoulder: %s\n", u.error().message.c_str());
+            std::exit(1);
+        }
+        return u.value();
+    };
     for (int f = 0; f < opt.frames; ++f) {
         // Up and down again: 0 -> 180 -> 0 degrees.
         const double raise = 90.0 * (1.0 - std::cos(2.0 * std::numbers::pi * f / (opt.frames - 1)));
-        const double t = kLargestFold * raise / 180.0;
-        const Clock::time_point u0 = Clock::now();
-        const PatchNetwork net = fold_network(rest, t, {});
-        const double update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
+        double update_us = 0.0;
+        const SleeveUpdate u = update(raise, update_us);
+        const PatchNetwork& net = sleeve.network;
         const double g1 = max_g1_error_degrees(net).value();
         const double drift = 100.0 * (total_area(net) - rest_area) / rest_area;
         worst_g1 = std::max(worst_g1, g1);
@@ -223,7 +258,7 @@ int main(int argc, char** argv) {
         }
         if (!opt.dump.empty()) {
             std::string json = to_json(net);
-            json.insert(1, "\n  \"drive\": " + std::to_string(raise) + ",\n  \"fold_amount\": " + std::to_string(t) + ",");
+            json.insert(1, "\n  \"drive\": " + std::to_string(raise) + ",\n  \"fold_amount\": " + std::to_string(u.fold_amount) + ",");
             std::snprintf(name, sizeof(name), "frame_%03d.json", f);
             std::FILE* file = std::fopen((opt.dump / name).string().c_str(), "wb");
             if (!file || std::fwrite(json.data(), 1, json.size(), file) != json.size()) {
@@ -232,16 +267,18 @@ int main(int argc, char** argv) {
             }
             std::fclose(file);
         }
-        std::printf("%6d %7.1f° %8.3f %14.6f %11.2f%% %16.1f %14.2f\n", f, raise, t, g1, drift, update_us, frame_ms);
+        std::printf("%6d %7.1f° %8.3f %14.6f %11.3f%% %16.1f %14.2f\n", f, raise, u.fold_amount, g1, drift, update_us, frame_ms);
     }
 
-    // The fold forming over the motion (fig. 5.1), seen from the side.
+    // The fold forming over the motion (fig. 5.1): the shoulder close up.
     std::vector<headless::Image> tiles;
-    const glm::vec3 side_eye{3.3f, 1.4f, 5.0f}, side_look{3.3f, -0.3f, -1.5f};
+    const glm::vec3 close_eye = kShoulderJoint + glm::vec3(1.6f, 1.8f, 11.5f), close_look = kShoulderJoint + glm::vec3(1.6f, 0.4f, 0.0f);
     for (int i = 0; i < 8; ++i) {
         const double raise = 180.0 * i / 7.0;
+        double us = 0.0;
+        update(raise, us);
         headless::Image img;
-        render(fold_network(rest, kLargestFold * raise / 180.0, {}), raise, side_eye, side_look, vk::Shading::cel, &img);
+        render(sleeve.network, raise, close_eye, close_look, vk::Shading::cel, &img);
         tiles.push_back(std::move(img));
     }
     if (Status s = headless::write_png(opt.out / "contact_sheet.png", contact_sheet(tiles, 4)); !s) {
@@ -249,8 +286,8 @@ int main(int argc, char** argv) {
         return 1;
     }
 
-    // The seam without (left) and with (right) the correction, cel-shaded
-    // (top) and as normals (bottom), at the fully raised arm.
+    // The seed's two-patch seam without (left) and with (right) the
+    // correction, cel-shaded (top) and as normals (bottom), at t = 2.
     tiles.clear();
     const glm::vec3 seam_eye{4.6f, 4.2f, 3.5f}, seam_look{3.2f, 0.0f, -1.5f};
     SeedFoldOptions uncorrected;
@@ -258,7 +295,8 @@ int main(int argc, char** argv) {
     for (vk::Shading shading : {vk::Shading::cel, vk::Shading::normals}) {
         for (bool corrected : {false, true}) {
             headless::Image img;
-            render(fold_network(rest, kLargestFold, corrected ? SeedFoldOptions{} : uncorrected), 180.0, seam_eye, seam_look,
+            // The seed's own set-up: the two patches alone (the body far below, arm down).
+            render(fold_network(rest, kLargestFold, corrected ? SeedFoldOptions{} : uncorrected), 0.0, seam_eye, seam_look,
                    shading, &img);
             tiles.push_back(std::move(img));
         }
@@ -268,8 +306,7 @@ int main(int argc, char** argv) {
         return 1;
     }
     const PatchNetwork crease = fold_network(rest, kLargestFold, uncorrected);
-    std::printf("over the motion: max G1 error %.6f deg, max |area drift| %.2f%% (seed's one-step cloth correction)\n",
-                worst_g1, worst_drift);
+    std::printf("over the motion: max G1 error %.6f deg, max |area drift| %.3f%%\n", worst_g1, worst_drift);
     std::printf("seam at t = %.1f without the correction: G1 error %.2f deg\n", kLargestFold,
                 max_g1_error_degrees(crease).value());
     std::printf("wrote %s/frames/frame_*.png, %s/contact_sheet.png, %s/seam_correction.png\n", opt.out.string().c_str(),
