@@ -70,6 +70,11 @@ Bounds control_bounds(const Patch& patch) {
 }
 
 Status check_finite(const Patch& patch) {
+    // Fast path: x * 0 is 0 for finite x and NaN otherwise, and the sum
+    // vectorises; only a failing patch pays for finding the point.
+    float probe = 0.0f;
+    for (const glm::vec3& p : patch.points) probe += p.x * 0.0f + p.y * 0.0f + p.z * 0.0f;
+    if (probe == 0.0f) return {};
     for (int k = 0; k < kPatchPoints; ++k) {
         const glm::vec3& p = patch.points[k];
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {

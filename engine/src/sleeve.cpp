@@ -28,11 +28,12 @@ glm::vec3& at(Sleeve& s, int ring, int column) {
 
 // Patches from the lattice: patch (row q, column k) takes P(i, j) from lattice
 // (3q + j, 3k + i); interior twins start equal (connect_all sets them).
-void pack(Sleeve& s) {
+void pack(Sleeve& s, PatchNetwork& into) {
     const int around = s.desc.around;
-    for (int q = 0; q < s.desc.along; ++q) {
+    const int rows = int(into.patches.size()) / around;
+    for (int q = 0; q < rows; ++q) {
         for (int k = 0; k < around; ++k) {
-            Patch& p = s.network.patches[std::size_t(q * around + k)];
+            Patch& p = into.patches[std::size_t(q * around + k)];
             for (int j = 0; j < 4; ++j) {
                 for (int i = 0; i < 4; ++i) {
                     const glm::vec3& v = at(s, 3 * q + j, 3 * k + i);
@@ -44,10 +45,10 @@ void pack(Sleeve& s) {
     }
 }
 
-double seam_rows_area(const Sleeve& s) {
+double seam_rows_area(const Sleeve& s, const PatchNetwork& net) {
     double area = 0.0;
     const std::size_t n = std::size_t((s.desc.fold_row + 1) * s.desc.around);
-    for (std::size_t p = 0; p < n; ++p) area += patch_area(s.network.patches[p], 4, 2);
+    for (std::size_t p = 0; p < n; ++p) area += patch_area(net.patches[p], 4, 2);
     return area;
 }
 
@@ -109,12 +110,21 @@ Result<Sleeve> make_sleeve(const SleeveDesc& d) {
             if (q + 1 < d.along) s.network.edges.push_back({p, Edge::v1, p + std::uint32_t(d.around), Edge::v0, false});
         }
     }
-    pack(s);
+    pack(s, s.network);
     Result<ConnectPlan> plan = make_connect_plan(s.network);
     if (!plan) return Error{plan.error().code, "make_sleeve: " + plan.error().message};
     s.plan = std::move(plan.value());
     if (Result<ConnectReport> r = connect_all(s.network, s.plan); !r) return r.error();
-    s.rest_area = seam_rows_area(s);
+    s.rest_area = seam_rows_area(s, s.network);
+
+    const std::uint32_t prefix = std::uint32_t(std::min(d.fold_row + 3, d.along) * d.around);
+    s.seam_rows.patches.assign(s.network.patches.begin(), s.network.patches.begin() + prefix);
+    for (const SharedEdge& e : s.network.edges) {
+        if (e.a < prefix && e.b < prefix) s.seam_rows.edges.push_back(e);
+    }
+    Result<ConnectPlan> rows_plan = make_connect_plan(s.seam_rows);
+    if (!rows_plan) return Error{rows_plan.error().code, "make_sleeve: " + rows_plan.error().message};
+    s.seam_rows_plan = std::move(rows_plan.value());
     return s;
 }
 
@@ -171,9 +181,9 @@ Result<SleeveUpdate> update_sleeve(Sleeve& s, const ArmPose& pose, double drive)
         }
     };
     auto area_error = [&]() -> Result<double> {
-        pack(s);
-        if (Result<ConnectReport> r = connect_all(s.network, s.plan); !r) return r.error();
-        return (seam_rows_area(s) - s.rest_area) / s.rest_area;
+        pack(s, s.seam_rows);
+        if (Result<ConnectReport> r = connect_all(s.seam_rows, s.seam_rows_plan); !r) return r.error();
+        return (seam_rows_area(s, s.seam_rows) - s.rest_area) / s.rest_area;
     };
     double l0 = 0.0;
     Result<double> e0 = area_error();
@@ -201,6 +211,10 @@ Result<SleeveUpdate> update_sleeve(Sleeve& s, const ArmPose& pose, double drive)
     }
     out.slide = current;
     out.area_drift = f1;
+
+    // 4. The whole garment, connected.
+    pack(s, s.network);
+    if (Result<ConnectReport> r = connect_all(s.network, s.plan); !r) return r.error();
     return out;
 }
 

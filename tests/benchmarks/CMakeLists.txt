@@ -37,3 +37,6 @@ if(TARGET gregfold_headless)
       PASS_REGULAR_EXPRESSION "mesh CPU tessellation")
   endif()
 endif()
+
+add_executable(gregfold_bench_sleeve bench_sleeve.cpp)
+target_link_libraries(gregfold_bench_sleeve PRIVATE gregfold::core gregfold_warnings benchmark::benchmark)

@@ -65,6 +65,10 @@ struct Sleeve {
     std::vector<float> fold_weight;      // per seam vertex (around)
     PatchNetwork network;                // this frame's patches, patch = row * around + column
     ConnectPlan plan;
+    // Rows 0..fold_row + 2, where step 3 iterates: the rows past them move
+    // rigidly, so these decide the seam rows' area.
+    PatchNetwork seam_rows;
+    ConnectPlan seam_rows_plan;
     double rest_area = 0.0;              // area of rows 0..fold_row at rest
 
     int around() const { return desc.around; }

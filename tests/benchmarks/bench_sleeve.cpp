@@ -1,0 +1,99 @@
+// The whole per-frame CPU path of a garment: follow the body, fold,
+// reconnect (every edge G1), hold the area, and pack the control points into
+// the upload buffer, for the sample's sleeve (8 x 3 patches) and a synthetic
+// sleeve of 10,000 patches (100 x 100), beside a plain memcpy of the same
+// bytes in the same run. One thread.
+//
+//   gregfold_bench_sleeve [google-benchmark flags]
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gregfold/sleeve.h>
+
+using namespace gregfold;
+
+namespace {
+
+SleeveDesc desc(int around, int along) {
+    SleeveDesc d;
+    d.radius = 1.05f;
+    d.length = 4.2f * float(along) / 3.0f;
+    d.around = around;
+    d.along = along;
+    d.skin_blend_length = 2.8f;
+    return d;
+}
+
+void frame_path(benchmark::State& state, int around, int along) {
+    Sleeve s = make_sleeve(desc(around, along)).value();
+    std::vector<Patch> upload(s.network.patches.size()); // stands in for the mapped GPU region
+    ArmPose pose;
+    int f = 0;
+    for (auto _ : state) {
+        const double raise = 90.0 * (1.0 - std::cos(0.1 * double(f++)));
+        pose.angle = float(raise * 3.14159265358979 / 180.0);
+        Result<SleeveUpdate> u = update_sleeve(s, pose, raise / 180.0);
+        if (!u) state.SkipWithError(u.error().message.c_str());
+        std::memcpy(upload.data(), s.network.patches.data(), upload.size() * sizeof(Patch));
+        benchmark::DoNotOptimize(upload.data());
+        benchmark::ClobberMemory();
+    }
+    state.counters["patches_per_s"] =
+        benchmark::Counter(double(state.iterations()) * double(upload.size()), benchmark::Counter::kIsRate);
+    state.counters["bytes"] = double(upload.size() * sizeof(Patch));
+}
+
+void memcpy_path(benchmark::State& state, int patches) {
+    const std::vector<Patch> src(static_cast<std::size_t>(patches));
+    std::vector<Patch> dst(src.size());
+    for (auto _ : state) {
+        std::memcpy(dst.data(), src.data(), dst.size() * sizeof(Patch));
+        benchmark::DoNotOptimize(dst.data());
+        benchmark::ClobberMemory();
+    }
+    state.counters["patches_per_s"] =
+        benchmark::Counter(double(state.iterations()) * double(patches), benchmark::Counter::kIsRate);
+}
+
+void BM_SampleSleeve_FramePath(benchmark::State& s) { frame_path(s, 8, 3); }
+void BM_SampleSleeve_Memcpy(benchmark::State& s) { memcpy_path(s, 24); }
+void BM_Sleeve10k_FramePath(benchmark::State& s) { frame_path(s, 100, 100); }
+void BM_Sleeve10k_Memcpy(benchmark::State& s) { memcpy_path(s, 10000); }
+BENCHMARK(BM_SampleSleeve_FramePath)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SampleSleeve_Memcpy)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Sleeve10k_FramePath)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Sleeve10k_Memcpy)->Unit(benchmark::kMicrosecond);
+
+class TimeReporter : public benchmark::ConsoleReporter {
+public:
+    std::map<std::string, double> us;
+    void ReportRuns(const std::vector<Run>& runs) override {
+        for (const Run& r : runs) {
+            if (r.run_type == Run::RT_Iteration) us[r.benchmark_name()] = r.GetAdjustedRealTime();
+        }
+        ConsoleReporter::ReportRuns(runs);
+    }
+};
+
+} // namespace
+
+int main(int argc, char** argv) {
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    TimeReporter reporter;
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+    std::printf("\nsummary (per frame, one thread)\n");
+    for (const char* g : {"SampleSleeve", "Sleeve10k"}) {
+        const double path = reporter.us[std::string("BM_") + g + "_FramePath"];
+        const double copy = reporter.us[std::string("BM_") + g + "_Memcpy"];
+        std::printf("  %-13s frame path %10.1f us, memcpy of the same bytes %8.2f us, ratio %.0fx\n", g, path, copy,
+                    copy > 0 ? path / copy : 0.0);
+    }
+    return 0;
+}
