@@ -12,6 +12,7 @@
 #include <random>
 
 #include <gregfold/network.h>
+#include <gregfold/sleeve.h>
 
 #include "../test_util.h"
 #include "vulkan_fixture.h"
@@ -148,4 +149,29 @@ TEST_F(Golden, WireframeAndCage) {
     s.wireframe = true;
     s.cage = true;
     compare_with_golden("wireframe_cage", render_scene(net.patches, s));
+}
+
+// The sleeve's fold at three drive values (the arm at 0, 90 and 180 degrees).
+TEST_F(Golden, SleeveFoldAtThreeDrives) {
+    SleeveDesc d;
+    d.radius = 1.05f;
+    d.length = 4.2f;
+    d.skin_blend_length = 2.8f;
+    Sleeve sleeve = make_sleeve(d).value();
+    for (double raise : {0.0, 90.0, 180.0}) {
+        ArmPose pose;
+        pose.angle = float(raise * 3.14159265358979 / 180.0);
+        ASSERT_TRUE(update_sleeve(sleeve, pose, raise / 180.0));
+        // Framed on the sleeve: look at its control points' centre.
+        glm::vec3 centre(0.0f);
+        for (const Patch& p : sleeve.network.patches) {
+            for (const glm::vec3& q : p.points) centre += q;
+        }
+        centre /= float(sleeve.network.patches.size() * kPatchPoints);
+        const glm::vec3 eye = centre + glm::vec3(1.5f, 2.0f, 8.0f);
+        vk::DrawSettings s = camera(eye);
+        s.view_proj = test::view_projection(eye, centre, 45.0f, float(kW) / float(kH));
+        s.tess_level = 12.0f;
+        compare_with_golden("sleeve_fold_" + std::to_string(int(raise)), render_scene(sleeve.network.patches, s));
+    }
 }
