@@ -4,6 +4,8 @@
 #include <cstring>
 #include <string>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #define STB_IMAGE_IMPLEMENTATION
 #define STBI_ONLY_PNG
@@ -413,6 +415,15 @@ Status render(Device& d, Target& t, const glm::vec4& clear, const std::function<
     });
     if (!drawn) return drawn;
     return submitted;
+}
+
+glm::mat4 view_projection(const glm::vec3& eye, const glm::vec3& target, float fov_deg, float aspect, float near_plane,
+                          float far_plane) {
+    glm::mat4 proj = glm::perspective(glm::radians(fov_deg), aspect, near_plane, far_plane);
+    proj[1][1] *= -1.0f; // Vulkan clip space: y down
+    // glm's default perspective maps depth to [-1, 1]; Vulkan's is [0, 1].
+    const glm::mat4 depth01(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0.5f, 0, 0, 0, 0.5f, 1);
+    return depth01 * proj * glm::lookAt(eye, target, glm::vec3(0, 1, 0));
 }
 
 Image copy_pixels(const Target& t) {

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 #include <vulkan/vulkan.h>
 
@@ -84,6 +86,11 @@ struct Buffer {
 };
 Result<Buffer> create_buffer(Device& device, VkDeviceSize size, VkBufferUsageFlags usage);
 void destroy_buffer(Device& device, Buffer& buffer);
+
+// A camera at `eye` looking at `target` (y up), projected into Vulkan clip
+// space (y down, depth 0..1), as gregfold::vk::DrawSettings::view_proj wants.
+glm::mat4 view_projection(const glm::vec3& eye, const glm::vec3& target, float fov_deg, float aspect,
+                          float near_plane = 0.1f, float far_plane = 100.0f);
 
 struct Image {
     std::uint32_t width = 0, height = 0;

@@ -54,13 +54,6 @@ struct Options {
     std::uint32_t width = 640, height = 400;
 };
 
-glm::mat4 vulkan_view_proj(const glm::vec3& eye, const glm::vec3& target, float aspect) {
-    glm::mat4 proj = glm::perspective(glm::radians(40.0f), aspect, 0.1f, 100.0f);
-    proj[1][1] *= -1.0f; // Vulkan clip space: y down
-    const glm::mat4 depth01(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0.5f, 0, 0, 0, 0.5f, 1);
-    return depth01 * proj * glm::lookAt(eye, target, glm::vec3(0, 1, 0));
-}
-
 headless::MeshData body_mesh(double raise_deg) {
     const float a = float(glm::radians(raise_deg));
     const glm::vec3 dir(std::sin(a), -std::cos(a), 0.0f);
@@ -202,7 +195,7 @@ int main(int argc, char** argv) {
         headless::update_mesh(body_gpu, body_mesh(raise_deg).vertices);
         (void)vk::upload(*cages, frame_index, net.patches);
         vk::DrawSettings s;
-        s.view_proj = vulkan_view_proj(eye, look, float(W) / float(H));
+        s.view_proj = headless::view_projection(eye, look, 40.0f, float(W) / float(H));
         s.camera_position = eye;
         s.light_direction = kLight;
         s.base_color = kCloth;

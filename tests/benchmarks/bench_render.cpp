@@ -58,10 +58,8 @@ std::vector<Patch> tiled_patches(int n) {
 
 glm::mat4 camera(int n) {
     const float side = std::ceil(std::sqrt(float(n)));
-    glm::mat4 proj = glm::perspective(glm::radians(45.0f), 1280.0f / 720.0f, 0.1f, 1000.0f);
-    proj[1][1] *= -1.0f;
-    const glm::mat4 depth_fix(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0.5f, 0, 0, 0, 0.5f, 1);
-    return depth_fix * proj * glm::lookAt(glm::vec3(0.0f, -0.4f * side, 1.4f * side + 1.5f), glm::vec3(0.0f), glm::vec3(0, 1, 0));
+    return headless::view_projection(glm::vec3(0.0f, -0.4f * side, 1.4f * side + 1.5f), glm::vec3(0.0f), 45.0f,
+                                     1280.0f / 720.0f, 0.1f, 1000.0f);
 }
 
 double median(std::vector<double> v) {

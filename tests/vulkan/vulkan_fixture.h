@@ -79,11 +79,7 @@ protected:
 
 // A camera looking at `target` from `eye`, into Vulkan clip space (y down).
 inline glm::mat4 view_projection(const glm::vec3& eye, const glm::vec3& target, float fov_deg, float aspect) {
-    glm::mat4 proj = glm::perspective(glm::radians(fov_deg), aspect, 0.1f, 100.0f);
-    proj[1][1] *= -1.0f;
-    // glm's default perspective maps depth to [-1, 1]; remap to Vulkan's [0, 1].
-    const glm::mat4 depth_fix(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0.5f, 0, 0, 0, 0.5f, 1);
-    return depth_fix * proj * glm::lookAt(eye, target, glm::vec3(0, 1, 0));
+    return headless::view_projection(eye, target, fov_deg, aspect);
 }
 
 } // namespace gregfold::test
