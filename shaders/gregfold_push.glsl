@@ -6,7 +6,8 @@ layout(push_constant) uniform GregfoldPush {
     vec4 camera;      //  64: xyz camera position (world); w: fixed tessellation level, or 0 for adaptive
     vec4 base_color;  //  80: rgb cloth colour; a: target pixels per segment (adaptive)
     vec4 light;       //  96: xyz unit direction towards the light (world); w: largest tessellation level
-    uvec4 misc;       // 112: x, y viewport size in pixels; z shading mode; w patch id of this draw's first patch
+    uvec4 misc;       // 112: x, y viewport size in pixels; z shading mode (low 8 bits) and outline
+                      //      width in 1/16 pixels (above); w patch id of this draw's first patch
 } pc;
 
 // Shading modes (misc.z).

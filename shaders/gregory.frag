@@ -16,7 +16,7 @@ vec3 patch_color(uint id) {
 }
 
 void main() {
-    uint mode = pc.misc.z;
+    uint mode = pc.misc.z & 255u; // the bits above carry the outline width
     if (mode == GF_SHADE_FLAT) {
         out_color = vec4(pc.base_color.rgb, 1.0);
         return;

@@ -6,9 +6,13 @@
 // (u, v) = gl_TessCoord.xy and ccw triangles wind counter-clockwise in
 // (u, v): the front face is the side du x dv points to.
 //
-// Built twice: as is, and with GF_CAPTURE, where every evaluated vertex is
+// Built three times: as is; with GF_CAPTURE, where every evaluated vertex is
 // also appended to a storage buffer (for the GPU-equals-CPU test and any
-// host that wants the tessellated surface back).
+// host that wants the tessellated surface back); and with GF_OUTLINE, the
+// ink-line pass, where each vertex is pushed a few pixels along the screen
+// projection of the normal that faces away from the eye and slightly back in
+// depth: the shaded surface hides it except past its silhouettes, so the
+// silhouettes, a fold's lip among them, are drawn as lines.
 #define GF_GLSL
 #include "gregory_basis.h"
 #include "gregfold_push.glsl"
@@ -75,6 +79,17 @@ void main() {
     t_uv = vec2(u, v);
     t_patch = pc.misc.w + uint(gl_PrimitiveID);
     gl_Position = pc.view_proj * vec4(position, 1.0);
+
+#ifdef GF_OUTLINE
+    vec3 away = dot(n, pc.camera.xyz - position) < 0.0 ? n : -n;
+    vec4 n_clip = pc.view_proj * vec4(away, 0.0);
+    vec2 dir = n_clip.xy;
+    float dir_len = length(dir);
+    dir = dir_len > 0.0 ? dir / dir_len : vec2(0.0);
+    float pixels = float(pc.misc.z >> 8u) / 16.0; // 1/16 pixel units above the shading mode
+    gl_Position.xy += dir * (2.0 * pixels / vec2(pc.misc.xy)) * gl_Position.w;
+    gl_Position.z += 4e-4 * gl_Position.w;
+#endif
 
 #ifdef GF_CAPTURE
     uint slot = atomicAdd(capture.count, 1u);

@@ -203,6 +203,8 @@ int main(int argc, char** argv) {
         s.height = H;
         s.tess_level = 24.0f;
         s.shading = shading;
+        s.outline = shading == vk::Shading::cel; // ink lines on silhouettes and the fold's lip
+        s.outline_pixels = 2.0f;
         Status ok = headless::render(d, *target, glm::vec4(0.80f, 0.86f, 0.93f, 1.0f), [&](VkCommandBuffer cmd) -> Status {
             headless::draw_mesh(cmd, host, body_gpu, s.view_proj, kSkin, kLight, W, H);
             Result<vk::DrawStats> st = vk::record_draw(*renderer.value(), cmd, *cages, frame_index, s);

@@ -9,6 +9,7 @@
 // Regenerate the goldens (after reviewing the change!):
 //   GREGFOLD_UPDATE_GOLDENS=1 ctest --test-dir build -R Golden
 #include <cstdlib>
+#include <cstring>
 #include <random>
 
 #include <gregfold/network.h>
@@ -174,4 +175,34 @@ TEST_F(Golden, SleeveFoldAtThreeDrives) {
         s.tess_level = 12.0f;
         compare_with_golden("sleeve_fold_" + std::to_string(int(raise)), render_scene(sleeve.network.patches, s));
     }
+}
+
+// Ink lines on the silhouettes, the fold's lip among them.
+TEST_F(Golden, OutlinedSleeveFold) {
+    SleeveDesc d;
+    d.radius = 1.05f;
+    d.length = 4.2f;
+    d.skin_blend_length = 2.8f;
+    Sleeve sleeve = make_sleeve(d).value();
+    ArmPose pose;
+    pose.angle = 3.14159265f;
+    ASSERT_TRUE(update_sleeve(sleeve, pose, 1.0));
+    const glm::vec3 centre(-0.2f, 1.8f, 0.0f), eye = centre + glm::vec3(1.5f, 2.0f, 8.0f);
+    vk::DrawSettings s = camera(eye);
+    s.view_proj = test::view_projection(eye, centre, 45.0f, float(kW) / float(kH));
+    s.tess_level = 12.0f;
+    const headless::Image plain = render_scene(sleeve.network.patches, s);
+    s.outline = true;
+    s.outline_pixels = 2.0f;
+    const headless::Image inked = render_scene(sleeve.network.patches, s);
+    // The lines add dark pixels, and only dark ones, around what was drawn.
+    std::size_t changed = 0, dark = 0;
+    for (std::size_t i = 0; i < std::size_t(kW) * kH; ++i) {
+        if (std::memcmp(&plain.rgba[4 * i], &inked.rgba[4 * i], 4) == 0) continue;
+        ++changed;
+        dark += inked.rgba[4 * i] < 80 && inked.rgba[4 * i + 1] < 80 && inked.rgba[4 * i + 2] < 80;
+    }
+    EXPECT_GT(changed, 300u);
+    EXPECT_GT(double(dark), 0.9 * double(changed));
+    compare_with_golden("outlined_sleeve_fold", inked);
 }

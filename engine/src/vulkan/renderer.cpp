@@ -18,6 +18,7 @@
 #include "gregory.tesc.spv.h"
 #include "gregory.tese.spv.h"
 #include "gregory_capture.tese.spv.h"
+#include "gregory_outline.tese.spv.h"
 #include "gregory.vert.spv.h"
 
 namespace gregfold::vk {
@@ -36,6 +37,7 @@ struct Renderer {
     VkPipeline surface[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
     VkPipeline wireframe[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
     VkPipeline capture = VK_NULL_HANDLE;
+    VkPipeline outline = VK_NULL_HANDLE;
     VkPipeline cage = VK_NULL_HANDLE;
 };
 
@@ -48,9 +50,10 @@ struct Modules {
     VkDevice device = VK_NULL_HANDLE;
     const VkAllocationCallbacks* allocator = nullptr;
     VkShaderModule vert = VK_NULL_HANDLE, tesc = VK_NULL_HANDLE, tese = VK_NULL_HANDLE, tese_capture = VK_NULL_HANDLE,
-                   frag = VK_NULL_HANDLE, cage_vert = VK_NULL_HANDLE, cage_frag = VK_NULL_HANDLE;
+                   tese_outline = VK_NULL_HANDLE, frag = VK_NULL_HANDLE, cage_vert = VK_NULL_HANDLE,
+                   cage_frag = VK_NULL_HANDLE;
     ~Modules() {
-        for (VkShaderModule m : {vert, tesc, tese, tese_capture, frag, cage_vert, cage_frag}) {
+        for (VkShaderModule m : {vert, tesc, tese, tese_capture, tese_outline, frag, cage_vert, cage_frag}) {
             if (m) vkDestroyShaderModule(device, m, allocator);
         }
     }
@@ -212,6 +215,7 @@ Status init(Renderer& r, const RendererCreateInfo& info) {
     if (Status s = make_module(ctx.device, ctx.allocator, gf_spv_gregory_tesc, m.tesc); !s) return s;
     if (Status s = make_module(ctx.device, ctx.allocator, gf_spv_gregory_tese, m.tese); !s) return s;
     if (Status s = make_module(ctx.device, ctx.allocator, gf_spv_gregory_frag, m.frag); !s) return s;
+    if (Status s = make_module(ctx.device, ctx.allocator, gf_spv_gregory_outline_tese, m.tese_outline); !s) return s;
     if (Status s = make_module(ctx.device, ctx.allocator, gf_spv_cage_vert, m.cage_vert); !s) return s;
     if (Status s = make_module(ctx.device, ctx.allocator, gf_spv_cage_frag, m.cage_frag); !s) return s;
 
@@ -231,6 +235,12 @@ Status init(Renderer& r, const RendererCreateInfo& info) {
                 return s;
             }
         }
+    }
+    if (Status s = make_pipeline(info, r.layout,
+                                 {m.vert, m.tesc, m.tese_outline, m.frag, patches, VK_POLYGON_MODE_FILL, VK_CULL_MODE_NONE, false},
+                                 r.outline);
+        !s) {
+        return s;
     }
     if (info.features.vertex_pipeline_stores_and_atomics) {
         if (Status s = make_module(ctx.device, ctx.allocator, gf_spv_gregory_capture_tese, m.tese_capture); !s) return s;
@@ -287,7 +297,7 @@ void destroy_renderer(Renderer* r) {
     if (!r) return;
     const VkDevice d = r->ctx.device;
     const VkAllocationCallbacks* a = r->ctx.allocator;
-    for (VkPipeline p : {r->surface[0], r->surface[1], r->wireframe[0], r->wireframe[1], r->capture, r->cage}) {
+    for (VkPipeline p : {r->surface[0], r->surface[1], r->wireframe[0], r->wireframe[1], r->capture, r->outline, r->cage}) {
         if (p) vkDestroyPipeline(d, p, a);
     }
     if (r->pool) vkDestroyDescriptorPool(d, r->pool, a);
@@ -333,6 +343,9 @@ Result<DrawStats> record_draw(Renderer& r, VkCommandBuffer cmd, const PatchBuffe
     if (s.tess_level == 0.0f && !(s.pixels_per_segment > 0.0f)) {
         return Error{ErrorCode::invalid_argument, "record_draw: pixels_per_segment must be positive"};
     }
+    if (s.outline && !(s.outline_pixels >= 0.0f && s.outline_pixels <= 15.0f)) {
+        return Error{ErrorCode::invalid_argument, "record_draw: outline_pixels must be in [0, 15]"};
+    }
     if (s.wireframe && !r.wireframe[0]) {
         return Error{ErrorCode::unsupported, "record_draw: wireframe needs fill_mode_non_solid"};
     }
@@ -377,6 +390,11 @@ Result<DrawStats> record_draw(Renderer& r, VkCommandBuffer cmd, const PatchBuffe
             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.layout, 0, 1, &r.capture_set, 0, nullptr);
         }
         draw_patches(s.capture ? r.capture : r.surface[cull]);
+    }
+    if (s.outline) {
+        pc.base_color = glm::vec4(s.outline_color, s.pixels_per_segment);
+        pc.misc.z = detail::kShadeFlat | (std::uint32_t(std::lround(s.outline_pixels * 16.0f)) << 8);
+        draw_patches(r.outline);
     }
     if (s.wireframe) {
         pc.base_color = glm::vec4(s.wire_color, s.pixels_per_segment);

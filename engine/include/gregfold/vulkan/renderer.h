@@ -70,6 +70,9 @@ struct DrawSettings {
     bool wireframe = false;      // its tessellated triangles as lines (needs fill_mode_non_solid)
     bool cage = false;           // the control cage as lines
     bool cull_back_faces = false; // cloth is two-sided; culling shows the winding convention
+    bool outline = false;         // ink lines on silhouettes (a fold's lip included), anime style
+    float outline_pixels = 1.5f;  // line width, in [0, 15]
+    glm::vec3 outline_color{0.16f, 0.09f, 0.12f};
     glm::vec3 wire_color{0.1f, 0.1f, 0.15f};
     glm::vec3 cage_color{0.2f, 0.9f, 0.3f};
 
