@@ -79,6 +79,18 @@ if(TARGET shoulder)
   add_test(NAME Samples.ShoulderDumpsAreNetworkJson
     COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_BINARY_DIR}/shoulder_out -P ${CMAKE_CURRENT_SOURCE_DIR}/check_shoulder_output.cmake)
   set_tests_properties(Samples.ShoulderDumpsAreNetworkJson PROPERTIES DEPENDS Samples.ShoulderRunsHeadless)
+  # The window mode, presenting through a swapchain to a virtual X server,
+  # validation on (any message fails it).
+  find_program(GREGFOLD_XVFB_RUN xvfb-run)
+  if(GREGFOLD_XVFB_RUN)
+    add_test(NAME Samples.ShoulderWindowUnderXvfb
+      COMMAND ${CMAKE_COMMAND} -E env ${vulkan_env}
+              ${GREGFOLD_XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:shoulder> --window --exit-after 20 --validate)
+    set_tests_properties(Samples.ShoulderWindowUnderXvfb PROPERTIES PASS_REGULAR_EXPRESSION "20 frames, closed cleanly"
+      FAIL_REGULAR_EXPRESSION "validation" TIMEOUT 300)
+  else()
+    message(STATUS "Gregfold: xvfb-run not found; the window mode test is skipped")
+  endif()
 endif()
 
 # Its own binary: it replaces the global operator new to count allocations.

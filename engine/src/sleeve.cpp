@@ -166,7 +166,7 @@ Result<SleeveUpdate> update_sleeve(Sleeve& s, const ArmPose& pose, double drive)
         const float t = float(out.fold_amount) * s.fold_weight[std::size_t(v)];
         const glm::vec3 moved = A + t * glm::length(A - V) * (dir + d.lift_ratio * n);
         at(s, seam - 1, col) = moved;
-        at(s, seam + 1, col) = 2.0f * V - moved; // b0 = -a0: the seam correction
+        if (d.seam_correction) at(s, seam + 1, col) = 2.0f * V - moved; // b0 = -a0
     }
 
     // 3. Hold the area: slide the rings beyond the seam rows towards the seam.

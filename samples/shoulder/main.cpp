@@ -9,6 +9,7 @@
 // under it, deepest on the outer side of the arm (gregfold/sleeve.h).
 //
 //   shoulder [--out DIR] [--frames N] [--size WxH] [--dump-patches DIR]
+//   shoulder --window [--exit-after N] [--validate]      (see window.cpp)
 //
 // Writes DIR/frames/frame_NNN.png, DIR/contact_sheet.png (the fold forming
 // over the motion, the seed's fig. 5.1 as one picture), DIR/seam_correction.png
@@ -36,53 +37,25 @@
 
 #include "headless.h"
 #include "mesh_renderer.h"
+#include "scene.h"
 #include "shapes.h"
 
 using namespace gregfold;
+using namespace shoulder;
 using Clock = std::chrono::steady_clock;
 
 namespace {
 
 constexpr double kLargestFold = 2.0; // fold amount t at a fully raised arm (180 degrees)
-const glm::vec3 kShoulderJoint{6.4f, -1.45f, -1.5f};
-const glm::vec3 kCloth{0.86f, 0.33f, 0.42f}, kSkin{0.98f, 0.84f, 0.72f}, kLight{0.45f, 0.85f, 0.5f};
-
 struct Options {
+    bool window = false;
+    int exit_after = 0; // window mode: close after this many frames (0: when the user does)
+    bool validate = false;
     std::filesystem::path out = "out/shoulder";
     std::filesystem::path dump;
     int frames = 24;
     std::uint32_t width = 640, height = 400;
 };
-
-headless::MeshData body_mesh(double raise_deg) {
-    const float a = float(glm::radians(raise_deg));
-    const glm::vec3 dir(std::sin(a), -std::cos(a), 0.0f);
-    headless::MeshData m = headless::make_capsule({0.5f, -7.0f, -1.5f}, {0.5f, -2.4f, -1.5f}, 2.3f); // torso
-    headless::append(m, headless::make_capsule({1.0f, -1.25f, -1.5f}, {5.6f, -1.25f, -1.5f}, 0.72f)); // shoulder
-    headless::append(m, headless::make_capsule({5.6f, -1.25f, -1.5f}, kShoulderJoint, 0.8f));         // joint
-    headless::append(m, headless::make_capsule(kShoulderJoint, kShoulderJoint + 4.4f * dir, 0.72f));  // arm
-    headless::append(m, headless::make_capsule({0.5f, -1.0f, -1.5f}, {0.5f, 1.2f, -1.5f}, 0.6f));     // neck
-    return m;
-}
-
-SleeveDesc sleeve_desc() {
-    SleeveDesc d;
-    d.top_center = kShoulderJoint + glm::vec3(0.0f, -0.3f, 0.0f);
-    d.axis = {0.0f, -1.0f, 0.0f};
-    d.lateral = {1.0f, 0.0f, 0.0f}; // the outer side of the arm faces up once raised
-    d.radius = 1.05f;
-    d.length = 4.2f;
-    d.skin_blend_length = 2.8f;
-    return d;
-}
-
-ArmPose pose_of(double raise_deg) {
-    ArmPose p;
-    p.joint = kShoulderJoint;
-    p.rotation_axis = {0.0f, 0.0f, 1.0f};
-    p.angle = float(glm::radians(raise_deg));
-    return p;
-}
 
 PatchNetwork fold_network(const TwoPatchFold& rest, double t, const SeedFoldOptions& opts) {
     const SeedFoldResult f = apply_seed_fold(rest, t, opts).value();
@@ -119,7 +92,14 @@ bool parse(int argc, char** argv, Options& o) {
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-        if (a == "--out") {
+        if (a == "--window") {
+            o.window = true;
+        } else if (a == "--validate") {
+            o.validate = true;
+        } else if (a == "--exit-after") {
+            const char* v = next();
+            if (!v || (o.exit_after = std::atoi(v)) < 1) return false;
+        } else if (a == "--out") {
             const char* v = next();
             if (!v) return false;
             o.out = v;
@@ -148,9 +128,11 @@ bool parse(int argc, char** argv, Options& o) {
 int main(int argc, char** argv) {
     Options opt;
     if (!parse(argc, argv, opt)) {
-        std::fprintf(stderr, "usage: %s [--out DIR] [--frames N>=2] [--size WxH] [--dump-patches DIR]\n", argv[0]);
+        std::fprintf(stderr, "usage: %s [--out DIR] [--frames N>=2] [--size WxH] [--dump-patches DIR]\n"
+                             "       %s --window [--exit-after N] [--validate]\n", argv[0], argv[0]);
         return 2;
     }
+    if (opt.window) return shoulder::run_window(opt.exit_after, opt.validate);
     Result<headless::Device*> dev = headless::create_device({false});
     if (!dev) {
         std::fprintf(stderr, "shoulder: %s\n", dev.error().message.c_str());

@@ -42,6 +42,7 @@ struct SleeveDesc {
     int along = 3;    // rows along it, >= 2
     int fold_row = 1; // the seam is the ring between rows fold_row - 1 (lifts) and fold_row (tucks), 1..along-1
     float lift_ratio = 0.2f; // the seed's x : y = 5 : 1
+    bool seam_correction = true; // step 2's B = 2V - A; off, B stays where the body put it (no tuck)
     float max_fold = 2.0f;   // fold amount at drive 1, in units of |A - V|
     float fold_spread = 2.0f;
     // Skinning: weight top_weight at the shoulder-end ring rising smoothly to
