@@ -205,3 +205,19 @@ TEST(Sleeve, BadDescriptionsAndInputsAreErrors) {
     p.rotation_axis = glm::vec3(0.0f);
     EXPECT_FALSE(update_sleeve(s, p, 0.5));
 }
+
+TEST(Sleeve, WithoutTheSeamCorrectionNothingTucksUnder) {
+    // The tuck is the correction's doing: without b0 = -a0 the row below
+    // does not go back under the lifted row.
+    SleeveDesc d = sample_desc();
+    d.seam_correction = false;
+    Sleeve s = make_sleeve(d).value();
+    ASSERT_TRUE(update_sleeve(s, raised(180), 1.0));
+    EXPECT_LT(max_g1_error_degrees(s.network).value(), 0.01) << "still G1: connect_all planarises every vertex";
+    const glm::vec3 arm(0, 1, 0);
+    const Patch& p1 = s.network.patches[std::size_t(s.desc.around)];
+    const float seam_x = glm::dot(p1.at(0, 0), arm);
+    float trough = 1e9f;
+    for (int i = 0; i <= 200; ++i) trough = std::min(trough, glm::dot(evaluate(p1, 0.0f, float(i) / 200.0f).position, arm));
+    EXPECT_GE(trough, seam_x - 1e-4f);
+}
