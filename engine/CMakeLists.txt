@@ -7,6 +7,7 @@ add_library(gregfold_core
   src/connect.cpp
   src/evaluate.cpp
   src/fold.cpp
+  src/garment_builder.cpp
   src/measure.cpp
   src/network.cpp
   src/network_json.cpp

@@ -5,6 +5,7 @@ add_executable(gregfold_core_tests
   test_connect.cpp
   test_evaluate.cpp
   test_fold.cpp
+  test_garment_builder.cpp
   test_measure.cpp
   test_network.cpp
   test_network_json.cpp

@@ -245,6 +245,9 @@ Result<ConnectReport> connect_all(PatchNetwork& network, const ConnectPlan& plan
             for (int idx : kCornerEdgePoint[c % 4]) {
                 const dvec3 e(p.points[idx]);
                 const double off = glm::dot(e - v, normal);
+                // Already in the plane (to float rounding): leave the point bitwise
+                // as it is, so copies on edges that are not joined (creases) stay equal.
+                if (std::abs(off) <= 1e-6 * glm::length(e - v)) continue;
                 report.max_vertex_move = std::max(report.max_vertex_move, std::abs(off));
                 p.points[idx] = glm::vec3(e - off * normal);
             }

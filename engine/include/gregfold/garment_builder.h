@@ -1,0 +1,53 @@
+// gregfold/garment_builder.h: a garment's triangle mesh becomes a
+// watertight, G1 network of Gregory patches.
+//
+// 1. Positions are welded (bitwise-equal positions are one vertex).
+// 2. Triangle pairs are recombined into quads by a best-first matching on
+//    quality (planarity and how close the quad's angles are to 90 degrees;
+//    only convex quads). If every triangle pairs up the quads are kept as
+//    they are (a quad mesh exported as triangles comes back as its quads);
+//    otherwise every quad is split into 4 and every leftover triangle into 3
+//    at edge midpoints and face centres, so the result is all quads with no
+//    T-junctions.
+// 3. One patch per quad: corners on the vertices, edge points a third of the
+//    way along each edge in the vertex's tangent plane (the vertex normal:
+//    NORMAL when given, else the area-weighted face normal), so neighbours
+//    share identical boundary points. Along an open boundary the two
+//    boundary edge points of a vertex are made opposite, so the boundary
+//    curve is smooth. Where the mesh has split normals (a deliberate hard
+//    edge) the edge is kept as a crease: its points lie on the line where
+//    the two sides' tangent planes meet and it is not joined G1.
+// 4. connect_all makes every interior edge G1.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "gregfold/mesh.h"
+#include "gregfold/network.h"
+#include "gregfold/result.h"
+
+namespace gregfold {
+
+struct GarmentBuildReport {
+    std::size_t triangles = 0;
+    std::size_t quads_paired = 0;      // quads made from two triangles
+    std::size_t triangles_split = 0;   // leftover triangles split into 3 quads each
+    std::size_t quads_subdivided = 0;  // quads split into 4 because some triangle was left over
+    std::size_t patches = 0;
+    std::size_t boundary_edges = 0;    // open edges (neckline, hem, cuffs)
+    std::size_t non_manifold_edges = 0; // edges of three or more triangles: left unjoined
+    std::size_t crease_edges = 0;      // split-normal edges kept as creases
+    double max_g1_error_degrees = 0.0; // over the joined interior edges
+};
+
+struct GarmentBuild {
+    PatchNetwork network;
+    GarmentBuildReport report;
+};
+
+// Errors name the triangle or vertex at fault: out-of-range indices,
+// non-finite positions, degenerate triangles (a repeated vertex or zero area).
+Result<GarmentBuild> build_garment(const TriangleMesh& mesh);
+
+} // namespace gregfold

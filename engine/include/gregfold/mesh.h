@@ -1,0 +1,20 @@
+// gregfold/mesh.h: a triangle mesh, the plain data a garment arrives as
+// (from glTF or any other loader) before it becomes a patch network.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+namespace gregfold {
+
+struct TriangleMesh {
+    std::vector<glm::vec3> positions;     // required
+    std::vector<glm::vec3> normals;       // empty, or one per position
+    std::vector<glm::vec2> uvs;           // empty, or one per position
+    std::vector<std::uint32_t> indices;   // three per triangle, counter-clockwise seen from outside
+};
+
+} // namespace gregfold

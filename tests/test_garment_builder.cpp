@@ -1,0 +1,132 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include <glm/glm.hpp>
+
+#include <gregfold/garment_builder.h>
+
+using namespace gregfold;
+
+namespace {
+
+// An n x m grid of quads over a curved height field, each quad written as
+// two triangles (diagonals alternating, as exporters do).
+TriangleMesh curved_grid(int n, int m, bool with_normals) {
+    TriangleMesh mesh;
+    auto height = [](float x, float y) { return 0.3f * std::sin(0.8f * x) + 0.2f * std::cos(0.6f * y); };
+    for (int j = 0; j <= m; ++j) {
+        for (int i = 0; i <= n; ++i) {
+            const float x = float(i), y = float(j);
+            mesh.positions.push_back({x, y, height(x, y)});
+            if (with_normals) {
+                const float dx = 0.24f * std::cos(0.8f * x), dy = -0.12f * std::sin(0.6f * y);
+                mesh.normals.push_back(glm::normalize(glm::vec3(-dx, -dy, 1.0f)));
+            }
+        }
+    }
+    for (int j = 0; j < m; ++j) {
+        for (int i = 0; i < n; ++i) {
+            const std::uint32_t a = std::uint32_t(j * (n + 1) + i), b = a + 1, c = a + std::uint32_t(n) + 2, d = a + std::uint32_t(n) + 1;
+            if ((i + j) % 2 == 0) mesh.indices.insert(mesh.indices.end(), {a, b, c, a, c, d});
+            else mesh.indices.insert(mesh.indices.end(), {a, b, d, b, c, d});
+        }
+    }
+    return mesh;
+}
+
+bool shared_points_bitwise_equal(const PatchNetwork& net) {
+    for (const SharedEdge& e : net.edges) {
+        const EdgeIndices ia = edge_indices(e.ea), ib = edge_indices(e.eb);
+        for (int t = 0; t < 4; ++t) {
+            if (net.patches[e.a].points[ia.boundary[t]] != net.patches[e.b].points[ib.boundary[e.reversed ? 3 - t : t]]) return false;
+        }
+    }
+    return true;
+}
+
+} // namespace
+
+TEST(GarmentBuilder, QuadGridExportedAsTrianglesComesBackAsTheSameQuads) {
+    const TriangleMesh mesh = curved_grid(6, 4, false);
+    Result<GarmentBuild> b = build_garment(mesh);
+    ASSERT_TRUE(b) << b.error().message;
+    EXPECT_EQ(b.value().report.quads_paired, 24u);
+    EXPECT_EQ(b.value().report.triangles_split, 0u);
+    EXPECT_EQ(b.value().report.patches, 24u);
+    EXPECT_EQ(b.value().network.edges.size(), std::size_t(5 * 4 + 6 * 3));
+    EXPECT_EQ(b.value().report.boundary_edges, std::size_t(2 * 6 + 2 * 4));
+    // Every patch's corners are one of the grid's quads.
+    for (const Patch& p : b.value().network.patches) {
+        const glm::vec3 lo = glm::min(glm::min(p.at(0, 0), p.at(3, 0)), glm::min(p.at(0, 3), p.at(3, 3)));
+        const glm::vec3 hi = glm::max(glm::max(p.at(0, 0), p.at(3, 0)), glm::max(p.at(0, 3), p.at(3, 3)));
+        EXPECT_EQ(hi.x - lo.x, 1.0f);
+        EXPECT_EQ(hi.y - lo.y, 1.0f);
+    }
+}
+
+TEST(GarmentBuilder, CurvedGarmentIsG1OverEveryInteriorEdgeAndWatertight) {
+    for (bool normals : {false, true}) {
+        Result<GarmentBuild> b = build_garment(curved_grid(8, 6, normals));
+        ASSERT_TRUE(b) << b.error().message;
+        EXPECT_LT(b.value().report.max_g1_error_degrees, 0.01) << "normals " << normals;
+        EXPECT_TRUE(validate(b.value().network));
+        EXPECT_TRUE(shared_points_bitwise_equal(b.value().network));
+        std::printf("  8x6 curved grid (normals %s): %zu patches, max G1 error %.2e deg\n", normals ? "given" : "computed",
+                    b.value().report.patches, b.value().report.max_g1_error_degrees);
+    }
+}
+
+TEST(GarmentBuilder, LeftoverTrianglesMakeAllQuadsWithoutTJunctions) {
+    // A grid with one extra triangle fanning off its edge: it cannot pair.
+    TriangleMesh mesh = curved_grid(3, 3, false);
+    const std::uint32_t apex = std::uint32_t(mesh.positions.size());
+    mesh.positions.push_back({1.5f, -1.0f, 0.0f});
+    mesh.indices.insert(mesh.indices.end(), {0, apex, 1}); // below the grid's first edge, same winding
+    Result<GarmentBuild> b = build_garment(mesh);
+    ASSERT_TRUE(b) << b.error().message;
+    const GarmentBuildReport& r = b.value().report;
+    EXPECT_EQ(r.triangles_split, 1u);
+    EXPECT_EQ(r.quads_paired, 9u);
+    EXPECT_EQ(r.patches, 9u * 4u + 3u);
+    EXPECT_TRUE(validate(b.value().network));
+    EXPECT_TRUE(shared_points_bitwise_equal(b.value().network));
+    EXPECT_LT(r.max_g1_error_degrees, 0.01);
+}
+
+TEST(GarmentBuilder, SplitNormalsStayACrease) {
+    // Two quads meeting at a right angle, with split normals along the fold.
+    TriangleMesh mesh;
+    mesh.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1, 0, 0}, {1, 1, 0}, {1, 1, -1}, {1, 0, -1}};
+    mesh.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {1, 0, 0}, {1, 0, 0}, {1, 0, 0}, {1, 0, 0}};
+    mesh.indices = {0, 1, 2, 0, 2, 3, 4, 7, 6, 4, 6, 5};
+    Result<GarmentBuild> b = build_garment(mesh);
+    ASSERT_TRUE(b) << b.error().message;
+    EXPECT_EQ(b.value().report.crease_edges, 1u);
+    EXPECT_TRUE(b.value().network.edges.empty()) << "a crease is not joined";
+    // Still watertight along the crease: both patches hold the same curve.
+    const Patch &p = b.value().network.patches[0], &q = b.value().network.patches[1];
+    int shared = 0;
+    for (int k = 0; k < kPatchPoints; ++k) {
+        for (int l = 0; l < kPatchPoints; ++l) shared += p.points[k] == q.points[l];
+    }
+    EXPECT_GE(shared, 4) << "the crease's four boundary points are common";
+}
+
+TEST(GarmentBuilder, BadMeshesAreErrorsNamingTheProblem) {
+    TriangleMesh mesh = curved_grid(2, 2, false);
+    TriangleMesh bad = mesh;
+    bad.indices[4] = 999;
+    EXPECT_NE(build_garment(bad).error().message.find("triangle 1 index 999"), std::string::npos);
+    bad = mesh;
+    bad.positions[3].y = std::nanf("");
+    EXPECT_EQ(build_garment(bad).error().code, ErrorCode::non_finite);
+    bad = mesh;
+    bad.indices[2] = bad.indices[1];
+    EXPECT_NE(build_garment(bad).error().message.find("degenerate"), std::string::npos);
+    bad = mesh;
+    bad.indices.pop_back();
+    EXPECT_FALSE(build_garment(bad));
+    EXPECT_FALSE(build_garment(TriangleMesh{}));
+}
