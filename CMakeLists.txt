@@ -5,6 +5,7 @@ option(GREGFOLD_BUILD_TESTS "Build Gregfold's tests" ${PROJECT_IS_TOP_LEVEL})
 option(GREGFOLD_BUILD_SAMPLES "Build Gregfold's samples" ${PROJECT_IS_TOP_LEVEL})
 option(GREGFOLD_BUILD_BENCHMARKS "Build Gregfold's benchmarks (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
 option(GREGFOLD_BUILD_VULKAN "Build gregfold::vulkan (needs the Vulkan headers and loader, glslang)" ON)
+option(GREGFOLD_BUILD_GLTF "Build gregfold::gltf (needs tinygltf)" ON)
 option(GREGFOLD_INSTALL "Generate Gregfold's install rules" ${PROJECT_IS_TOP_LEVEL})
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

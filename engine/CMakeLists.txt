@@ -86,12 +86,26 @@ if(GREGFOLD_BUILD_VULKAN)
     PRIVATE $<BUILD_INTERFACE:gregfold_warnings>)
 endif()
 
+# gregfold::gltf: garment meshes from glTF files (adds tinygltf; the core
+# stays GLM-only).
+if(GREGFOLD_BUILD_GLTF)
+  find_package(TinyGLTF CONFIG REQUIRED)
+  add_library(gregfold_gltf src/gltf.cpp)
+  add_library(gregfold::gltf ALIAS gregfold_gltf)
+  set_target_properties(gregfold_gltf PROPERTIES EXPORT_NAME gltf POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION})
+  target_link_libraries(gregfold_gltf PUBLIC gregfold_core PRIVATE TinyGLTF::TinyGLTF $<BUILD_INTERFACE:gregfold_warnings>)
+endif()
+
 if(GREGFOLD_INSTALL)
   include(CMakePackageConfigHelpers)
   set(install_targets gregfold_core)
   if(GREGFOLD_BUILD_VULKAN)
     list(APPEND install_targets gregfold_vulkan)
   endif()
+  if(GREGFOLD_BUILD_GLTF)
+    list(APPEND install_targets gregfold_gltf)
+  endif()
+  set(GREGFOLD_WITH_GLTF ${GREGFOLD_BUILD_GLTF})
   set(GREGFOLD_WITH_VULKAN ${GREGFOLD_BUILD_VULKAN})
   install(TARGETS ${install_targets} EXPORT GregfoldTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -1,4 +1,7 @@
 add_subdirectory(g1_demo)
+if(TARGET gregfold_gltf)
+  add_subdirectory(import)
+endif()
 if(TARGET gregfold_headless)
   add_subdirectory(shoulder)
 endif()

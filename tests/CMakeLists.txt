@@ -98,3 +98,10 @@ endif()
 add_executable(gregfold_allocation_tests test_allocations.cpp)
 target_link_libraries(gregfold_allocation_tests PRIVATE gregfold::core gregfold_warnings GTest::gtest_main)
 gtest_discover_tests(gregfold_allocation_tests DISCOVERY_TIMEOUT 60)
+
+# glTF import: its own binary, so CI can also run it under the sanitizers.
+if(TARGET gregfold_gltf)
+  add_executable(gregfold_gltf_tests test_gltf.cpp)
+  target_link_libraries(gregfold_gltf_tests PRIVATE gregfold::gltf gregfold_warnings GTest::gtest_main)
+  gtest_discover_tests(gregfold_gltf_tests DISCOVERY_TIMEOUT 60)
+endif()

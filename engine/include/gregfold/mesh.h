@@ -7,6 +7,7 @@
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 namespace gregfold {
 
@@ -15,6 +16,9 @@ struct TriangleMesh {
     std::vector<glm::vec3> normals;       // empty, or one per position
     std::vector<glm::vec2> uvs;           // empty, or one per position
     std::vector<std::uint32_t> indices;   // three per triangle, counter-clockwise seen from outside
+    // Skinning, when the source has it: four joints and weights per position.
+    std::vector<glm::uvec4> joints;
+    std::vector<glm::vec4> weights;
 };
 
 } // namespace gregfold

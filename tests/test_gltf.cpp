@@ -1,0 +1,290 @@
+// glTF import: round trips, attributes, and bad input that must be a clear
+// error (never a crash). Every file is written by the test itself.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gregfold/garment_builder.h>
+#include <gregfold/gltf.h>
+
+using namespace gregfold;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path temp_dir() {
+    const fs::path d = fs::temp_directory_path() / "gregfold_gltf_tests";
+    fs::create_directories(d / "sub");
+    return d;
+}
+
+std::string base64(const std::vector<std::uint8_t>& data) {
+    static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (std::size_t i = 0; i < data.size(); i += 3) {
+        const std::uint32_t n = (std::uint32_t(data[i]) << 16) | (i + 1 < data.size() ? std::uint32_t(data[i + 1]) << 8 : 0) |
+                                (i + 2 < data.size() ? data[i + 2] : 0);
+        out += t[(n >> 18) & 63];
+        out += t[(n >> 12) & 63];
+        out += i + 1 < data.size() ? t[(n >> 6) & 63] : '=';
+        out += i + 2 < data.size() ? t[n & 63] : '=';
+    }
+    return out;
+}
+
+template <class T>
+void append(std::vector<std::uint8_t>& bin, const T& v) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
+    bin.insert(bin.end(), p, p + sizeof(T));
+}
+
+// A quad grid over a curved height field written as triangles: positions
+// (float3), then indices of `index_bytes` (1, 2 or 4; 0: no indices, the
+// triangles spelled out). JSON is built as text so tests can corrupt it.
+struct Asset {
+    std::string json;
+    std::vector<std::uint8_t> bin;
+};
+
+Asset grid_asset(int n, int m, int index_bytes, const std::string& buffer_uri, const std::string& node_extra = "") {
+    std::vector<glm::vec3> verts;
+    for (int j = 0; j <= m; ++j) {
+        for (int i = 0; i <= n; ++i) verts.push_back({float(i), float(j), 0.3f * std::sin(0.8f * float(i)) + 0.1f * float(j * j) * 0.2f});
+    }
+    std::vector<std::uint32_t> idx;
+    for (int j = 0; j < m; ++j) {
+        for (int i = 0; i < n; ++i) {
+            const std::uint32_t a = std::uint32_t(j * (n + 1) + i), b = a + 1, c = a + std::uint32_t(n) + 2, d = a + std::uint32_t(n) + 1;
+            idx.insert(idx.end(), {a, b, c, a, c, d});
+        }
+    }
+    Asset a;
+    std::size_t vcount = verts.size();
+    if (index_bytes == 0) { // unindexed: spell the triangles out
+        std::vector<glm::vec3> flat;
+        for (std::uint32_t i : idx) flat.push_back(verts[i]);
+        verts = flat;
+        vcount = verts.size();
+    }
+    for (const glm::vec3& v : verts) append(a.bin, v);
+    const std::size_t pos_bytes = a.bin.size();
+    for (std::uint32_t i : idx) {
+        if (index_bytes == 1) append(a.bin, std::uint8_t(i));
+        if (index_bytes == 2) append(a.bin, std::uint16_t(i));
+        if (index_bytes == 4) append(a.bin, i);
+    }
+    while (a.bin.size() % 4) a.bin.push_back(0);
+    const int ctype = index_bytes == 1 ? 5121 : index_bytes == 2 ? 5123 : 5125;
+    std::string views = "{\"buffer\":0,\"byteOffset\":0,\"byteLength\":" + std::to_string(pos_bytes) + "}";
+    std::string accessors = "{\"bufferView\":0,\"componentType\":5126,\"count\":" + std::to_string(vcount) +
+                            ",\"type\":\"VEC3\",\"min\":[0,0,-1],\"max\":[99,99,99]}";
+    std::string prim = "{\"attributes\":{\"POSITION\":0}";
+    if (index_bytes) {
+        views += ",{\"buffer\":0,\"byteOffset\":" + std::to_string(pos_bytes) + ",\"byteLength\":" +
+                 std::to_string(idx.size() * std::size_t(index_bytes)) + "}";
+        accessors += ",{\"bufferView\":1,\"componentType\":" + std::to_string(ctype) + ",\"count\":" +
+                     std::to_string(idx.size()) + ",\"type\":\"SCALAR\"}";
+        prim += ",\"indices\":1";
+    }
+    prim += "}";
+    const std::string uri = buffer_uri == "embedded" ? "data:application/octet-stream;base64," + base64(a.bin) : buffer_uri;
+    a.json = "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],"
+             "\"nodes\":[{\"mesh\":0" + node_extra + "}],"
+             "\"meshes\":[{\"name\":\"shirt\",\"primitives\":[" + prim + "]}],"
+             "\"buffers\":[{" + (uri.empty() ? std::string() : "\"uri\":\"" + uri + "\",") +
+             "\"byteLength\":" + std::to_string(a.bin.size()) + "}],"
+             "\"bufferViews\":[" + views + "],\"accessors\":[" + accessors + "]}";
+    return a;
+}
+
+void write(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary).write(s.data(), std::streamsize(s.size())); }
+void write(const fs::path& p, const std::vector<std::uint8_t>& s) {
+    std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(s.data()), std::streamsize(s.size()));
+}
+
+std::vector<std::uint8_t> glb(const Asset& a) {
+    std::string json = a.json;
+    while (json.size() % 4) json += ' ';
+    std::vector<std::uint8_t> out;
+    append(out, std::uint32_t(0x46546C67));
+    append(out, std::uint32_t(2));
+    append(out, std::uint32_t(12 + 8 + json.size() + 8 + a.bin.size()));
+    append(out, std::uint32_t(json.size()));
+    append(out, std::uint32_t(0x4E4F534A));
+    out.insert(out.end(), json.begin(), json.end());
+    append(out, std::uint32_t(a.bin.size()));
+    append(out, std::uint32_t(0x004E4942));
+    out.insert(out.end(), a.bin.begin(), a.bin.end());
+    return out;
+}
+
+fs::path write_gltf(const std::string& name, const Asset& a) {
+    const fs::path dir = temp_dir();
+    write(dir / (name + ".bin"), a.bin);
+    write(dir / (name + ".gltf"), a.json);
+    return dir / (name + ".gltf");
+}
+
+std::string load_error(const fs::path& p) {
+    Result<GltfMesh> r = load_gltf(p);
+    EXPECT_FALSE(r) << p;
+    return r ? std::string() : r.error().message;
+}
+
+} // namespace
+
+TEST(Gltf, QuadGridRoundTripsThroughGltfWithExternalBuffer) {
+    const fs::path p = write_gltf("grid", grid_asset(4, 3, 2, "grid.bin"));
+    Result<GltfMesh> m = load_gltf(p);
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_EQ(m.value().mesh.indices.size(), 4u * 3u * 6u);
+    Result<GarmentBuild> b = build_garment(m.value().mesh);
+    ASSERT_TRUE(b) << b.error().message;
+    EXPECT_EQ(b.value().report.quads_paired, 12u);
+    EXPECT_EQ(b.value().report.patches, 12u);
+    EXPECT_LT(b.value().report.max_g1_error_degrees, 0.01);
+}
+
+TEST(Gltf, GlbAndEmbeddedBuffersLoadTheSameTriangles) {
+    const Asset a = grid_asset(3, 2, 4, "");
+    const fs::path g = temp_dir() / "grid.glb";
+    write(g, glb(a));
+    const fs::path e = write_gltf("embedded", grid_asset(3, 2, 4, "embedded"));
+    Result<GltfMesh> mg = load_gltf(g), me = load_gltf(e);
+    ASSERT_TRUE(mg) << mg.error().message;
+    ASSERT_TRUE(me) << me.error().message;
+    EXPECT_EQ(mg.value().mesh.positions, me.value().mesh.positions);
+    EXPECT_EQ(mg.value().mesh.indices, me.value().mesh.indices);
+}
+
+TEST(Gltf, EveryIndexTypeAndNoIndices) {
+    std::size_t patches[4] = {};
+    int k = 0;
+    for (int bytes : {1, 2, 4, 0}) {
+        const fs::path p = write_gltf("idx" + std::to_string(bytes), grid_asset(3, 3, bytes, "idx" + std::to_string(bytes) + ".bin"));
+        Result<GltfMesh> m = load_gltf(p);
+        ASSERT_TRUE(m) << bytes << ": " << m.error().message;
+        Result<GarmentBuild> b = build_garment(m.value().mesh);
+        ASSERT_TRUE(b) << b.error().message;
+        patches[k++] = b.value().report.patches;
+    }
+    for (std::size_t p : patches) EXPECT_EQ(p, 9u) << "unindexed triangles weld back into the same grid";
+}
+
+TEST(Gltf, NodeTransformsAreApplied) {
+    const fs::path p = write_gltf("moved", grid_asset(2, 2, 2, "moved.bin", ",\"translation\":[10,0,0],\"scale\":[2,2,2]"));
+    Result<GltfMesh> m = load_gltf(p);
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_EQ(m.value().mesh.positions[1], glm::vec3(12.0f, 0.0f, 2.0f * 0.3f * std::sin(0.8f)));
+}
+
+TEST(Gltf, MissingAndTruncatedFilesAreErrors) {
+    EXPECT_NE(load_error(temp_dir() / "nope.gltf").find("no such file"), std::string::npos);
+    const Asset a = grid_asset(2, 2, 2, "");
+    std::vector<std::uint8_t> bytes = glb(a);
+    bytes.resize(bytes.size() / 2);
+    const fs::path t = temp_dir() / "truncated.glb";
+    write(t, bytes);
+    EXPECT_NE(load_error(t).find("bad GLB header"), std::string::npos);
+}
+
+TEST(Gltf, InvalidJsonAndBadGlbHeaderAreErrors) {
+    const fs::path j = temp_dir() / "broken.gltf";
+    write(j, std::string("{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [ {"));
+    EXPECT_NE(load_error(j).find("broken.gltf"), std::string::npos);
+    std::vector<std::uint8_t> bytes = glb(grid_asset(2, 2, 2, ""));
+    bytes[4] = 7; // version 7
+    const fs::path h = temp_dir() / "version.glb";
+    write(h, bytes);
+    EXPECT_NE(load_error(h).find("version 7"), std::string::npos);
+    const fs::path tiny = temp_dir() / "tiny.glb";
+    write(tiny, std::string("glTF"));
+    EXPECT_NE(load_error(tiny).find("bad GLB header"), std::string::npos);
+}
+
+TEST(Gltf, AccessorPastItsBufferIsAnError) {
+    Asset a = grid_asset(2, 2, 2, "past.bin");
+    const std::string from = "\"count\":9,\"type\":\"VEC3\"";
+    ASSERT_NE(a.json.find(from), std::string::npos);
+    a.json.replace(a.json.find(from), from.size(), "\"count\":90,\"type\":\"VEC3\"");
+    const std::string e = load_error(write_gltf("past", a));
+    EXPECT_NE(e.find("accessor 0"), std::string::npos) << e;
+}
+
+TEST(Gltf, IndexOutOfRangeNamesTheIndex) {
+    Asset a = grid_asset(2, 2, 2, "range.bin");
+    const std::size_t first_index = 9 * 12;
+    a.bin[first_index + 2] = 200; // the second index becomes 200
+    const std::string e = load_error(write_gltf("range", a));
+    EXPECT_NE(e.find("index 1 = 200 is out of range"), std::string::npos) << e;
+}
+
+TEST(Gltf, NonFinitePositionNamesTheElement) {
+    Asset a = grid_asset(2, 2, 2, "nan.bin");
+    const float nan = std::nanf("");
+    std::memcpy(&a.bin[4 * 12 + 4], &nan, 4); // element 4, y
+    const std::string e = load_error(write_gltf("nan", a));
+    EXPECT_NE(e.find("element 4 is not finite"), std::string::npos) << e;
+}
+
+TEST(Gltf, DegenerateTrianglesAreErrorsOfTheBuilder) {
+    Asset a = grid_asset(2, 2, 2, "degenerate.bin");
+    a.bin[9 * 12 + 2] = a.bin[9 * 12 + 0]; // second index = first
+    a.bin[9 * 12 + 3] = a.bin[9 * 12 + 1];
+    Result<GltfMesh> m = load_gltf(write_gltf("degenerate", a));
+    ASSERT_TRUE(m);
+    Result<GarmentBuild> b = build_garment(m.value().mesh);
+    ASSERT_FALSE(b);
+    EXPECT_NE(b.error().message.find("triangle 0"), std::string::npos) << b.error().message;
+}
+
+TEST(Gltf, NonTriangleModesAreErrors) {
+    Asset a = grid_asset(2, 2, 2, "lines.bin");
+    a.json.replace(a.json.find("\"indices\":1"), 11, "\"indices\":1,\"mode\":1");
+    EXPECT_NE(load_error(write_gltf("lines", a)).find("mode 1 is not triangles"), std::string::npos);
+}
+
+TEST(Gltf, ExternalUriOutsideTheFolderIsRefused) {
+    const Asset a = grid_asset(2, 2, 2, "../outside.bin");
+    write(temp_dir().parent_path() / "outside.bin", a.bin);
+    const fs::path p = temp_dir() / "sub" / "escape.gltf";
+    write(p, a.json);
+    write(temp_dir() / "sub" / "escape.bin", a.bin);
+    const std::string e = load_error(p);
+    EXPECT_NE(e.find("outside the file's folder"), std::string::npos) << e;
+}
+
+TEST(Gltf, HugeCountsAreRefusedBeforeAllocating) {
+    Asset a = grid_asset(2, 2, 2, "huge.bin");
+    const std::string from = "\"count\":9,\"type\":\"VEC3\"";
+    a.json.replace(a.json.find(from), from.size(), "\"count\":4000000000,\"type\":\"VEC3\"");
+    const std::string e = load_error(write_gltf("huge", a));
+    EXPECT_NE(e.find("over the limit"), std::string::npos) << e;
+}
+
+TEST(Gltf, NamedMeshOnlyAndMissingName) {
+    const fs::path p = write_gltf("named", grid_asset(2, 2, 2, "named.bin"));
+    GltfOptions o;
+    o.mesh = "shirt";
+    EXPECT_TRUE(load_gltf(p, o));
+    o.mesh = "trousers";
+    Result<GltfMesh> r = load_gltf(p, o);
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("no mesh named 'trousers'"), std::string::npos);
+}
+
+TEST(Gltf, EveryTruncationOfAGlbFailsCleanly) {
+    const std::vector<std::uint8_t> full = glb(grid_asset(2, 1, 2, ""));
+    const fs::path p = temp_dir() / "cut.glb";
+    int accepted = 0;
+    for (std::size_t cut = 0; cut < full.size(); cut += 7) {
+        write(p, std::vector<std::uint8_t>(full.begin(), full.begin() + std::ptrdiff_t(cut)));
+        accepted += load_gltf(p).ok() ? 1 : 0;
+    }
+    EXPECT_EQ(accepted, 0);
+}
