@@ -55,6 +55,11 @@ if(GREGFOLD_BUILD_VULKAN)
   if(EXISTS /usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
     list(APPEND vulkan_env "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json")
   endif()
+  if(TARGET gregfold_gltf)
+    target_link_libraries(gregfold_vulkan_tests PRIVATE gregfold::gltf)
+    target_compile_definitions(gregfold_vulkan_tests PRIVATE GREGFOLD_HAVE_GLTF=1
+      GREGFOLD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  endif()
   gtest_discover_tests(gregfold_vulkan_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${vulkan_env}" TIMEOUT 600)
 endif()
 
@@ -104,4 +109,17 @@ if(TARGET gregfold_gltf)
   add_executable(gregfold_gltf_tests test_gltf.cpp)
   target_link_libraries(gregfold_gltf_tests PRIVATE gregfold::gltf gregfold_warnings GTest::gtest_main)
   gtest_discover_tests(gregfold_gltf_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# The gregfold-import tool: a summary for a good file, exit 1 and a message for a bad one.
+if(TARGET gregfold-import)
+  add_test(NAME Tools.ImportWritesNetworkAndSummary
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:gregfold-import> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/curved_grid.gltf
+            -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/curved_grid.json -DEXPECT_EXIT=0
+            "-DEXPECT_TEXT=patches 12, joined edges 17.*max G1 error over interior edges 0\\.00"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_import_cli.cmake)
+  add_test(NAME Tools.ImportOfAMissingFileFailsClearly
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:gregfold-import> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/missing.glb
+            -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/missing.json -DEXPECT_EXIT=1 "-DEXPECT_TEXT=missing.glb: no such file"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_import_cli.cmake)
 endif()

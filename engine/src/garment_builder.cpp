@@ -60,7 +60,7 @@ struct EdgeUse {
 
 } // namespace
 
-Result<GarmentBuild> build_garment(const TriangleMesh& mesh) {
+Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildOptions& options) {
     GarmentBuild out;
     GarmentBuildReport& rep = out.report;
     if (mesh.indices.size() % 3 != 0) {
@@ -360,9 +360,11 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh) {
     // 4. G1 across every joined edge.
     Result<ConnectReport> connected = connect_all(out.network);
     if (!connected) return Error{connected.error().code, "build_garment: " + connected.error().message};
-    Result<double> g1 = max_g1_error_degrees(out.network);
-    if (!g1) return Error{g1.error().code, "build_garment: " + g1.error().message};
-    rep.max_g1_error_degrees = g1.value();
+    if (options.measure_g1) {
+        Result<double> g1 = max_g1_error_degrees(out.network);
+        if (!g1) return Error{g1.error().code, "build_garment: " + g1.error().message};
+        rep.max_g1_error_degrees = g1.value();
+    }
     return out;
 }
 

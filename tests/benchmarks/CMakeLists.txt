@@ -40,3 +40,8 @@ endif()
 
 add_executable(gregfold_bench_sleeve bench_sleeve.cpp)
 target_link_libraries(gregfold_bench_sleeve PRIVATE gregfold::core gregfold_warnings benchmark::benchmark)
+
+if(TARGET gregfold_gltf)
+  add_executable(gregfold_bench_import bench_import.cpp)
+  target_link_libraries(gregfold_bench_import PRIVATE gregfold::gltf gregfold_warnings benchmark::benchmark)
+endif()

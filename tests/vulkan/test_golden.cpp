@@ -13,6 +13,10 @@
 #include <random>
 
 #include <gregfold/network.h>
+#ifdef GREGFOLD_HAVE_GLTF
+#include <gregfold/garment_builder.h>
+#include <gregfold/gltf.h>
+#endif
 #include <gregfold/sleeve.h>
 
 #include "../test_util.h"
@@ -206,3 +210,17 @@ TEST_F(Golden, OutlinedSleeveFold) {
     EXPECT_GT(double(dark), 0.9 * double(changed));
     compare_with_golden("outlined_sleeve_fold", inked);
 }
+
+#ifdef GREGFOLD_HAVE_GLTF
+// A garment imported from glTF (tests/data/curved_grid.gltf), as patches.
+TEST_F(Golden, ImportedGarment) {
+    Result<GltfMesh> m = load_gltf(std::filesystem::path(GREGFOLD_TEST_DATA_DIR) / "curved_grid.gltf");
+    ASSERT_TRUE(m) << m.error().message;
+    Result<GarmentBuild> b = build_garment(m.value().mesh);
+    ASSERT_TRUE(b) << b.error().message;
+    vk::DrawSettings s = camera({2.0f, -3.0f, 5.0f});
+    s.view_proj = test::view_projection({2.0f, -3.0f, 5.0f}, {2.0f, 1.5f, 0.0f}, 45.0f, float(kW) / float(kH));
+    s.outline = true;
+    compare_with_golden("imported_garment", render_scene(b.value().network.patches, s));
+}
+#endif

@@ -38,7 +38,13 @@ struct GarmentBuildReport {
     std::size_t boundary_edges = 0;    // open edges (neckline, hem, cuffs)
     std::size_t non_manifold_edges = 0; // edges of three or more triangles: left unjoined
     std::size_t crease_edges = 0;      // split-normal edges kept as creases
-    double max_g1_error_degrees = 0.0; // over the joined interior edges
+    double max_g1_error_degrees = 0.0; // over the joined interior edges (when measured)
+};
+
+struct GarmentBuildOptions {
+    // Measure max_g1_error_degrees (101 points an edge, in double): most of
+    // the time of a large build; the network is G1 either way.
+    bool measure_g1 = true;
 };
 
 struct GarmentBuild {
@@ -48,6 +54,6 @@ struct GarmentBuild {
 
 // Errors name the triangle or vertex at fault: out-of-range indices,
 // non-finite positions, degenerate triangles (a repeated vertex or zero area).
-Result<GarmentBuild> build_garment(const TriangleMesh& mesh);
+Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildOptions& options = {});
 
 } // namespace gregfold

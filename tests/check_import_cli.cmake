@@ -1,0 +1,10 @@
+# Runs gregfold-import and checks its exit code and output.
+#   TOOL, INPUT, OUTPUT, EXPECT_EXIT (0 or 1), EXPECT_TEXT (a regex)
+execute_process(COMMAND ${TOOL} ${INPUT} --out ${OUTPUT} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL EXPECT_EXIT)
+  message(FATAL_ERROR "exit ${rc}, expected ${EXPECT_EXIT}\n${out}${err}")
+endif()
+if(NOT "${out}${err}" MATCHES "${EXPECT_TEXT}")
+  message(FATAL_ERROR "output does not match '${EXPECT_TEXT}':\n${out}${err}")
+endif()
+message(STATUS "${out}${err}")
