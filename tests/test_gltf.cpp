@@ -288,3 +288,43 @@ TEST(Gltf, EveryTruncationOfAGlbFailsCleanly) {
     }
     EXPECT_EQ(accepted, 0);
 }
+
+TEST(Gltf, SkinJointsWeightsAndBindMatricesAreKept) {
+    // The grid with JOINTS_0 (u8 x4), WEIGHTS_0 (float x4) and a two-joint skin.
+    Asset a = grid_asset(1, 1, 2, "skin.bin");
+    const std::size_t base = a.bin.size();
+    for (int v = 0; v < 4; ++v) {
+        for (std::uint8_t j : {std::uint8_t(0), std::uint8_t(1), std::uint8_t(0), std::uint8_t(0)}) a.bin.push_back(j);
+    }
+    const std::size_t weights_at = a.bin.size();
+    for (int v = 0; v < 4; ++v) {
+        for (float w : {0.25f * float(v), 1.0f - 0.25f * float(v), 0.0f, 0.0f}) append(a.bin, w);
+    }
+    const std::size_t ibm_at = a.bin.size();
+    for (int j = 0; j < 2; ++j) {
+        for (int k = 0; k < 16; ++k) append(a.bin, float(k % 5 == 0 ? 1.0f : 0.0f) + (k == 12 ? float(j + 1) : 0.0f));
+    }
+    auto replace = [&](const std::string& from, const std::string& to) {
+        ASSERT_NE(a.json.find(from), std::string::npos) << from;
+        a.json.replace(a.json.find(from), from.size(), to);
+    };
+    replace("\"attributes\":{\"POSITION\":0}", "\"attributes\":{\"POSITION\":0,\"JOINTS_0\":2,\"WEIGHTS_0\":3}");
+    replace("\"nodes\":[{\"mesh\":0}]", "\"nodes\":[{\"mesh\":0,\"skin\":0},{\"name\":\"shoulder\"},{\"name\":\"elbow\"}]");
+    replace("\"meshes\"", "\"skins\":[{\"joints\":[1,2],\"inverseBindMatrices\":4}],\"meshes\"");
+    replace("\"byteLength\":" + std::to_string(base) + "}],\"bufferViews\"",
+            "\"byteLength\":" + std::to_string(a.bin.size()) + "}],\"bufferViews\"");
+    replace("],\"accessors\":[", ",{\"buffer\":0,\"byteOffset\":" + std::to_string(base) + ",\"byteLength\":16}"
+            ",{\"buffer\":0,\"byteOffset\":" + std::to_string(weights_at) + ",\"byteLength\":64}"
+            ",{\"buffer\":0,\"byteOffset\":" + std::to_string(ibm_at) + ",\"byteLength\":128}],\"accessors\":[");
+    replace("\"type\":\"SCALAR\"}]", "\"type\":\"SCALAR\"},{\"bufferView\":2,\"componentType\":5121,\"count\":4,\"type\":\"VEC4\"},"
+            "{\"bufferView\":3,\"componentType\":5126,\"count\":4,\"type\":\"VEC4\"},"
+            "{\"bufferView\":4,\"componentType\":5126,\"count\":2,\"type\":\"MAT4\"}]");
+    Result<GltfMesh> m = load_gltf(write_gltf("skin", a));
+    ASSERT_TRUE(m) << m.error().message;
+    ASSERT_EQ(m.value().mesh.joints.size(), 4u);
+    EXPECT_EQ(m.value().mesh.joints[2], glm::uvec4(0, 1, 0, 0));
+    EXPECT_EQ(m.value().mesh.weights[3], glm::vec4(0.75f, 0.25f, 0.0f, 0.0f));
+    ASSERT_EQ(m.value().skin.joint_names.size(), 2u);
+    EXPECT_EQ(m.value().skin.joint_names[1], "elbow");
+    EXPECT_EQ(m.value().skin.inverse_bind[1][3], glm::vec4(2.0f, 0.0f, 0.0f, 1.0f)) << "translation column of joint 1";
+}

@@ -99,6 +99,7 @@ int component_size(int type) {
 
 int component_count(int type) {
     switch (type) {
+    case TINYGLTF_TYPE_MAT4: return 16;
     case TINYGLTF_TYPE_SCALAR: return 1;
     case TINYGLTF_TYPE_VEC2: return 2;
     case TINYGLTF_TYPE_VEC3: return 3;
@@ -183,14 +184,17 @@ struct Reader {
                                   std::to_string(options.max_elements));
         }
         const std::size_t element = std::size_t(csize) * std::size_t(ccount);
-        std::vector<glm::dvec4> out(acc.count, glm::dvec4(0.0));
+        // Up to four doubles an element; a MAT4 takes four (its columns).
+        const std::size_t slots = ccount == 16 ? 4 : 1;
+        std::vector<glm::dvec4> out(acc.count * slots, glm::dvec4(0.0));
         if (acc.bufferView >= 0) {
             std::size_t stride = 0;
             Result<const unsigned char*> base = view_data(acc.bufferView, acc.byteOffset, acc.count, element, stride, where);
             if (!base) return base.error();
             for (std::size_t i = 0; i < acc.count; ++i) {
                 for (int c = 0; c < ccount; ++c) {
-                    out[i][c] = read_component(base.value() + i * stride + std::size_t(c * csize), acc.componentType, acc.normalized);
+                    out[i * slots + std::size_t(c / 4)][c % 4] =
+                        read_component(base.value() + i * stride + std::size_t(c * csize), acc.componentType, acc.normalized);
                 }
             }
         }
@@ -215,7 +219,7 @@ struct Reader {
                                           " is out of range (" + std::to_string(acc.count) + " elements)");
                 }
                 for (int c = 0; c < ccount; ++c) {
-                    out[std::size_t(target)][c] =
+                    out[std::size_t(target) * slots + std::size_t(c / 4)][c % 4] =
                         read_component(val.value() + s * vstride + std::size_t(c * csize), acc.componentType, acc.normalized);
                 }
             }
@@ -329,6 +333,10 @@ Result<GltfMesh> load_gltf(const fs::path& path, const GltfOptions& options) {
         }
         const auto position = prim.attributes.find("POSITION");
         if (position == prim.attributes.end()) return fail(path, where + " has no POSITION");
+        if (position->second < 0 || std::size_t(position->second) >= model.accessors.size() ||
+            model.accessors[std::size_t(position->second)].type != TINYGLTF_TYPE_VEC3) {
+            return fail(path, where + " POSITION: accessor " + std::to_string(position->second) + " is missing or not VEC3");
+        }
         Result<std::vector<glm::dvec4>> p = reader.read(position->second, where + " POSITION");
         if (!p) return p.error();
         const std::size_t base = mesh.positions.size();
@@ -349,13 +357,17 @@ Result<GltfMesh> load_gltf(const fs::path& path, const GltfOptions& options) {
         auto attribute = [&](const char* name, int comps, auto&& store) -> Result<bool> {
             const auto it = prim.attributes.find(name);
             if (it == prim.attributes.end()) return false;
+            if (it->second < 0 || std::size_t(it->second) >= model.accessors.size() ||
+                component_count(model.accessors[std::size_t(it->second)].type) != comps) {
+                return fail(path, where + " " + name + ": accessor " + std::to_string(it->second) + " is missing or not " +
+                                      std::to_string(comps) + " components");
+            }
             Result<std::vector<glm::dvec4>> a = reader.read(it->second, where + " " + name);
             if (!a) return a.error();
             if (a.value().size() != n) {
                 return fail(path, where + " " + name + " has " + std::to_string(a.value().size()) + " elements for " +
                                       std::to_string(n) + " positions");
             }
-            (void)comps;
             for (const glm::dvec4& v : a.value()) store(v);
             return true;
         };
@@ -461,8 +473,20 @@ Result<GltfMesh> load_gltf(const fs::path& path, const GltfOptions& options) {
         }
         out.skin.inverse_bind.assign(skin.joints.size(), glm::mat4(1.0f));
         if (skin.inverseBindMatrices >= 0) {
-            // TODO: read the MAT4 accessor; until then the joints come with identity bind matrices.
-            out.warnings.push_back("skin " + std::to_string(skin_used) + ": inverseBindMatrices not read (identity used)");
+            const std::string where = "skin " + std::to_string(skin_used) + " inverseBindMatrices";
+            if (model.accessors.size() <= std::size_t(skin.inverseBindMatrices) ||
+                model.accessors[std::size_t(skin.inverseBindMatrices)].type != TINYGLTF_TYPE_MAT4) {
+                return fail(path, where + " is not a MAT4 accessor");
+            }
+            Result<std::vector<glm::dvec4>> ibm = reader.read(skin.inverseBindMatrices, where);
+            if (!ibm) return ibm.error();
+            if (ibm.value().size() != 4 * skin.joints.size()) {
+                return fail(path, where + " has " + std::to_string(ibm.value().size() / 4) + " matrices for " +
+                                      std::to_string(skin.joints.size()) + " joints");
+            }
+            for (std::size_t j = 0; j < skin.joints.size(); ++j) {
+                for (int c = 0; c < 4; ++c) out.skin.inverse_bind[j][c] = glm::vec4(ibm.value()[4 * j + std::size_t(c)]);
+            }
         }
     }
     return out;

@@ -27,7 +27,7 @@ struct GltfOptions {
 
 struct GltfSkinInfo {
     std::vector<std::string> joint_names;   // of the first skin used by an imported node
-    std::vector<glm::mat4> inverse_bind;    // one per joint; identity for now (the MAT4 accessor is not read yet)
+    std::vector<glm::mat4> inverse_bind;    // one per joint (identity when the file gives none)
 };
 
 struct GltfMesh {
