@@ -10,6 +10,7 @@ add_library(gregfold_core
   src/garment_builder.cpp
   src/measure.cpp
   src/network.cpp
+  src/network_fold.cpp
   src/network_json.cpp
   src/patch.cpp
   src/result.cpp

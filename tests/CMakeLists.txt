@@ -9,6 +9,7 @@ add_executable(gregfold_core_tests
   test_measure.cpp
   test_network.cpp
   test_network_json.cpp
+  test_network_fold.cpp
   test_patch.cpp
   test_sleeve.cpp
 )

@@ -1,0 +1,67 @@
+// gregfold/network_fold.h: the fold on any patch network, such as an
+// imported garment's: the seed's method (spec section 4) along a seam that
+// is a chain of shared edges, each seam vertex treated in its own frame as
+// gregfold/sleeve.h does for its ring.
+//
+// At each seam vertex V, with A the lifting side's crossing point (the edge
+// point next to V on the crossing edge of the lifting side) and B the
+// tucking side's: A moves by t |A - V| (d + lift_ratio n) from where it is
+// before the fold, d the unit cross-seam tangent from the lifting side into
+// the tucking side, n the surface normal; then B = 2V - A (the seam
+// correction). t = max_fold * drive * weight(V). Every copy of A and B (the
+// patches on both sides of each crossing edge) moves alike, so the network
+// stays watertight. Call connect_all afterwards (a plan made once serves
+// every frame).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "gregfold/network.h"
+#include "gregfold/result.h"
+
+namespace gregfold {
+
+struct FoldWeight {
+    glm::vec3 position; // a seam vertex, exactly (bitwise) as in the network
+    float weight;       // its share of the fold, 0..1
+};
+
+struct NetworkFoldDesc {
+    std::vector<std::uint32_t> seam;  // indices into network.edges, a chain or a ring
+    glm::vec3 lift_side{0, 1, 0};     // of each seam edge's two patches, the one whose centre lies further this way lifts
+    std::vector<FoldWeight> weights;  // seam vertices not listed get weight 1
+    float lift_ratio = 0.2f;          // the seed's 5 : 1
+    float max_fold = 2.0f;            // fold amount at drive 1, in units of |A - V|
+};
+
+struct PointRef {
+    std::uint32_t patch;
+    std::uint8_t point; // canonical index
+};
+
+struct NetworkFold {
+    struct Vertex {
+        PointRef v;                  // the seam vertex
+        PointRef ring_prev, ring_next; // seam edge points on either side (for the seam tangent); equal at a chain's end
+        std::vector<PointRef> a, b;  // copies of A (lifting side) and B (tucking side)
+        float weight = 1.0f;
+    };
+    std::vector<Vertex> vertices;
+    float lift_ratio = 0.2f;
+    float max_fold = 2.0f;
+};
+
+// Finds the seam vertices and the copies of their crossing points. Errors
+// name the seam edge at fault (out of range, not a chain, a vertex without
+// crossing points on one side).
+Result<NetworkFold> make_network_fold(const PatchNetwork& network, const NetworkFoldDesc& desc);
+
+// Steps 1-2 of the fold on the network's current points (drive clamped to
+// [0, 1]); then connect_all. Allocates nothing.
+Status apply_fold(PatchNetwork& network, const NetworkFold& fold, double drive);
+
+} // namespace gregfold
