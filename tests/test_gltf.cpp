@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <gregfold/garment_builder.h>
+#include <gregfold/evaluate.h>
 #include <gregfold/gltf.h>
 
 using namespace gregfold;
@@ -327,4 +328,48 @@ TEST(Gltf, SkinJointsWeightsAndBindMatricesAreKept) {
     ASSERT_EQ(m.value().skin.joint_names.size(), 2u);
     EXPECT_EQ(m.value().skin.joint_names[1], "elbow");
     EXPECT_EQ(m.value().skin.inverse_bind[1][3], glm::vec4(2.0f, 0.0f, 0.0f, 1.0f)) << "translation column of joint 1";
+}
+
+TEST(Gltf, FoldWeightsMarkTheSeamAndTheFoldRunsOnTheImportedGarment) {
+    // A 4 x 3 grid with _FOLD = 1 along the row y = 1 (a seam across it).
+    Asset a = grid_asset(4, 3, 2, "fold.bin");
+    const std::size_t base = a.bin.size();
+    for (int j = 0; j <= 3; ++j) {
+        for (int i = 0; i <= 4; ++i) append(a.bin, j == 1 ? 1.0f : 0.0f);
+    }
+    auto replace = [&](const std::string& from, const std::string& to) {
+        ASSERT_NE(a.json.find(from), std::string::npos) << from;
+        a.json.replace(a.json.find(from), from.size(), to);
+    };
+    replace("\"attributes\":{\"POSITION\":0}", "\"attributes\":{\"POSITION\":0,\"_FOLD\":2}");
+    replace("\"byteLength\":" + std::to_string(base) + "}],\"bufferViews\"", "\"byteLength\":" + std::to_string(a.bin.size()) + "}],\"bufferViews\"");
+    replace("],\"accessors\":[", ",{\"buffer\":0,\"byteOffset\":" + std::to_string(base) + ",\"byteLength\":80}],\"accessors\":[");
+    replace("\"type\":\"SCALAR\"}]", "\"type\":\"SCALAR\"},{\"bufferView\":2,\"componentType\":5126,\"count\":20,\"type\":\"SCALAR\"}]");
+    Result<GltfMesh> m = load_gltf(write_gltf("fold", a));
+    ASSERT_TRUE(m) << m.error().message;
+    ASSERT_EQ(m.value().mesh.fold.size(), 20u);
+    Result<GarmentBuild> b = build_garment(m.value().mesh);
+    ASSERT_TRUE(b) << b.error().message;
+    NetworkFoldDesc desc = b.value().fold;
+    EXPECT_EQ(desc.seam.size(), 4u) << "the four edges along y = 1";
+    desc.lift_side = {0.0f, -1.0f, 0.0f}; // the row below the seam lifts
+    Result<NetworkFold> fold = make_network_fold(b.value().network, desc);
+    ASSERT_TRUE(fold) << fold.error().message;
+    EXPECT_EQ(fold.value().vertices.size(), 5u);
+    PatchNetwork net = b.value().network;
+    ASSERT_TRUE(apply_fold(net, fold.value(), 1.0));
+    ASSERT_TRUE(connect_all(net));
+    EXPECT_LT(max_g1_error_degrees(net).value(), 0.01);
+    // The lifted row (its corners at y <= 1) overhangs the seam line y = 1.
+    float peak = -1e9f;
+    int lifted = 0;
+    for (const Patch& p : net.patches) {
+        if (std::max({p.at(0, 0).y, p.at(3, 0).y, p.at(0, 3).y, p.at(3, 3).y}) > 1.0f) continue;
+        ++lifted;
+        for (int i = 0; i <= 20; ++i) {
+            for (int j = 0; j <= 20; ++j) peak = std::max(peak, evaluate(p, float(i) / 20.0f, float(j) / 20.0f).position.y);
+        }
+    }
+    EXPECT_EQ(lifted, 4);
+    EXPECT_GT(peak, 1.05f);
 }

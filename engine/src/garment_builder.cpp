@@ -75,6 +75,10 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
     rep.triangles = mesh.indices.size() / 3;
     if (rep.triangles == 0) return Error{ErrorCode::invalid_argument, "build_garment: the mesh has no triangles"};
 
+    if (!mesh.fold.empty() && mesh.fold.size() != mesh.positions.size()) {
+        return Error{ErrorCode::invalid_argument, "build_garment: " + std::to_string(mesh.fold.size()) + " fold weights for " +
+                                                      std::to_string(mesh.positions.size()) + " positions"};
+    }
     // 1. Weld bitwise-equal positions.
     std::vector<glm::vec3> pos;
     std::vector<std::uint32_t> weld(mesh.positions.size());
@@ -360,6 +364,42 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
     // 4. G1 across every joined edge.
     Result<ConnectReport> connected = connect_all(out.network);
     if (!connected) return Error{connected.error().code, "build_garment: " + connected.error().message};
+    // The fold seam the weights mark.
+    if (!mesh.fold.empty()) {
+        std::vector<float> weight(pos.size(), 0.0f); // subdivision's new vertices stay at 0
+        for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+            weight[weld[i]] = std::max(weight[weld[i]], std::isfinite(mesh.fold[i]) ? std::clamp(mesh.fold[i], 0.0f, 1.0f) : 0.0f);
+        }
+        auto bits = [](const glm::vec3& p) {
+            std::uint32_t b[3];
+            std::memcpy(b, &p, sizeof(b));
+            return (std::uint64_t(b[0]) * 73856093u) ^ (std::uint64_t(b[1]) * 19349663u) ^ (std::uint64_t(b[2]) * 83492791u);
+        };
+        std::unordered_multimap<std::uint64_t, std::uint32_t> by_position;
+        for (std::uint32_t v = 0; v < pos.size(); ++v) by_position.emplace(bits(pos[v]), v);
+        auto weight_at = [&](const glm::vec3& p) {
+            const auto range = by_position.equal_range(bits(p));
+            for (auto it = range.first; it != range.second; ++it) {
+                if (pos[it->second] == p) return weight[it->second];
+            }
+            return 0.0f;
+        };
+        for (std::uint32_t e = 0; e < out.network.edges.size(); ++e) {
+            const SharedEdge& se = out.network.edges[e];
+            const EdgeIndices idx = edge_indices(se.ea);
+            const glm::vec3 p0 = out.network.patches[se.a].points[idx.boundary[0]];
+            const glm::vec3 p3 = out.network.patches[se.a].points[idx.boundary[3]];
+            const float w0 = weight_at(p0), w3 = weight_at(p3);
+            if (w0 > 0.0f && w3 > 0.0f) {
+                out.fold.seam.push_back(e);
+                for (auto [p, w] : {std::pair{p0, w0}, std::pair{p3, w3}}) {
+                    bool known = false;
+                    for (const FoldWeight& fw : out.fold.weights) known = known || fw.position == p;
+                    if (!known) out.fold.weights.push_back({p, w});
+                }
+            }
+        }
+    }
     if (options.measure_g1) {
         Result<double> g1 = max_g1_error_degrees(out.network);
         if (!g1) return Error{g1.error().code, "build_garment: " + g1.error().message};

@@ -322,6 +322,8 @@ Result<GltfMesh> load_gltf(const fs::path& path, const GltfOptions& options) {
     std::vector<glm::vec2> uvs;
     std::vector<glm::uvec4> joints;
     std::vector<glm::vec4> weights;
+    std::vector<float> fold;
+    bool any_fold = false;
     int skin_used = -1;
 
     auto add_primitive = [&](const tinygltf::Mesh& m, std::size_t pi, const glm::mat4& world) -> Status {
@@ -379,6 +381,10 @@ Result<GltfMesh> load_gltf(const fs::path& path, const GltfOptions& options) {
         if (!has_n) return has_n.error();
         Result<bool> has_uv = attribute("TEXCOORD_0", 2, [&](const glm::dvec4& v) { uvs.push_back(glm::vec2(float(v.x), float(v.y))); });
         if (!has_uv) return has_uv.error();
+        Result<bool> has_fold = attribute("_FOLD", 1, [&](const glm::dvec4& v) { fold.push_back(float(v.x)); });
+        if (!has_fold) return has_fold.error();
+        any_fold = any_fold || has_fold.value();
+        if (!has_fold.value()) fold.resize(mesh.positions.size(), 0.0f);
         Result<bool> has_j = attribute("JOINTS_0", 4, [&](const glm::dvec4& v) { joints.push_back(glm::uvec4(v)); });
         if (!has_j) return has_j.error();
         Result<bool> has_w = attribute("WEIGHTS_0", 4, [&](const glm::dvec4& v) { weights.push_back(glm::vec4(v)); });
@@ -460,6 +466,7 @@ Result<GltfMesh> load_gltf(const fs::path& path, const GltfOptions& options) {
         return fail(path, options.mesh.empty() ? "no mesh primitives in the default scene"
                                                : "no mesh named '" + options.mesh + "' in the default scene");
     }
+    if (any_fold) mesh.fold = std::move(fold);
     if (all_normals) mesh.normals = std::move(normals);
     if (all_uvs) mesh.uvs = std::move(uvs);
     if (all_skin) {

@@ -25,6 +25,7 @@
 
 #include "gregfold/mesh.h"
 #include "gregfold/network.h"
+#include "gregfold/network_fold.h"
 #include "gregfold/result.h"
 
 namespace gregfold {
@@ -50,6 +51,11 @@ struct GarmentBuildOptions {
 struct GarmentBuild {
     PatchNetwork network;
     GarmentBuildReport report;
+    // The fold seam the mesh's fold weights mark (TriangleMesh::fold): every
+    // joined edge whose two vertices have a weight above 0, with those
+    // weights; empty without fold weights. Ready for make_network_fold (set
+    // lift_side to the side that should lift; +y by default).
+    NetworkFoldDesc fold;
 };
 
 // Errors name the triangle or vertex at fault: out-of-range indices,

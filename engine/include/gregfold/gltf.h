@@ -40,7 +40,12 @@ struct GltfMesh {
 // Loads the triangles of every mesh primitive reachable from the default
 // scene (or of the named mesh), with node transforms applied. POSITION is
 // required; NORMAL, TEXCOORD_0, JOINTS_0 and WEIGHTS_0 are used when present
-// on every primitive. Indices of any component type, or none; byte strides;
+// on every primitive.
+//
+// Marking folds: a custom vertex attribute `_FOLD` (SCALAR, float or
+// normalized integer) paints a fold weight 0..1 per vertex (0 where a
+// primitive has none); the edges between two painted vertices form the fold
+// seam (GarmentBuild::fold), each vertex's weight its share of the fold. Indices of any component type, or none; byte strides;
 // sparse accessors. Primitive modes other than triangles are errors.
 // External URIs must stay inside the file's folder.
 Result<GltfMesh> load_gltf(const std::filesystem::path& path, const GltfOptions& options = {});

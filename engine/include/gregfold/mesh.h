@@ -19,6 +19,9 @@ struct TriangleMesh {
     // Skinning, when the source has it: four joints and weights per position.
     std::vector<glm::uvec4> joints;
     std::vector<glm::vec4> weights;
+    // Where folds go, painted by the artist: a weight 0..1 per position (the
+    // glTF attribute _FOLD). Empty when not given.
+    std::vector<float> fold;
 };
 
 } // namespace gregfold
