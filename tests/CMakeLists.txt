@@ -86,6 +86,13 @@ if(TARGET shoulder)
   add_test(NAME Samples.ShoulderDumpsAreNetworkJson
     COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_BINARY_DIR}/shoulder_out -P ${CMAKE_CURRENT_SOURCE_DIR}/check_shoulder_output.cmake)
   set_tests_properties(Samples.ShoulderDumpsAreNetworkJson PROPERTIES DEPENDS Samples.ShoulderRunsHeadless)
+  # With a garment imported from glTF, its fold seam painted with _FOLD.
+  add_test(NAME Samples.ShoulderWearsAnImportedGarment
+    COMMAND ${CMAKE_COMMAND} -E env ${vulkan_env}
+            $<TARGET_FILE:shoulder> --frames 6 --size 160x100 --garment ${PROJECT_SOURCE_DIR}/samples/shoulder/sleeve.gltf
+            --out ${CMAKE_CURRENT_BINARY_DIR}/shoulder_garment_out)
+  set_tests_properties(Samples.ShoulderWearsAnImportedGarment PROPERTIES
+    PASS_REGULAR_EXPRESSION "6 seam edges from _FOLD.*over the motion: max G1 error 0\\.00")
   # The window mode, presenting through a swapchain to a virtual X server,
   # validation on (any message fails it).
   find_program(GREGFOLD_XVFB_RUN xvfb-run)

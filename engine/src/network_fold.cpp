@@ -75,6 +75,21 @@ Result<NetworkFold> make_network_fold(const PatchNetwork& net, const NetworkFold
             v.b.push_back({tp, std::uint8_t(ti.inner[tend])});
         }
     }
+    // Every copy of each A and B: the patches beyond the seam's ends share
+    // the crossing edges too.
+    std::map<Key, std::vector<PointRef>> copies;
+    for (std::uint32_t p = 0; p < net.patches.size(); ++p) {
+        for (int k = 0; k < kPatchPoints; ++k) {
+            const bool boundary = k < 16 && (k % 4 == 0 || k % 4 == 3 || k < 4 || k >= 12);
+            if (boundary) copies[key_of(net.patches[p].points[std::size_t(k)])].push_back({p, std::uint8_t(k)});
+        }
+    }
+    for (NetworkFold::Vertex& v : fold.vertices) {
+        for (std::vector<PointRef>* list : {&v.a, &v.b}) {
+            const PointRef first = list->front();
+            *list = copies[key_of(net.patches[first.patch].points[first.point])];
+        }
+    }
     return fold;
 }
 

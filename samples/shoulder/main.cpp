@@ -8,7 +8,7 @@
 // the shoulder: the upper row lifts and overhangs, the row below tucks in
 // under it, deepest on the outer side of the arm (gregfold/sleeve.h).
 //
-//   shoulder [--out DIR] [--frames N] [--size WxH] [--dump-patches DIR]
+//   shoulder [--out DIR] [--frames N] [--size WxH] [--dump-patches DIR] [--garment FILE]
 //   shoulder --window [--exit-after N] [--validate]      (see window.cpp)
 //
 // Writes DIR/frames/frame_NNN.png, DIR/contact_sheet.png (the fold forming
@@ -32,6 +32,8 @@
 #include <gregfold/measure.h>
 #include <gregfold/network.h>
 #include <gregfold/network_json.h>
+#include <gregfold/garment_builder.h>
+#include <gregfold/gltf.h>
 #include <gregfold/sleeve.h>
 #include <gregfold/vulkan/renderer.h>
 
@@ -53,6 +55,7 @@ struct Options {
     bool validate = false;
     std::filesystem::path out = "out/shoulder";
     std::filesystem::path dump;
+    std::filesystem::path garment; // --garment: a glTF garment instead of the built-in sleeve
     int frames = 24;
     std::uint32_t width = 640, height = 400;
 };
@@ -103,6 +106,10 @@ bool parse(int argc, char** argv, Options& o) {
             const char* v = next();
             if (!v) return false;
             o.out = v;
+        } else if (a == "--garment") {
+            const char* v = next();
+            if (!v) return false;
+            o.garment = v;
         } else if (a == "--dump-patches") {
             const char* v = next();
             if (!v) return false;
@@ -128,7 +135,7 @@ bool parse(int argc, char** argv, Options& o) {
 int main(int argc, char** argv) {
     Options opt;
     if (!parse(argc, argv, opt)) {
-        std::fprintf(stderr, "usage: %s [--out DIR] [--frames N>=2] [--size WxH] [--dump-patches DIR]\n"
+        std::fprintf(stderr, "usage: %s [--out DIR] [--frames N>=2] [--size WxH] [--dump-patches DIR] [--garment FILE.gltf|.glb]\n"
                              "       %s --window [--exit-after N] [--validate]\n", argv[0], argv[0]);
         return 2;
     }
@@ -163,7 +170,39 @@ int main(int argc, char** argv) {
         return 1;
     }
     Sleeve sleeve = std::move(made.value());
-    const double rest_area = total_area(sleeve.network);
+    ImportedGarment imported;
+    const bool use_import = !opt.garment.empty();
+    if (use_import) {
+        Result<GltfMesh> mesh = load_gltf(opt.garment);
+        if (!mesh) {
+            std::fprintf(stderr, "shoulder: %s\n", mesh.error().message.c_str());
+            return 1;
+        }
+        Result<GarmentBuild> built = build_garment(mesh.value().mesh);
+        if (!built) {
+            std::fprintf(stderr, "shoulder: %s: %s\n", opt.garment.string().c_str(), built.error().message.c_str());
+            return 1;
+        }
+        imported.rest = built.value().network;
+        imported.network = imported.rest;
+        imported.plan = make_connect_plan(imported.network).value();
+        NetworkFoldDesc fold = built.value().fold;
+        fold.lift_side = -sleeve_desc().axis; // the row nearer the shoulder lifts
+        if (!fold.seam.empty()) {
+            Result<NetworkFold> f = make_network_fold(imported.rest, fold);
+            if (!f) {
+                std::fprintf(stderr, "shoulder: %s: %s\n", opt.garment.string().c_str(), f.error().message.c_str());
+                return 1;
+            }
+            imported.fold = std::move(f.value());
+            imported.folds = true;
+        }
+        std::printf("shoulder: garment %s: %zu patches, %s\n", opt.garment.string().c_str(), imported.rest.patches.size(),
+                    imported.folds ? (std::to_string(fold.seam.size()) + " seam edges from _FOLD").c_str()
+                                   : "no _FOLD seam (it follows the arm without folding)");
+    }
+    PatchNetwork& garment = use_import ? imported.network : sleeve.network;
+    const double rest_area = total_area(use_import ? imported.rest : sleeve.network);
     std::error_code ec;
     std::filesystem::create_directories(opt.out / "frames", ec);
     if (!opt.dump.empty()) std::filesystem::create_directories(opt.dump, ec);
@@ -207,6 +246,17 @@ int main(int argc, char** argv) {
     double worst_g1 = 0.0, worst_drift = 0.0;
     auto update = [&](double raise, double& update_us) {
         const Clock::time_point u0 = Clock::now();
+        if (use_import) {
+            const Status ok = update_imported(imported, raise);
+            update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
+            if (!ok) {
+                std::fprintf(stderr, "shoulder: %s\n", ok.error().message.c_str());
+                std::exit(1);
+            }
+            SleeveUpdate u;
+            u.fold_amount = imported.folds ? double(imported.fold.max_fold) * raise / 180.0 : 0.0;
+            return u;
+        }
         Result<SleeveUpdate> u = update_sleeve(sleeve, pose_of(raise), raise / 180.0);
         update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
         if (!u) {
@@ -220,7 +270,7 @@ int main(int argc, char** argv) {
         const double raise = 90.0 * (1.0 - std::cos(2.0 * std::numbers::pi * f / (opt.frames - 1)));
         double update_us = 0.0;
         const SleeveUpdate u = update(raise, update_us);
-        const PatchNetwork& net = sleeve.network;
+        const PatchNetwork& net = garment;
         const double g1 = max_g1_error_degrees(net).value();
         const double drift = 100.0 * (total_area(net) - rest_area) / rest_area;
         worst_g1 = std::max(worst_g1, g1);
@@ -255,7 +305,7 @@ int main(int argc, char** argv) {
         double us = 0.0;
         update(raise, us);
         headless::Image img;
-        render(sleeve.network, raise, close_eye, close_look, vk::Shading::cel, &img);
+        render(garment, raise, close_eye, close_look, vk::Shading::cel, &img);
         tiles.push_back(std::move(img));
     }
     if (Status s = headless::write_png(opt.out / "contact_sheet.png", contact_sheet(tiles, 4)); !s) {

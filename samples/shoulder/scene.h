@@ -6,6 +6,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <gregfold/network_fold.h>
 #include <gregfold/sleeve.h>
 
 #include "shapes.h"
@@ -45,6 +46,43 @@ inline ArmPose pose_of(double raise_deg) {
     p.rotation_axis = {0.0f, 0.0f, 1.0f};
     p.angle = float(glm::radians(raise_deg));
     return p;
+}
+
+// A garment imported from glTF (shoulder --garment): it follows the arm the
+// way the built-in sleeve does (each control point turned about the joint by
+// a weight that grows down the arm) and folds along the seam its _FOLD
+// weights mark (gregfold/network_fold.h), the row nearer the shoulder
+// lifting. No area step: the drift is reported.
+struct ImportedGarment {
+    PatchNetwork rest, network;
+    ConnectPlan plan;
+    NetworkFold fold;
+    bool folds = false;
+};
+
+inline float skin_weight(const glm::vec3& p) {
+    const SleeveDesc d = sleeve_desc();
+    const float down = glm::dot(p - d.top_center, d.axis) / d.skin_blend_length;
+    const float x = std::clamp(down, 0.0f, 1.0f);
+    return d.skin_top_weight + (1.0f - d.skin_top_weight) * x * x * (3.0f - 2.0f * x);
+}
+
+inline Status update_imported(ImportedGarment& g, double raise_deg) {
+    const float angle = float(glm::radians(raise_deg));
+    for (std::size_t p = 0; p < g.rest.patches.size(); ++p) {
+        for (int k = 0; k < kPatchPoints; ++k) {
+            const glm::vec3 q = g.rest.patches[p].points[std::size_t(k)] - kShoulderJoint;
+            const float a = skin_weight(g.rest.patches[p].points[std::size_t(k)]) * angle;
+            const float c = std::cos(a), s = std::sin(a);
+            g.network.patches[p].points[std::size_t(k)] = kShoulderJoint + glm::vec3(c * q.x - s * q.y, s * q.x + c * q.y, q.z);
+        }
+    }
+    if (g.folds) {
+        if (Status s = apply_fold(g.network, g.fold, raise_deg / 180.0); !s) return s;
+    }
+    Result<ConnectReport> r = connect_all(g.network, g.plan);
+    if (!r) return r.error();
+    return {};
 }
 
 // The window mode (window.cpp): orbit camera, keys for the arm and the views.
