@@ -36,29 +36,40 @@ struct Sandbox {
     std::string violation; // the first refused URI, for the error message
 };
 
+// Relative paths are the file's folder's, never the process's working directory.
+fs::path resolve(const fs::path& root, const std::string& p) {
+    const fs::path path(p);
+    return path.is_absolute() ? path : root / path;
+}
+
+// The folder itself (an empty URI) counts as inside: it is simply not a file.
 bool inside(const fs::path& root, const fs::path& p) {
     std::error_code ec;
     const fs::path canon = fs::weakly_canonical(p, ec);
     if (ec) return false;
-    const std::string r = root.string(), c = canon.string();
+    std::string r = root.string(), c = canon.string();
+    while (c.size() > 1 && c.back() == '/') c.pop_back();
+    if (c == r) return true;
     return c.size() > r.size() && c.compare(0, r.size(), r) == 0 && (c[r.size()] == '/' || r.back() == '/');
 }
 
 bool sandbox_exists(const std::string& path, void* user) {
     auto* box = static_cast<Sandbox*>(user);
-    if (!inside(box->root, path)) {
+    const fs::path full = resolve(box->root, path);
+    if (!inside(box->root, full)) {
         if (box->violation.empty()) box->violation = "external URI '" + path + "' points outside the file's folder";
         return false;
     }
     std::error_code ec;
-    return fs::is_regular_file(path, ec);
+    return fs::is_regular_file(full, ec);
 }
 
 std::string sandbox_expand(const std::string& path, void*) { return path; }
 
-bool sandbox_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+bool sandbox_read(std::vector<unsigned char>* out, std::string* err, const std::string& relative, void* user) {
     auto* box = static_cast<Sandbox*>(user);
-    if (!inside(box->root, path)) {
+    const std::string path = resolve(box->root, relative).string();
+    if (!inside(box->root, path) || !fs::is_regular_file(path)) {
         if (box->violation.empty()) box->violation = "external URI '" + path + "' points outside the file's folder";
         if (err) *err = box->violation;
         return false;
