@@ -130,3 +130,48 @@ TEST(GarmentBuilder, BadMeshesAreErrorsNamingTheProblem) {
     EXPECT_FALSE(build_garment(bad));
     EXPECT_FALSE(build_garment(TriangleMesh{}));
 }
+
+TEST(GarmentBuilder, NonManifoldEdgesAreReportedAndLeftUnjoined) {
+    // Three quads (six triangles) around one edge, like pages of a book.
+    TriangleMesh mesh;
+    mesh.positions = {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, 1, 0}, {0, 0, 1}, {0, 1, 1}};
+    mesh.indices = {0, 2, 3, 0, 3, 1, 4, 0, 1, 4, 1, 5, 6, 0, 1, 6, 1, 7};
+    Result<GarmentBuild> b = build_garment(mesh);
+    ASSERT_TRUE(b) << b.error().message;
+    EXPECT_GE(b.value().report.non_manifold_edges, 1u);
+    EXPECT_TRUE(validate(b.value().network));
+}
+
+TEST(GarmentBuilder, OpenBoundariesAreSmoothAlongTheBoundary) {
+    // At each boundary vertex between two boundary edges, the two boundary
+    // curves leave in opposite directions: the hem is G1 along itself.
+    Result<GarmentBuild> b = build_garment(curved_grid(5, 4, false));
+    ASSERT_TRUE(b);
+    const PatchNetwork& net = b.value().network;
+    int checked = 0;
+    for (std::size_t p = 0; p < net.patches.size(); ++p) {
+        for (std::size_t q = 0; q < net.patches.size(); ++q) {
+            if (p == q) continue;
+            for (Edge ep : {Edge::u0, Edge::u1, Edge::v0, Edge::v1}) {
+                for (Edge eq : {Edge::u0, Edge::u1, Edge::v0, Edge::v1}) {
+                    const CubicBezier cp = boundary_curve(net.patches[p], ep), cq = boundary_curve(net.patches[q], eq);
+                    for (int ip : {0, 3}) {
+                        for (int iq : {0, 3}) {
+                            if (cp.points[ip] != cq.points[iq]) continue;
+                            const glm::vec3 tp = cp.points[ip == 0 ? 1 : 2] - cp.points[ip];
+                            const glm::vec3 tq = cq.points[iq == 0 ? 1 : 2] - cq.points[iq];
+                            // Only pairs of edges lying on the boundary and continuing each other.
+                            const glm::vec3 far_p = cp.points[3 - ip], far_q = cq.points[3 - iq];
+                            if (far_p == far_q) continue;
+                            const bool on_hem = cp.points[ip].y == 0.0f && far_p.y == 0.0f && far_q.y == 0.0f;
+                            if (!on_hem) continue;
+                            EXPECT_LT(glm::length(glm::normalize(tp) + glm::normalize(tq)), 1e-5f);
+                            ++checked;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_GT(checked, 4);
+}

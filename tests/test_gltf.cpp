@@ -373,3 +373,58 @@ TEST(Gltf, FoldWeightsMarkTheSeamAndTheFoldRunsOnTheImportedGarment) {
     EXPECT_EQ(lifted, 4);
     EXPECT_GT(peak, 1.05f);
 }
+
+TEST(Gltf, InterleavedAttributesWithAByteStride) {
+    // POSITION and NORMAL interleaved in one view, byteStride 24.
+    Asset a = grid_asset(2, 2, 2, "stride.bin");
+    const std::size_t positions = 9;
+    std::vector<std::uint8_t> inter;
+    for (std::size_t v = 0; v < positions; ++v) {
+        inter.insert(inter.end(), a.bin.begin() + std::ptrdiff_t(12 * v), a.bin.begin() + std::ptrdiff_t(12 * v + 12));
+        append(inter, glm::vec3(0.0f, 0.0f, 1.0f));
+    }
+    const std::vector<std::uint8_t> tail(a.bin.begin() + std::ptrdiff_t(12 * positions), a.bin.end());
+    a.bin = inter;
+    a.bin.insert(a.bin.end(), tail.begin(), tail.end());
+    auto replace = [&](const std::string& from, const std::string& to) {
+        ASSERT_NE(a.json.find(from), std::string::npos) << from;
+        a.json.replace(a.json.find(from), from.size(), to);
+    };
+    replace("{\"buffer\":0,\"byteOffset\":0,\"byteLength\":108}", "{\"buffer\":0,\"byteOffset\":0,\"byteLength\":216,\"byteStride\":24}");
+    replace("{\"buffer\":0,\"byteOffset\":108,", "{\"buffer\":0,\"byteOffset\":216,");
+    replace("\"attributes\":{\"POSITION\":0}", "\"attributes\":{\"POSITION\":0,\"NORMAL\":2}");
+    replace("\"byteLength\":" + std::to_string(tail.size() + 108) + "}],\"bufferViews\"", "\"byteLength\":" + std::to_string(a.bin.size()) + "}],\"bufferViews\"");
+    replace("\"type\":\"SCALAR\"}]", "\"type\":\"SCALAR\"},{\"bufferView\":0,\"byteOffset\":12,\"componentType\":5126,\"count\":9,\"type\":\"VEC3\"}]");
+    Result<GltfMesh> m = load_gltf(write_gltf("stride", a));
+    ASSERT_TRUE(m) << m.error().message;
+    const Result<GltfMesh> plain = load_gltf(write_gltf("plain", grid_asset(2, 2, 2, "plain.bin")));
+    EXPECT_EQ(m.value().mesh.positions, plain.value().mesh.positions);
+    ASSERT_EQ(m.value().mesh.normals.size(), 9u);
+    EXPECT_EQ(m.value().mesh.normals[4], glm::vec3(0.0f, 0.0f, 1.0f));
+}
+
+TEST(Gltf, SparseAccessorsOverrideTheirBase) {
+    // Vertex 4's position replaced through a sparse accessor.
+    Asset a = grid_asset(2, 2, 2, "sparse.bin");
+    const std::size_t at = a.bin.size();
+    append(a.bin, std::uint16_t(4));
+    append(a.bin, std::uint16_t(0));
+    append(a.bin, glm::vec3(1.0f, 1.0f, 5.0f));
+    auto replace = [&](const std::string& from, const std::string& to) {
+        ASSERT_NE(a.json.find(from), std::string::npos) << from;
+        a.json.replace(a.json.find(from), from.size(), to);
+    };
+    replace("\"byteLength\":" + std::to_string(at) + "}],\"bufferViews\"", "\"byteLength\":" + std::to_string(a.bin.size()) + "}],\"bufferViews\"");
+    replace("],\"accessors\":[", ",{\"buffer\":0,\"byteOffset\":" + std::to_string(at) + ",\"byteLength\":2},{\"buffer\":0,\"byteOffset\":" +
+                                     std::to_string(at + 4) + ",\"byteLength\":12}],\"accessors\":[");
+    replace("\"min\":[0,0,-1],\"max\":[99,99,99]}", "\"min\":[0,0,-1],\"max\":[99,99,99],\"sparse\":{\"count\":1,"
+            "\"indices\":{\"bufferView\":2,\"componentType\":5123},\"values\":{\"bufferView\":3}}}");
+    Result<GltfMesh> m = load_gltf(write_gltf("sparse", a));
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_EQ(m.value().mesh.positions[4], glm::vec3(1.0f, 1.0f, 5.0f));
+    EXPECT_EQ(m.value().mesh.positions[3].x, 0.0f);
+    // A sparse index past the count is an error naming it.
+    a.bin[at] = 77;
+    const std::string e = load_error(write_gltf("sparse", a)); // the JSON names sparse.bin
+    EXPECT_NE(e.find("sparse index 0 = 77 is out of range"), std::string::npos) << e;
+}
