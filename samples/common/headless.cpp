@@ -417,6 +417,15 @@ Status render(Device& d, Target& t, const glm::vec4& clear, const std::function<
     return submitted;
 }
 
+Result<vk::Renderer*> create_renderer_for(const Device& device, const Target& target) {
+    vk::RendererCreateInfo info;
+    info.context = device.context();
+    info.features = device.features;
+    info.color_format = target.color_format;
+    info.depth_format = target.depth_format;
+    return vk::create_renderer(info);
+}
+
 glm::mat4 view_projection(const glm::vec3& eye, const glm::vec3& target, float fov_deg, float aspect, float near_plane,
                           float far_plane) {
     glm::mat4 proj = glm::perspective(glm::radians(fov_deg), aspect, near_plane, far_plane);

@@ -20,6 +20,7 @@
 
 #include <gregfold/result.h>
 #include <gregfold/vulkan/context.h>
+#include <gregfold/vulkan/renderer.h>
 
 namespace gregfold::headless {
 
@@ -86,6 +87,10 @@ struct Buffer {
 };
 Result<Buffer> create_buffer(Device& device, VkDeviceSize size, VkBufferUsageFlags usage);
 void destroy_buffer(Device& device, Buffer& buffer);
+
+struct Target;
+// A gregfold renderer for this device and an offscreen target's formats.
+Result<vk::Renderer*> create_renderer_for(const Device& device, const Target& target);
 
 // A camera at `eye` looking at `target` (y up), projected into Vulkan clip
 // space (y down, depth 0..1), as gregfold::vk::DrawSettings::view_proj wants.

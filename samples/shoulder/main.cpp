@@ -148,12 +148,7 @@ int main(int argc, char** argv) {
     headless::Device& d = *dev.value();
     const std::uint32_t W = opt.width, H = opt.height;
     headless::Target* target = headless::create_target(d, W, H).value();
-    vk::RendererCreateInfo ri;
-    ri.context = d.context();
-    ri.features = d.features;
-    ri.color_format = target->color_format;
-    ri.depth_format = target->depth_format;
-    Result<vk::Renderer*> renderer = vk::create_renderer(ri);
+    Result<vk::Renderer*> renderer = headless::create_renderer_for(d, *target);
     if (!renderer) {
         std::fprintf(stderr, "shoulder: %s\n", renderer.error().message.c_str());
         return 1;

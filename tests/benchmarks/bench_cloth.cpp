@@ -312,12 +312,7 @@ headless::Image render_pair(headless::Device& d, const GregoryRun& g, const Clot
     // The two garments side by side (the cloth 7 units to the right), at one arm angle.
     const std::uint32_t W = 480, H = 360;
     headless::Target* t = headless::create_target(d, W, H).value();
-    vk::RendererCreateInfo ri;
-    ri.context = d.context();
-    ri.features = d.features;
-    ri.color_format = t->color_format;
-    ri.depth_format = t->depth_format;
-    vk::Renderer* r = vk::create_renderer(ri).value();
+    vk::Renderer* r = headless::create_renderer_for(d, *t).value();
     vk::PatchBuffer* pb = vk::create_patch_buffer(d.context(), {64, 1}).value();
     (void)vk::upload(*pb, 0, g.sleeve.network.patches);
     headless::MeshRenderer host = headless::create_mesh_renderer(d, t->color_format, t->depth_format).value();

@@ -90,12 +90,7 @@ int main(int argc, char** argv) {
     headless::Device& d = *dev.value();
     const std::uint32_t W = 1280, H = 720;
     headless::Target* target = headless::create_target(d, W, H).value();
-    vk::RendererCreateInfo ri;
-    ri.context = d.context();
-    ri.features = d.features;
-    ri.color_format = target->color_format;
-    ri.depth_format = target->depth_format;
-    vk::Renderer* renderer = vk::create_renderer(ri).value();
+    vk::Renderer* renderer = headless::create_renderer_for(d, *target).value();
     headless::MeshRenderer mesh_renderer = headless::create_mesh_renderer(d, target->color_format, target->depth_format).value();
 
     std::printf("device: %s, %ux%u, median of frames within ~%.1f s per path\n", d.name.c_str(), W, H, seconds);

@@ -157,12 +157,19 @@ TEST_F(Golden, WireframeAndCage) {
 }
 
 // The sleeve's fold at three drive values (the arm at 0, 90 and 180 degrees).
-TEST_F(Golden, SleeveFoldAtThreeDrives) {
+namespace {
+// The shoulder sample's sleeve.
+Sleeve sample_sleeve() {
     SleeveDesc d;
     d.radius = 1.05f;
     d.length = 4.2f;
     d.skin_blend_length = 2.8f;
-    Sleeve sleeve = make_sleeve(d).value();
+    return make_sleeve(d).value();
+}
+} // namespace
+
+TEST_F(Golden, SleeveFoldAtThreeDrives) {
+    Sleeve sleeve = sample_sleeve();
     for (double raise : {0.0, 90.0, 180.0}) {
         ArmPose pose;
         pose.angle = float(raise * 3.14159265358979 / 180.0);
@@ -183,11 +190,7 @@ TEST_F(Golden, SleeveFoldAtThreeDrives) {
 
 // Ink lines on the silhouettes, the fold's lip among them.
 TEST_F(Golden, OutlinedSleeveFold) {
-    SleeveDesc d;
-    d.radius = 1.05f;
-    d.length = 4.2f;
-    d.skin_blend_length = 2.8f;
-    Sleeve sleeve = make_sleeve(d).value();
+    Sleeve sleeve = sample_sleeve();
     ArmPose pose;
     pose.angle = 3.14159265f;
     ASSERT_TRUE(update_sleeve(sleeve, pose, 1.0));
