@@ -14,6 +14,7 @@ add_library(gregfold_core
   src/network_json.cpp
   src/patch.cpp
   src/result.cpp
+  src/skinning.cpp
   src/sleeve.cpp
 )
 add_library(gregfold::core ALIAS gregfold_core)

@@ -92,7 +92,7 @@ if(TARGET shoulder)
             $<TARGET_FILE:shoulder> --frames 6 --size 160x100 --garment ${PROJECT_SOURCE_DIR}/samples/shoulder/sleeve.gltf
             --out ${CMAKE_CURRENT_BINARY_DIR}/shoulder_garment_out)
   set_tests_properties(Samples.ShoulderWearsAnImportedGarment PROPERTIES
-    PASS_REGULAR_EXPRESSION "6 seam edges from _FOLD.*over the motion: max G1 error 0\\.00")
+    PASS_REGULAR_EXPRESSION "6 seam edges from _FOLD, 2 skin joints drive the cage.*over the motion: max G1 error 0\\.00")
   # The window mode, presenting through a swapchain to a virtual X server,
   # validation on (any message fails it).
   find_program(GREGFOLD_XVFB_RUN xvfb-run)

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include <glm/glm.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include <gregfold/garment_builder.h>
 
@@ -174,4 +175,41 @@ TEST(GarmentBuilder, OpenBoundariesAreSmoothAlongTheBoundary) {
         }
     }
     EXPECT_GT(checked, 4);
+}
+
+TEST(GarmentBuilder, SkinReachesEveryControlPointAndFollowsTheJoints) {
+    // Joint 0 on the left half, joint 1 on the right, blended in the middle column.
+    TriangleMesh mesh = curved_grid(2, 2, false);
+    for (const glm::vec3& p : mesh.positions) {
+        const float w1 = p.x / 2.0f;
+        mesh.joints.push_back(glm::uvec4(0, 1, 0, 0));
+        mesh.weights.push_back(glm::vec4(1.0f - w1, w1, 0.0f, 0.0f));
+    }
+    Result<GarmentBuild> b = build_garment(mesh);
+    ASSERT_TRUE(b) << b.error().message;
+    const GarmentBuild& g = b.value();
+    ASSERT_EQ(g.skin.size(), g.network.patches.size() * kPatchPoints);
+    // Identity joints leave the cage where it is (to float rounding of the blend).
+    std::vector<Patch> out(g.network.patches.size());
+    const glm::mat4 identity(1.0f);
+    const std::vector<glm::mat4> rest_joints{identity, identity};
+    ASSERT_TRUE(skin_points(g.network.patches, g.skin, rest_joints, out));
+    for (std::size_t p = 0; p < out.size(); ++p) {
+        for (int k = 0; k < kPatchPoints; ++k) {
+            EXPECT_LT(glm::length(out[p].points[std::size_t(k)] - g.network.patches[p].points[std::size_t(k)]), 1e-6f);
+        }
+    }
+    // Joint 1 moved up by 1: each point moves by its joint-1 weight, x / 2 on this grid.
+    const std::vector<glm::mat4> lifted{identity, glm::translate(identity, glm::vec3(0, 0, 1))};
+    ASSERT_TRUE(skin_points(g.network.patches, g.skin, lifted, out));
+    for (std::size_t p = 0; p < out.size(); ++p) {
+        for (int k = 0; k < kPatchPoints; ++k) {
+            const glm::vec3 rest = g.network.patches[p].points[std::size_t(k)];
+            EXPECT_NEAR(out[p].points[std::size_t(k)].z - rest.z, rest.x / 2.0f, 0.2f) << "patch " << p << " point " << k;
+        }
+        // Corners exactly: a corner's skin is its vertex's.
+        EXPECT_NEAR(out[p].at(0, 0).z - g.network.patches[p].at(0, 0).z, g.network.patches[p].at(0, 0).x / 2.0f, 1e-5f);
+    }
+    const std::vector<glm::mat4> too_few{identity};
+    EXPECT_FALSE(skin_points(g.network.patches, g.skin, too_few, out));
 }

@@ -58,6 +58,45 @@ struct EdgeUse {
     int local; // edge local from v[local] to v[local + 1]
 };
 
+// A skin as joint -> weight, blended freely and cut to four at the end.
+struct SkinMix {
+    std::array<std::pair<std::uint32_t, float>, 16> w{};
+    int n = 0;
+    void add(std::uint32_t joint, float weight) {
+        if (weight == 0.0f) return;
+        for (int i = 0; i < n; ++i) {
+            if (w[std::size_t(i)].first == joint) {
+                w[std::size_t(i)].second += weight;
+                return;
+            }
+        }
+        if (n < 16) w[std::size_t(n++)] = {joint, weight};
+    }
+    void add(const SkinMix& o, float scale) {
+        for (int i = 0; i < o.n; ++i) add(o.w[std::size_t(i)].first, scale * o.w[std::size_t(i)].second);
+    }
+    PointSkin top4() const {
+        std::array<std::pair<std::uint32_t, float>, 16> s = w;
+        std::sort(s.begin(), s.begin() + n, [](const auto& a, const auto& b) { return a.second > b.second; });
+        PointSkin out;
+        float total = 0.0f;
+        for (int i = 0; i < std::min(n, 4); ++i) total += s[std::size_t(i)].second;
+        for (int i = 0; i < std::min(n, 4) && total > 0.0f; ++i) {
+            out.joints[i] = s[std::size_t(i)].first;
+            out.weights[i] = s[std::size_t(i)].second / total;
+        }
+        return out;
+    }
+};
+
+SkinMix normalized_skin(const glm::uvec4& joints, const glm::vec4& weights) {
+    SkinMix m;
+    for (int k = 0; k < 4; ++k) {
+        if (std::isfinite(weights[k]) && weights[k] > 0.0f) m.add(joints[k], weights[k]);
+    }
+    return m;
+}
+
 } // namespace
 
 Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildOptions& options) {
@@ -79,8 +118,11 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
         return Error{ErrorCode::invalid_argument, "build_garment: " + std::to_string(mesh.fold.size()) + " fold weights for " +
                                                       std::to_string(mesh.positions.size()) + " positions"};
     }
+    const bool has_skin = !mesh.joints.empty() && mesh.joints.size() == mesh.positions.size() &&
+                          mesh.weights.size() == mesh.positions.size();
     // 1. Weld bitwise-equal positions.
     std::vector<glm::vec3> pos;
+    std::vector<SkinMix> vskin; // per welded vertex, with a skin
     std::vector<std::uint32_t> weld(mesh.positions.size());
     {
         std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> buckets;
@@ -100,6 +142,7 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
             if (id == pos.size()) {
                 buckets[h].push_back(id);
                 pos.push_back(p);
+                if (has_skin) vskin.push_back(normalized_skin(mesh.joints[i], mesh.weights[i]));
             }
             weld[i] = id;
         }
@@ -212,6 +255,12 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
             const std::uint32_t id = std::uint32_t(pos.size());
             // From the ordered pair, so both faces compute the same point.
             pos.push_back(0.5f * (pos[std::min(a, b)] + pos[std::max(a, b)]));
+            if (has_skin) {
+                SkinMix m;
+                m.add(vskin[a], 0.5f);
+                m.add(vskin[b], 0.5f);
+                vskin.push_back(m);
+            }
             midpoint.emplace(k, id);
             return id;
         };
@@ -225,6 +274,11 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
             }
             const std::uint32_t c = std::uint32_t(pos.size());
             pos.push_back(centre / float(n));
+            if (has_skin) {
+                SkinMix m;
+                for (std::size_t i = 0; i < n; ++i) m.add(vskin[f.v[i]], 1.0f / float(n));
+                vskin.push_back(m);
+            }
             centre_normal = glm::normalize(centre_normal);
             for (std::size_t i = 0; i < n; ++i) {
                 const std::size_t prev = (i + n - 1) % n, next = (i + 1) % n;
@@ -342,6 +396,28 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
             p.at(2, 1, k) = p.at(2, 0) + p.at(3, 1) - p.at(3, 0);
             p.at(1, 2, k) = p.at(0, 2) + p.at(1, 3) - p.at(0, 3);
             p.at(2, 2, k) = p.at(2, 3) + p.at(3, 2) - p.at(3, 3);
+        }
+    }
+
+    // Each control point's skin: the corners' skins blended bilinearly at the
+    // point's grid position (twins share their grid position's).
+    if (has_skin) {
+        out.skin.resize(faces.size() * kPatchPoints);
+        for (std::size_t fi = 0; fi < faces.size(); ++fi) {
+            const Face& f = faces[fi];
+            for (int j = 0; j < 4; ++j) {
+                for (int i = 0; i < 4; ++i) {
+                    const float u = float(i) / 3.0f, v = float(j) / 3.0f;
+                    SkinMix m;
+                    m.add(vskin[f.v[0]], (1 - u) * (1 - v));
+                    m.add(vskin[f.v[1]], u * (1 - v));
+                    m.add(vskin[f.v[2]], u * v);
+                    m.add(vskin[f.v[3]], (1 - u) * v);
+                    const PointSkin ps = m.top4();
+                    out.skin[fi * kPatchPoints + std::size_t(point_index(i, j, 0))] = ps;
+                    out.skin[fi * kPatchPoints + std::size_t(point_index(i, j, 1))] = ps;
+                }
+            }
         }
     }
 

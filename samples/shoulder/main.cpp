@@ -180,6 +180,13 @@ int main(int argc, char** argv) {
         }
         imported.rest = built.value().network;
         imported.network = imported.rest;
+        if (!built.value().skin.empty() && !mesh.value().skin.joint_names.empty()) {
+            imported.skin = built.value().skin;
+            for (const std::string& name : mesh.value().skin.joint_names) {
+                imported.joint_is_arm.push_back(name.find("arm") != std::string::npos);
+            }
+            imported.joint_matrices.resize(imported.joint_is_arm.size());
+        }
         imported.plan = make_connect_plan(imported.network).value();
         NetworkFoldDesc fold = built.value().fold;
         fold.lift_side = -sleeve_desc().axis; // the row nearer the shoulder lifts
@@ -192,9 +199,11 @@ int main(int argc, char** argv) {
             imported.fold = std::move(f.value());
             imported.folds = true;
         }
-        std::printf("shoulder: garment %s: %zu patches, %s\n", opt.garment.string().c_str(), imported.rest.patches.size(),
+        std::printf("shoulder: garment %s: %zu patches, %s, %s\n", opt.garment.string().c_str(), imported.rest.patches.size(),
                     imported.folds ? (std::to_string(fold.seam.size()) + " seam edges from _FOLD").c_str()
-                                   : "no _FOLD seam (it follows the arm without folding)");
+                                   : "no _FOLD seam (it follows the arm without folding)",
+                    imported.skin.empty() ? "no skin (positions follow the arm)"
+                                          : (std::to_string(imported.joint_is_arm.size()) + " skin joints drive the cage").c_str());
     }
     PatchNetwork& garment = use_import ? imported.network : sleeve.network;
     const double rest_area = total_area(use_import ? imported.rest : sleeve.network);

@@ -7,6 +7,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <gregfold/network_fold.h>
+#include <gregfold/skinning.h>
 #include <gregfold/sleeve.h>
 
 #include "shapes.h"
@@ -48,16 +49,22 @@ inline ArmPose pose_of(double raise_deg) {
     return p;
 }
 
-// A garment imported from glTF (shoulder --garment): it follows the arm the
-// way the built-in sleeve does (each control point turned about the joint by
-// a weight that grows down the arm) and folds along the seam its _FOLD
-// weights mark (gregfold/network_fold.h), the row nearer the shoulder
+// A garment imported from glTF (shoulder --garment): it follows the arm by
+// its own skin when the file has one (skin_points on the control cage), else
+// the way the built-in sleeve does (each control point turned about the
+// joint by a weight that grows down the arm), and folds along the seam its
+// _FOLD weights mark (gregfold/network_fold.h), the row nearer the shoulder
 // lifting. No area step: the drift is reported.
 struct ImportedGarment {
     PatchNetwork rest, network;
     ConnectPlan plan;
     NetworkFold fold;
     bool folds = false;
+    // With a skin in the file: its joints drive the cage; joints whose name
+    // contains "arm" turn with the sample's arm, the rest stay.
+    std::vector<PointSkin> skin;
+    std::vector<bool> joint_is_arm;
+    std::vector<glm::mat4> joint_matrices;
 };
 
 inline float skin_weight(const glm::vec3& p) {
@@ -69,7 +76,13 @@ inline float skin_weight(const glm::vec3& p) {
 
 inline Status update_imported(ImportedGarment& g, double raise_deg) {
     const float angle = float(glm::radians(raise_deg));
-    for (std::size_t p = 0; p < g.rest.patches.size(); ++p) {
+    if (!g.skin.empty()) {
+        const glm::mat4 arm = glm::translate(glm::mat4(1.0f), kShoulderJoint) *
+                              glm::rotate(glm::mat4(1.0f), angle, glm::vec3(0, 0, 1)) *
+                              glm::translate(glm::mat4(1.0f), -kShoulderJoint);
+        for (std::size_t j = 0; j < g.joint_matrices.size(); ++j) g.joint_matrices[j] = g.joint_is_arm[j] ? arm : glm::mat4(1.0f);
+        if (Status s = skin_points(g.rest.patches, g.skin, g.joint_matrices, g.network.patches); !s) return s;
+    } else for (std::size_t p = 0; p < g.rest.patches.size(); ++p) {
         for (int k = 0; k < kPatchPoints; ++k) {
             const glm::vec3 q = g.rest.patches[p].points[std::size_t(k)] - kShoulderJoint;
             const float a = skin_weight(g.rest.patches[p].points[std::size_t(k)]) * angle;

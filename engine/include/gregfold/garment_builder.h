@@ -26,6 +26,7 @@
 #include "gregfold/mesh.h"
 #include "gregfold/network.h"
 #include "gregfold/network_fold.h"
+#include "gregfold/skinning.h"
 #include "gregfold/result.h"
 
 namespace gregfold {
@@ -56,6 +57,9 @@ struct GarmentBuild {
     // weights; empty without fold weights. Ready for make_network_fold (set
     // lift_side to the side that should lift; +y by default).
     NetworkFoldDesc fold;
+    // With TriangleMesh::joints/weights: the skin of every control point (20
+    // a patch), blended bilinearly from the quad's corners (for skin_points).
+    std::vector<PointSkin> skin;
 };
 
 // Errors name the triangle or vertex at fault: out-of-range indices,

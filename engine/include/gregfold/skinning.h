@@ -1,0 +1,33 @@
+// gregfold/skinning.h: control points that follow a skeleton.
+//
+// Linear blend skinning of the control cage itself: each of a network's
+// points carries up to four joints and weights (from the garment's mesh,
+// see GarmentBuild::skin), and every frame
+//   p' = sum_i weight_i * joint_matrix[joint_i] * p_rest.
+// Skinning the cage (not the tessellated surface) keeps the per-frame CPU
+// cost at 20 points a patch; connect_all afterwards restores G1.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec4.hpp>
+
+#include "gregfold/patch.h"
+#include "gregfold/result.h"
+
+namespace gregfold {
+
+struct PointSkin {
+    glm::uvec4 joints{0u};
+    glm::vec4 weights{0.0f}; // sum 1 (or all 0: the point stays at rest)
+};
+
+// rest and out hold the same number of patches; skin holds 20 entries a
+// patch, in canonical order. Errors for mismatched sizes or a joint index
+// past joint_matrices. Allocates nothing.
+Status skin_points(std::span<const Patch> rest, std::span<const PointSkin> skin, std::span<const glm::mat4> joint_matrices,
+                   std::span<Patch> out);
+
+} // namespace gregfold

@@ -1,0 +1,40 @@
+#include "gregfold/skinning.h"
+
+#include <string>
+
+namespace gregfold {
+
+Status skin_points(std::span<const Patch> rest, std::span<const PointSkin> skin, std::span<const glm::mat4> joints,
+                   std::span<Patch> out) {
+    if (rest.size() != out.size() || skin.size() != rest.size() * kPatchPoints) {
+        return Error{ErrorCode::invalid_argument, "skin_points: " + std::to_string(rest.size()) + " rest patches, " +
+                                                      std::to_string(out.size()) + " out, " + std::to_string(skin.size()) +
+                                                      " point skins (20 a patch needed)"};
+    }
+    for (std::size_t i = 0; i < skin.size(); ++i) {
+        for (int k = 0; k < 4; ++k) {
+            if (skin[i].weights[k] != 0.0f && skin[i].joints[k] >= joints.size()) {
+                return Error{ErrorCode::invalid_argument, "skin_points: point " + std::to_string(i) + " names joint " +
+                                                              std::to_string(skin[i].joints[k]) + " of " +
+                                                              std::to_string(joints.size())};
+            }
+        }
+    }
+    for (std::size_t p = 0; p < rest.size(); ++p) {
+        for (int k = 0; k < kPatchPoints; ++k) {
+            const PointSkin& s = skin[p * kPatchPoints + std::size_t(k)];
+            const glm::vec4 q(rest[p].points[std::size_t(k)], 1.0f);
+            glm::vec4 r(0.0f);
+            float total = 0.0f;
+            for (int j = 0; j < 4; ++j) {
+                if (s.weights[j] == 0.0f) continue;
+                r += s.weights[j] * (joints[s.joints[j]] * q);
+                total += s.weights[j];
+            }
+            out[p].points[std::size_t(k)] = total > 0.0f ? glm::vec3(r) / total : glm::vec3(q);
+        }
+    }
+    return {};
+}
+
+} // namespace gregfold
