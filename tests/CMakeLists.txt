@@ -94,12 +94,13 @@ if(TARGET shoulder)
   set_tests_properties(Samples.ShoulderWearsAnImportedGarment PROPERTIES
     PASS_REGULAR_EXPRESSION "6 seam edges from _FOLD, 2 skin joints drive the cage.*over the motion: max G1 error 0\\.00")
   # The window mode, presenting through a swapchain to a virtual X server,
-  # validation on (any message fails it).
+  # validation on (any message fails it), every toggle pressed once.
   find_program(GREGFOLD_XVFB_RUN xvfb-run)
   if(GREGFOLD_XVFB_RUN)
     add_test(NAME Samples.ShoulderWindowUnderXvfb
       COMMAND ${CMAKE_COMMAND} -E env ${vulkan_env}
-              ${GREGFOLD_XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:shoulder> --window --exit-after 20 --validate)
+              ${GREGFOLD_XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:shoulder> --window --exit-after 20 --validate
+              --keys "WCOS++--S")
     set_tests_properties(Samples.ShoulderWindowUnderXvfb PROPERTIES PASS_REGULAR_EXPRESSION "20 frames, closed cleanly"
       FAIL_REGULAR_EXPRESSION "validation" TIMEOUT 300)
   else()

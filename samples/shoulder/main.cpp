@@ -53,6 +53,7 @@ struct Options {
     bool window = false;
     int exit_after = 0; // window mode: close after this many frames (0: when the user does)
     bool validate = false;
+    std::string keys; // window mode: keys to press, one a frame (tests)
     std::filesystem::path out = "out/shoulder";
     std::filesystem::path dump;
     std::filesystem::path garment; // --garment: a glTF garment instead of the built-in sleeve
@@ -99,6 +100,10 @@ bool parse(int argc, char** argv, Options& o) {
             o.window = true;
         } else if (a == "--validate") {
             o.validate = true;
+        } else if (a == "--keys") {
+            const char* v = next();
+            if (!v) return false;
+            o.keys = v;
         } else if (a == "--exit-after") {
             const char* v = next();
             if (!v || (o.exit_after = std::atoi(v)) < 1) return false;
@@ -136,10 +141,10 @@ int main(int argc, char** argv) {
     Options opt;
     if (!parse(argc, argv, opt)) {
         std::fprintf(stderr, "usage: %s [--out DIR] [--frames N>=2] [--size WxH] [--dump-patches DIR] [--garment FILE.gltf|.glb]\n"
-                             "       %s --window [--exit-after N] [--validate]\n", argv[0], argv[0]);
+                             "       %s --window [--exit-after N] [--validate] [--keys KEYS]\n", argv[0], argv[0]);
         return 2;
     }
-    if (opt.window) return shoulder::run_window(opt.exit_after, opt.validate);
+    if (opt.window) return shoulder::run_window(opt.exit_after, opt.validate, opt.keys);
     Result<headless::Device*> dev = headless::create_device({false});
     if (!dev) {
         std::fprintf(stderr, "shoulder: %s\n", dev.error().message.c_str());

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -99,6 +100,8 @@ inline Status update_imported(ImportedGarment& g, double raise_deg) {
 }
 
 // The window mode (window.cpp): orbit camera, keys for the arm and the views.
-int run_window(int exit_after_frames, bool validate);
+// `keys`: characters to press one per frame from the first (for tests; e.g.
+// "WCOS+-" toggles every view once), as if typed.
+int run_window(int exit_after_frames, bool validate, const std::string& keys = "");
 
 } // namespace shoulder

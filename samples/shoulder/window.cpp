@@ -224,7 +224,7 @@ VKAPI_ATTR VkBool32 VKAPI_CALL on_validation(VkDebugUtilsMessageSeverityFlagBits
 
 } // namespace
 
-int run_window(int exit_after, bool validate) {
+int run_window(int exit_after, bool validate, const std::string& keys) {
     if (!glfwInit()) {
         std::fprintf(stderr, "shoulder --window: GLFW could not start (no display?); run without --window for the headless scene\n");
         return 1;
@@ -394,6 +394,11 @@ int run_window(int exit_after, bool validate) {
     int status = 0;
     while (!glfwWindowShouldClose(window)) {
         glfwPollEvents();
+        if (frame < keys.size()) {
+            const char c = keys[frame];
+            const int key = c == '+' ? GLFW_KEY_EQUAL : c == '-' ? GLFW_KEY_MINUS : c == ' ' ? GLFW_KEY_SPACE : int(c);
+            on_key(window, key, 0, GLFW_PRESS, 0); // scripted, as if typed
+        }
         const std::uint32_t slot = std::uint32_t(frame % kFrames);
         WIN_CHECK(vkWaitForFences(device, 1, &fences[slot], VK_TRUE, UINT64_MAX));
         std::uint32_t image = 0;
