@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "evaluate_detail.h"
 #include "gregory_basis.h"
 
 namespace gregfold {
@@ -66,6 +67,11 @@ Real clamp01(Real t) {
 }
 
 } // namespace
+
+double detail::area_element(const Patch& patch, double u, double v) {
+    const Eval<double> e = eval_partials<double>(patch, u, v);
+    return glm::length(glm::cross(e.du, e.dv));
+}
 
 SurfacePoint evaluate(const Patch& patch, float u, float v) {
     u = clamp01(u);

@@ -7,7 +7,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "gregfold/evaluate.h"
+#include "evaluate_detail.h"
+#include "gregory_basis.h"
 
 namespace gregfold {
 namespace {
@@ -115,8 +116,7 @@ double patch_area(const Patch& patch, int order, int cells) {
                 const double v = h * (cj + 0.5 * (rule.x[j] + 1.0));
                 for (int i = 0; i < rule.order; ++i) {
                     const double u = h * (ci + 0.5 * (rule.x[i] + 1.0));
-                    const SurfacePointD p = evaluate_precise(patch, u, v);
-                    area += rule.w[i] * rule.w[j] * glm::length(glm::cross(p.du, p.dv));
+                    area += rule.w[i] * rule.w[j] * detail::area_element(patch, u, v);
                 }
             }
         }
@@ -124,4 +124,53 @@ double patch_area(const Patch& patch, int order, int cells) {
     return area * 0.25 * h * h;
 }
 
+namespace detail {
+
+const AreaRule& area_rule_4x4_on_2x2() {
+    static const AreaRule rule = [] { // built on first use
+        AreaRule r;
+        const GaussRule& g = gauss_rule(4);
+        const int cells_n = 2;
+        const double h = 1.0 / cells_n;
+        for (int cj = 0; cj < cells_n; ++cj) {
+            for (int ci = 0; ci < cells_n; ++ci) {
+                for (int j = 0; j < g.order; ++j) {
+                    for (int i = 0; i < g.order; ++i) {
+                        const double u = h * (ci + 0.5 * (g.x[std::size_t(i)] + 1.0));
+                        const double v = h * (cj + 0.5 * (g.x[std::size_t(j)] + 1.0));
+                        double w[20], wu[20], wv[20];
+                        gf_gregory_basis<double>(u, v, w, wu, wv);
+                        r.weight.push_back(g.w[std::size_t(i)] * g.w[std::size_t(j)] * 0.25 * h * h);
+                        r.wu.insert(r.wu.end(), wu, wu + 20);
+                        r.wv.insert(r.wv.end(), wv, wv + 20);
+                        ++r.nodes;
+                    }
+                }
+            }
+        }
+        return r;
+    }();
+    return rule;
+}
+
+double patch_area(const Patch& patch, const AreaRule& rule) {
+    // Relative to P0, as the evaluator does (the derivative weights sum to 0).
+    const glm::dvec3 origin(patch.points[0]);
+    glm::dvec3 rel[20];
+    for (int k = 0; k < 20; ++k) rel[k] = glm::dvec3(patch.points[std::size_t(k)]) - origin;
+    double area = 0.0;
+    for (int n = 0; n < rule.nodes; ++n) {
+        glm::dvec3 du(0.0), dv(0.0);
+        const double* wu = rule.wu.data() + std::size_t(n) * 20;
+        const double* wv = rule.wv.data() + std::size_t(n) * 20;
+        for (int k = 1; k < 20; ++k) {
+            du += wu[k] * rel[k];
+            dv += wv[k] * rel[k];
+        }
+        area += rule.weight[std::size_t(n)] * glm::length(glm::cross(du, dv));
+    }
+    return area;
+}
+
+} // namespace detail
 } // namespace gregfold

@@ -9,6 +9,8 @@
 
 #include "gregfold/measure.h"
 
+#include "evaluate_detail.h"
+
 namespace gregfold {
 namespace {
 
@@ -48,7 +50,8 @@ void pack(Sleeve& s, PatchNetwork& into) {
 double seam_rows_area(const Sleeve& s, const PatchNetwork& net) {
     double area = 0.0;
     const std::size_t n = std::size_t((s.desc.fold_row + 1) * s.desc.around);
-    for (std::size_t p = 0; p < n; ++p) area += patch_area(net.patches[p], 4, 2);
+    const detail::AreaRule& rule = detail::area_rule_4x4_on_2x2();
+    for (std::size_t p = 0; p < n; ++p) area += detail::patch_area(net.patches[p], rule);
     return area;
 }
 
