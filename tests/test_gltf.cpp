@@ -131,6 +131,13 @@ fs::path write_gltf(const std::string& name, const Asset& a) {
     return dir / (name + ".gltf");
 }
 
+// Edits the asset's JSON text at the first `from` (which must be there).
+void replace_once(Asset& a, const std::string& from, const std::string& to) {
+    const std::size_t at = a.json.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    a.json.replace(at, from.size(), to);
+}
+
 std::string load_error(const fs::path& p) {
     Result<GltfMesh> r = load_gltf(p);
     EXPECT_FALSE(r) << p;
@@ -305,10 +312,7 @@ TEST(Gltf, SkinJointsWeightsAndBindMatricesAreKept) {
     for (int j = 0; j < 2; ++j) {
         for (int k = 0; k < 16; ++k) append(a.bin, float(k % 5 == 0 ? 1.0f : 0.0f) + (k == 12 ? float(j + 1) : 0.0f));
     }
-    auto replace = [&](const std::string& from, const std::string& to) {
-        ASSERT_NE(a.json.find(from), std::string::npos) << from;
-        a.json.replace(a.json.find(from), from.size(), to);
-    };
+    auto replace = [&](const std::string& from, const std::string& to) { replace_once(a, from, to); };
     replace("\"attributes\":{\"POSITION\":0}", "\"attributes\":{\"POSITION\":0,\"JOINTS_0\":2,\"WEIGHTS_0\":3}");
     replace("\"nodes\":[{\"mesh\":0}]", "\"nodes\":[{\"mesh\":0,\"skin\":0},{\"name\":\"shoulder\"},{\"name\":\"elbow\"}]");
     replace("\"meshes\"", "\"skins\":[{\"joints\":[1,2],\"inverseBindMatrices\":4}],\"meshes\"");
@@ -337,10 +341,7 @@ TEST(Gltf, FoldWeightsMarkTheSeamAndTheFoldRunsOnTheImportedGarment) {
     for (int j = 0; j <= 3; ++j) {
         for (int i = 0; i <= 4; ++i) append(a.bin, j == 1 ? 1.0f : 0.0f);
     }
-    auto replace = [&](const std::string& from, const std::string& to) {
-        ASSERT_NE(a.json.find(from), std::string::npos) << from;
-        a.json.replace(a.json.find(from), from.size(), to);
-    };
+    auto replace = [&](const std::string& from, const std::string& to) { replace_once(a, from, to); };
     replace("\"attributes\":{\"POSITION\":0}", "\"attributes\":{\"POSITION\":0,\"_FOLD\":2}");
     replace("\"byteLength\":" + std::to_string(base) + "}],\"bufferViews\"", "\"byteLength\":" + std::to_string(a.bin.size()) + "}],\"bufferViews\"");
     replace("],\"accessors\":[", ",{\"buffer\":0,\"byteOffset\":" + std::to_string(base) + ",\"byteLength\":80}],\"accessors\":[");
@@ -386,10 +387,7 @@ TEST(Gltf, InterleavedAttributesWithAByteStride) {
     const std::vector<std::uint8_t> tail(a.bin.begin() + std::ptrdiff_t(12 * positions), a.bin.end());
     a.bin = inter;
     a.bin.insert(a.bin.end(), tail.begin(), tail.end());
-    auto replace = [&](const std::string& from, const std::string& to) {
-        ASSERT_NE(a.json.find(from), std::string::npos) << from;
-        a.json.replace(a.json.find(from), from.size(), to);
-    };
+    auto replace = [&](const std::string& from, const std::string& to) { replace_once(a, from, to); };
     replace("{\"buffer\":0,\"byteOffset\":0,\"byteLength\":108}", "{\"buffer\":0,\"byteOffset\":0,\"byteLength\":216,\"byteStride\":24}");
     replace("{\"buffer\":0,\"byteOffset\":108,", "{\"buffer\":0,\"byteOffset\":216,");
     replace("\"attributes\":{\"POSITION\":0}", "\"attributes\":{\"POSITION\":0,\"NORMAL\":2}");
@@ -410,10 +408,7 @@ TEST(Gltf, SparseAccessorsOverrideTheirBase) {
     append(a.bin, std::uint16_t(4));
     append(a.bin, std::uint16_t(0));
     append(a.bin, glm::vec3(1.0f, 1.0f, 5.0f));
-    auto replace = [&](const std::string& from, const std::string& to) {
-        ASSERT_NE(a.json.find(from), std::string::npos) << from;
-        a.json.replace(a.json.find(from), from.size(), to);
-    };
+    auto replace = [&](const std::string& from, const std::string& to) { replace_once(a, from, to); };
     replace("\"byteLength\":" + std::to_string(at) + "}],\"bufferViews\"", "\"byteLength\":" + std::to_string(a.bin.size()) + "}],\"bufferViews\"");
     replace("],\"accessors\":[", ",{\"buffer\":0,\"byteOffset\":" + std::to_string(at) + ",\"byteLength\":2},{\"buffer\":0,\"byteOffset\":" +
                                      std::to_string(at + 4) + ",\"byteLength\":12}],\"accessors\":[");

@@ -111,7 +111,6 @@ TEST(Sleeve, FollowsTheArm) {
 TEST(Sleeve, FoldIsDeepestOnTheLateralSideAndFadesAround) {
     Sleeve s = make_sleeve(sample_desc()).value();
     ASSERT_TRUE(update_sleeve(s, raised(120), 1.0));
-    const Sleeve rest = make_sleeve(sample_desc()).value();
     // How far each seam vertex's S0 crossing point left the skinned rest: compare with fold 0.
     Sleeve flat = make_sleeve(sample_desc()).value();
     ASSERT_TRUE(update_sleeve(flat, raised(120), 0.0));
@@ -125,7 +124,6 @@ TEST(Sleeve, FoldIsDeepestOnTheLateralSideAndFadesAround) {
     EXPECT_GT(moved[1], moved[2]);
     EXPECT_LT(moved[4], 0.02f * moved[0]) << "the medial side barely folds";
     EXPECT_NEAR(moved[1], moved[7], 1e-4f) << "symmetric about the lateral side";
-    (void)rest;
 }
 
 TEST(Sleeve, CrossSectionTucksUnderOnTheLateralSide) {

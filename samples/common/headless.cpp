@@ -62,8 +62,10 @@ int memory_type(VkPhysicalDevice pd, std::uint32_t bits, VkMemoryPropertyFlags w
     return -1;
 }
 
-Status make_image(Device& d, std::uint32_t w, std::uint32_t h, VkFormat format, VkImageUsageFlags usage,
-                  VkImageAspectFlags aspect, VkImage& image, VkDeviceMemory& memory, VkImageView& view) {
+} // namespace
+
+Status create_image(const Device& d, std::uint32_t w, std::uint32_t h, VkFormat format, VkImageUsageFlags usage,
+                    VkImageAspectFlags aspect, VkImage& image, VkDeviceMemory& memory, VkImageView& view) {
     VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     ii.imageType = VK_IMAGE_TYPE_2D;
     ii.format = format;
@@ -107,8 +109,6 @@ void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect
     b.subresourceRange = {aspect, 0, 1, 0, 1};
     vkCmdPipelineBarrier(cmd, src_stage, dst_stage, 0, 0, nullptr, 0, nullptr, 1, &b);
 }
-
-} // namespace
 
 Result<Device*> create_device(const DeviceOptions& options) {
     if (!std::getenv("XDG_RUNTIME_DIR")) setenv("XDG_RUNTIME_DIR", "/tmp", 0);
@@ -306,13 +306,13 @@ Result<Target*> create_target(Device& d, std::uint32_t width, std::uint32_t heig
         destroy_target(d, t);
         return e;
     };
-    if (Status s = make_image(d, width, height, t->color_format,
+    if (Status s = create_image(d, width, height, t->color_format,
                               VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                               VK_IMAGE_ASPECT_COLOR_BIT, t->color, t->color_memory, t->color_view);
         !s) {
         return fail(s.error());
     }
-    if (Status s = make_image(d, width, height, t->depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+    if (Status s = create_image(d, width, height, t->depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                               VK_IMAGE_ASPECT_DEPTH_BIT, t->depth, t->depth_memory, t->depth_view);
         !s) {
         return fail(s.error());

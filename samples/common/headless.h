@@ -88,6 +88,16 @@ struct Buffer {
 Result<Buffer> create_buffer(Device& device, VkDeviceSize size, VkBufferUsageFlags usage);
 void destroy_buffer(Device& device, Buffer& buffer);
 
+// A 2D image of one mip level and layer, device-local where possible, with a view.
+Status create_image(const Device& device, std::uint32_t width, std::uint32_t height, VkFormat format,
+                    VkImageUsageFlags usage, VkImageAspectFlags aspect, VkImage& image, VkDeviceMemory& memory,
+                    VkImageView& view);
+
+// One image layout transition with its stages and accesses.
+void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
+                   VkPipelineStageFlags src_stage, VkAccessFlags src_access, VkPipelineStageFlags dst_stage,
+                   VkAccessFlags dst_access);
+
 struct Target;
 // A gregfold renderer for this device and an offscreen target's formats.
 Result<vk::Renderer*> create_renderer_for(const Device& device, const Target& target);

@@ -112,7 +112,9 @@ void destroy_swapchain(VkDevice device, Swapchain& sc) {
     sc.handle = old; // kept for oldSwapchain; destroyed by the caller
 }
 
-int create_swapchain(VkPhysicalDevice pd, VkDevice device, VkSurfaceKHR surface, GLFWwindow* window, Swapchain& sc) {
+int create_swapchain(const headless::Device& host, VkSurfaceKHR surface, GLFWwindow* window, Swapchain& sc) {
+    const VkPhysicalDevice pd = host.physical_device;
+    const VkDevice device = host.device;
     VkSurfaceCapabilitiesKHR caps;
     WIN_CHECK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(pd, surface, &caps));
     std::uint32_t n = 0;
@@ -165,52 +167,14 @@ int create_swapchain(VkPhysicalDevice pd, VkDevice device, VkSurfaceKHR surface,
         WIN_CHECK(vkCreateSemaphore(device, &si, nullptr, &sem));
         sc.rendered.push_back(sem);
     }
-    VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-    ii.imageType = VK_IMAGE_TYPE_2D;
-    ii.format = VK_FORMAT_D32_SFLOAT;
-    ii.extent = {extent.width, extent.height, 1};
-    ii.mipLevels = 1;
-    ii.arrayLayers = 1;
-    ii.samples = VK_SAMPLE_COUNT_1_BIT;
-    ii.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
-    WIN_CHECK(vkCreateImage(device, &ii, nullptr, &sc.depth));
-    VkMemoryRequirements req;
-    vkGetImageMemoryRequirements(device, sc.depth, &req);
-    VkPhysicalDeviceMemoryProperties mp;
-    vkGetPhysicalDeviceMemoryProperties(pd, &mp);
-    std::uint32_t type = 0;
-    for (std::uint32_t i = 0; i < mp.memoryTypeCount; ++i) {
-        if (req.memoryTypeBits & (1u << i)) {
-            type = i;
-            if (mp.memoryTypes[i].propertyFlags & VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT) break;
-        }
+    if (Status st = headless::create_image(host, extent.width, extent.height, VK_FORMAT_D32_SFLOAT,
+                                           VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT, sc.depth,
+                                           sc.depth_memory, sc.depth_view);
+        !st) {
+        std::fprintf(stderr, "shoulder --window: depth image: %s\n", st.error().message.c_str());
+        return 1;
     }
-    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    ai.allocationSize = req.size;
-    ai.memoryTypeIndex = type;
-    WIN_CHECK(vkAllocateMemory(device, &ai, nullptr, &sc.depth_memory));
-    WIN_CHECK(vkBindImageMemory(device, sc.depth, sc.depth_memory, 0));
-    VkImageViewCreateInfo dv{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-    dv.image = sc.depth;
-    dv.viewType = VK_IMAGE_VIEW_TYPE_2D;
-    dv.format = VK_FORMAT_D32_SFLOAT;
-    dv.subresourceRange = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
-    WIN_CHECK(vkCreateImageView(device, &dv, nullptr, &sc.depth_view));
     return 0;
-}
-
-void barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
-             VkPipelineStageFlags src, VkAccessFlags src_access, VkPipelineStageFlags dst, VkAccessFlags dst_access) {
-    VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
-    b.srcAccessMask = src_access;
-    b.dstAccessMask = dst_access;
-    b.oldLayout = from;
-    b.newLayout = to;
-    b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    b.image = image;
-    b.subresourceRange = {aspect, 0, 1, 0, 1};
-    vkCmdPipelineBarrier(cmd, src, dst, 0, 0, nullptr, 0, nullptr, 1, &b);
 }
 
 VKAPI_ATTR VkBool32 VKAPI_CALL on_validation(VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT,
@@ -338,8 +302,14 @@ int run_window(int exit_after, bool validate, const std::string& keys) {
     VkQueue queue = VK_NULL_HANDLE;
     vkGetDeviceQueue(device, family, 0, &queue);
 
+    // The samples' helpers (images, meshes) need just these handles.
+    headless::Device host_device;
+    host_device.instance = instance;
+    host_device.physical_device = pd;
+    host_device.device = device;
+
     Swapchain sc;
-    if (create_swapchain(pd, device, surface, window, sc) != 0) return 1;
+    if (create_swapchain(host_device, surface, window, sc) != 0) return 1;
 
     VkCommandPoolCreateInfo cpi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     cpi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -375,11 +345,7 @@ int run_window(int exit_after, bool validate, const std::string& keys) {
         return 1;
     }
     vk::PatchBuffer* cages = vk::create_patch_buffer(ctx, {64, kFrames}).value();
-    // The host's own mesh drawing (the samples' helper needs just these handles).
-    headless::Device host_device;
-    host_device.instance = instance;
-    host_device.physical_device = pd;
-    host_device.device = device;
+    // The host's own mesh drawing (the samples' helper needs just the handles set above).
     headless::MeshRenderer host = headless::create_mesh_renderer(host_device, sc.format, VK_FORMAT_D32_SFLOAT, true).value();
     headless::MeshData body = body_mesh(0.0);
     headless::Mesh body_gpu[kFrames] = {headless::create_mesh(host_device, body.vertices, body.indices).value(),
@@ -406,7 +372,7 @@ int run_window(int exit_after, bool validate, const std::string& keys) {
         if (acquire == VK_ERROR_OUT_OF_DATE_KHR) {
             vkDeviceWaitIdle(device);
             destroy_swapchain(device, sc);
-            if (create_swapchain(pd, device, surface, window, sc) != 0) return 1;
+            if (create_swapchain(host_device, surface, window, sc) != 0) return 1;
             continue;
         }
         if (acquire != VK_SUCCESS && acquire != VK_SUBOPTIMAL_KHR) {
@@ -455,10 +421,10 @@ int run_window(int exit_after, bool validate, const std::string& keys) {
         VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
         bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
         WIN_CHECK(vkBeginCommandBuffer(cmd, &bi));
-        barrier(cmd, sc.images[image], VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+        headless::image_barrier(cmd, sc.images[image], VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                 VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, 0, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
                 VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT);
-        barrier(cmd, sc.depth, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+        headless::image_barrier(cmd, sc.depth, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
                 VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT, VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
                 VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT,
                 VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
@@ -488,7 +454,7 @@ int run_window(int exit_after, bool validate, const std::string& keys) {
             std::fprintf(stderr, "shoulder --window: %s\n", drawn.error().message.c_str());
             return 1;
         }
-        barrier(cmd, sc.images[image], VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
+        headless::image_barrier(cmd, sc.images[image], VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
                 VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
                 VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 0);
         WIN_CHECK(vkEndCommandBuffer(cmd));
@@ -512,7 +478,7 @@ int run_window(int exit_after, bool validate, const std::string& keys) {
         if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR) {
             vkDeviceWaitIdle(device);
             destroy_swapchain(device, sc);
-            if (create_swapchain(pd, device, surface, window, sc) != 0) return 1;
+            if (create_swapchain(host_device, surface, window, sc) != 0) return 1;
         } else if (presented != VK_SUCCESS) {
             std::fprintf(stderr, "shoulder --window: vkQueuePresentKHR failed (VkResult %d)\n", int(presented));
             return 1;

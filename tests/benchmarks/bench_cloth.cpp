@@ -386,7 +386,6 @@ int main(int argc, char** argv) {
     gregory.refresh_surface();
     const double g_rest = area(gregory.surface), c1_rest = area(cloth1.surface), c2_rest = area(cloth2.surface);
     const float row = kLength / 3.0f;
-    double picture_angles[2] = {90.0, 180.0};
     std::vector<headless::Image> tiles;
     Result<headless::Device*> dev = picture.empty() ? Result<headless::Device*>(Error{ErrorCode::invalid_argument, ""})
                                                     : headless::create_device({false});
@@ -411,11 +410,9 @@ int main(int argc, char** argv) {
         cloth2.step(angle);
         const double c2_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         s2.add(cloth2.surface, c2_rest, c2_ms, backtrack(cloth2.lateral_line(), arm_axis) / row);
-        if (dev && (std::abs(raise - picture_angles[0]) < 90.0 / frames * 3.2 || f == frames / 2) && tiles.size() < 2) {
-            if (tiles.empty() || f == frames / 2) tiles.push_back(render_pair(*dev.value(), gregory, cloth1, raise));
-        }
+        // The picture: the frames at 90 degrees (a quarter through) and 180 (half way).
+        if (dev && (f == (frames - 1) / 4 || f == (frames - 1) / 2)) tiles.push_back(render_pair(*dev.value(), gregory, cloth1, raise));
     }
-    (void)picture_angles;
 
     auto row_of = [&](const Series& s) {
         char line[512];
@@ -441,7 +438,8 @@ int main(int argc, char** argv) {
             sheet.rgba.insert(sheet.rgba.end(), tiles[1].rgba.begin(), tiles[1].rgba.end());
         }
         (void)headless::write_png(picture, sheet);
-        std::printf("wrote %s (Gregory left, cloth right; top %.0f, bottom %.0f degrees)\n", picture.c_str(), 90.0, 180.0);
+        std::printf("wrote %s (Gregory left, cloth right; top %.0f, bottom %.0f degrees)\n", picture.c_str(),
+                    raise_at((frames - 1) / 4, frames), raise_at((frames - 1) / 2, frames));
         headless::destroy_device(dev.value());
     }
     return complete && finite_all ? 0 : 1;

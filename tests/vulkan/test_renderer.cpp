@@ -30,11 +30,6 @@ Patch facing_patch(std::mt19937& rng, float x0 = -1.5f, float y0 = -1.5f) {
     return p;
 }
 
-struct Frame {
-    headless::Target* target = nullptr;
-    ~Frame() = default;
-};
-
 } // namespace
 
 class Renderer : public VulkanTest {};
