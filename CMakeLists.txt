@@ -22,9 +22,10 @@ endif()
 
 add_subdirectory(engine)
 
-# The headless host (samples/common) serves samples, tests and benchmarks.
+# The host (host/) plays the engine for samples, tests and benchmarks: it owns
+# the instance, device, targets and frame the library borrows. Not installed.
 if(GREGFOLD_BUILD_VULKAN AND (GREGFOLD_BUILD_SAMPLES OR GREGFOLD_BUILD_TESTS OR GREGFOLD_BUILD_BENCHMARKS))
-  add_subdirectory(samples/common)
+  add_subdirectory(host)
 endif()
 
 if(GREGFOLD_BUILD_SAMPLES)

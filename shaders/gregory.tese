@@ -14,7 +14,7 @@
 // depth: the shaded surface hides it except past its silhouettes, so the
 // silhouettes, a fold's lip among them, are drawn as lines.
 #define GF_GLSL
-#include "gregory_basis.h"
+#include "gregfold/gpu/gregory_basis.h"
 #include "gregfold_push.glsl"
 
 layout(quads, equal_spacing, ccw) in;

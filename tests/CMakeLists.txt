@@ -37,7 +37,7 @@ endif()
 find_program(GREGFOLD_GLSLANG glslangValidator)
 if(GREGFOLD_GLSLANG)
   add_test(NAME Shaders.GregoryBasisCompilesAsGlsl
-    COMMAND ${GREGFOLD_GLSLANG} -V --target-env vulkan1.3 -I${PROJECT_SOURCE_DIR}/engine/src
+    COMMAND ${GREGFOLD_GLSLANG} -V --target-env vulkan1.3 -I${PROJECT_SOURCE_DIR}/shaders/include
             ${CMAKE_CURRENT_SOURCE_DIR}/glsl/gregory_basis.comp -o ${CMAKE_CURRENT_BINARY_DIR}/gregory_basis.comp.spv)
 else()
   message(STATUS "Gregfold: glslangValidator not found (glslang-tools); the GLSL check of the basis is skipped")

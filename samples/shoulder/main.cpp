@@ -153,12 +153,12 @@ int main(int argc, char** argv) {
     headless::Device& d = *dev.value();
     const std::uint32_t W = opt.width, H = opt.height;
     headless::Target* target = headless::create_target(d, W, H).value();
-    Result<vk::Renderer*> renderer = headless::create_renderer_for(d, *target);
+    Result<vulkan::Renderer*> renderer = headless::create_renderer_for(d, *target);
     if (!renderer) {
         std::fprintf(stderr, "shoulder: %s\n", renderer.error().message.c_str());
         return 1;
     }
-    vk::PatchBuffer* cages = vk::create_patch_buffer(d.context(), {64, 2}).value();
+    vulkan::PatchBuffer* cages = vulkan::create_patch_buffer(d.context(), {64, 2}).value();
     headless::MeshRenderer host = headless::create_mesh_renderer(d, target->color_format, target->depth_format, true).value();
     headless::MeshData body = body_mesh(0.0);
     headless::Mesh body_gpu = headless::create_mesh(d, body.vertices, body.indices).value();
@@ -220,11 +220,11 @@ int main(int argc, char** argv) {
     std::uint64_t frame_index = 0;
     // Renders one picture of the scene; returns the frame time in ms.
     auto render = [&](const PatchNetwork& net, double raise_deg, const glm::vec3& eye, const glm::vec3& look,
-                      vk::Shading shading, headless::Image* out) -> double {
+                      vulkan::Shading shading, headless::Image* out) -> double {
         const Clock::time_point t0 = Clock::now();
         headless::update_mesh(body_gpu, body_mesh(raise_deg).vertices);
-        (void)vk::upload(*cages, frame_index, net.patches);
-        vk::DrawSettings s;
+        (void)vulkan::upload(*cages, frame_index, net.patches);
+        vulkan::DrawSettings s;
         s.view_proj = headless::view_projection(eye, look, 40.0f, float(W) / float(H));
         s.camera_position = eye;
         s.light_direction = kLight;
@@ -233,11 +233,11 @@ int main(int argc, char** argv) {
         s.height = H;
         s.tess_level = 24.0f;
         s.shading = shading;
-        s.outline = shading == vk::Shading::cel; // ink lines on silhouettes and the fold's lip
+        s.outline = shading == vulkan::Shading::cel; // ink lines on silhouettes and the fold's lip
         s.outline_pixels = 2.0f;
         Status ok = headless::render(d, *target, glm::vec4(0.80f, 0.86f, 0.93f, 1.0f), [&](VkCommandBuffer cmd) -> Status {
             headless::draw_mesh(cmd, host, body_gpu, s.view_proj, kSkin, kLight, W, H);
-            Result<vk::DrawStats> st = vk::record_draw(*renderer.value(), cmd, *cages, frame_index, s);
+            Result<vulkan::DrawStats> st = vulkan::record_draw(*renderer.value(), cmd, *cages, frame_index, s);
             return st ? Status{} : Status{st.error()};
         });
         ++frame_index;
@@ -285,7 +285,7 @@ int main(int argc, char** argv) {
         worst_g1 = std::max(worst_g1, g1);
         worst_drift = std::max(worst_drift, std::abs(drift));
         headless::Image img;
-        const double frame_ms = render(net, raise, front_eye, look, vk::Shading::cel, &img);
+        const double frame_ms = render(net, raise, front_eye, look, vulkan::Shading::cel, &img);
         char name[64];
         std::snprintf(name, sizeof(name), "frame_%03d.png", f);
         if (Status s = headless::write_png(opt.out / "frames" / name, img); !s) {
@@ -314,7 +314,7 @@ int main(int argc, char** argv) {
         double us = 0.0;
         update(raise, us);
         headless::Image img;
-        render(garment, raise, close_eye, close_look, vk::Shading::cel, &img);
+        render(garment, raise, close_eye, close_look, vulkan::Shading::cel, &img);
         tiles.push_back(std::move(img));
     }
     if (Status s = headless::write_png(opt.out / "contact_sheet.png", contact_sheet(tiles, 4)); !s) {
@@ -328,7 +328,7 @@ int main(int argc, char** argv) {
     const glm::vec3 seam_eye{4.6f, 4.2f, 3.5f}, seam_look{3.2f, 0.0f, -1.5f};
     SeedFoldOptions uncorrected;
     uncorrected.seam_correction = false;
-    for (vk::Shading shading : {vk::Shading::cel, vk::Shading::normals}) {
+    for (vulkan::Shading shading : {vulkan::Shading::cel, vulkan::Shading::normals}) {
         for (bool corrected : {false, true}) {
             headless::Image img;
             // The seed's own set-up: the two patches alone (the body far below, arm down).
@@ -350,8 +350,8 @@ int main(int argc, char** argv) {
 
     headless::destroy_mesh(d, body_gpu);
     headless::destroy_mesh_renderer(d, host);
-    vk::destroy_patch_buffer(d.context(), cages);
-    vk::destroy_renderer(renderer.value());
+    vulkan::destroy_patch_buffer(d.context(), cages);
+    vulkan::destroy_renderer(renderer.value());
     headless::destroy_target(d, target);
     headless::destroy_device(&d);
     return 0;

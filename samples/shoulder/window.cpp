@@ -333,18 +333,18 @@ int run_window(int exit_after, bool validate, const std::string& keys) {
     }
 
     // Gregfold, on the borrowed handles.
-    const vk::Context ctx{instance, pd, device, queue, family, nullptr};
-    vk::RendererCreateInfo ri;
+    const vulkan::Context ctx{instance, pd, device, queue, family, nullptr};
+    vulkan::RendererCreateInfo ri;
     ri.context = ctx;
     ri.features.fill_mode_non_solid = supported.fillModeNonSolid == VK_TRUE;
     ri.color_format = sc.format;
     ri.depth_format = VK_FORMAT_D32_SFLOAT;
-    Result<vk::Renderer*> renderer = vk::create_renderer(ri);
+    Result<vulkan::Renderer*> renderer = vulkan::create_renderer(ri);
     if (!renderer) {
         std::fprintf(stderr, "shoulder --window: %s\n", renderer.error().message.c_str());
         return 1;
     }
-    vk::PatchBuffer* cages = vk::create_patch_buffer(ctx, {64, kFrames}).value();
+    vulkan::PatchBuffer* cages = vulkan::create_patch_buffer(ctx, {64, kFrames}).value();
     // The host's own mesh drawing (the samples' helper needs just the handles set above).
     headless::MeshRenderer host = headless::create_mesh_renderer(host_device, sc.format, VK_FORMAT_D32_SFLOAT, true).value();
     headless::MeshData body = body_mesh(0.0);
@@ -397,13 +397,13 @@ int run_window(int exit_after, bool validate, const std::string& keys) {
             std::fprintf(stderr, "shoulder --window: %s\n", u.error().message.c_str());
             return 1;
         }
-        (void)vk::upload(*cages, frame, sleeve.network.patches);
+        (void)vulkan::upload(*cages, frame, sleeve.network.patches);
         headless::update_mesh(body_gpu[slot], body_mesh(input.raise).vertices);
 
         const glm::vec3 target = kShoulderJoint + glm::vec3(-1.0f, -0.5f, 0.0f);
         const glm::vec3 eye = target + float(input.distance) * glm::vec3(std::sin(input.yaw) * std::cos(input.pitch), std::sin(input.pitch),
                                                                     std::cos(input.yaw) * std::cos(input.pitch));
-        vk::DrawSettings s;
+        vulkan::DrawSettings s;
         s.view_proj = headless::view_projection(eye, target, 40.0f, float(sc.extent.width) / float(sc.extent.height));
         s.camera_position = eye;
         s.light_direction = kLight;
@@ -448,7 +448,7 @@ int run_window(int exit_after, bool validate, const std::string& keys) {
         rinfo.pDepthAttachment = &depth;
         vkCmdBeginRendering(cmd, &rinfo);
         headless::draw_mesh(cmd, host, body_gpu[slot], s.view_proj, kSkin, kLight, sc.extent.width, sc.extent.height);
-        Result<vk::DrawStats> drawn = vk::record_draw(*renderer.value(), cmd, *cages, frame, s);
+        Result<vulkan::DrawStats> drawn = vulkan::record_draw(*renderer.value(), cmd, *cages, frame, s);
         vkCmdEndRendering(cmd);
         if (!drawn) {
             std::fprintf(stderr, "shoulder --window: %s\n", drawn.error().message.c_str());
@@ -503,8 +503,8 @@ int run_window(int exit_after, bool validate, const std::string& keys) {
     }
     for (headless::Mesh& m : body_gpu) headless::destroy_mesh(host_device, m);
     headless::destroy_mesh_renderer(host_device, host);
-    vk::destroy_patch_buffer(ctx, cages);
-    vk::destroy_renderer(renderer.value());
+    vulkan::destroy_patch_buffer(ctx, cages);
+    vulkan::destroy_renderer(renderer.value());
     for (std::uint32_t i = 0; i < kFrames; ++i) {
         vkDestroyFence(device, fences[i], nullptr);
         vkDestroySemaphore(device, acquired[i], nullptr);

@@ -312,9 +312,9 @@ headless::Image render_pair(headless::Device& d, const GregoryRun& g, const Clot
     // The two garments side by side (the cloth 7 units to the right), at one arm angle.
     const std::uint32_t W = 480, H = 360;
     headless::Target* t = headless::create_target(d, W, H).value();
-    vk::Renderer* r = headless::create_renderer_for(d, *t).value();
-    vk::PatchBuffer* pb = vk::create_patch_buffer(d.context(), {64, 1}).value();
-    (void)vk::upload(*pb, 0, g.sleeve.network.patches);
+    vulkan::Renderer* r = headless::create_renderer_for(d, *t).value();
+    vulkan::PatchBuffer* pb = vulkan::create_patch_buffer(d.context(), {64, 1}).value();
+    (void)vulkan::upload(*pb, 0, g.sleeve.network.patches);
     headless::MeshRenderer host = headless::create_mesh_renderer(d, t->color_format, t->depth_format).value();
     std::vector<headless::MeshVertex> verts;
     std::vector<std::uint32_t> idx;
@@ -330,7 +330,7 @@ headless::Image render_pair(headless::Device& d, const GregoryRun& g, const Clot
     headless::Mesh mesh = headless::create_mesh(d, verts, idx).value();
     const glm::vec3 centre = rotate_z(kJoint + glm::vec3(0.0f, -2.0f, 0.0f), float(glm::radians(raise))) + glm::vec3(3.5f, 0.0f, 0.0f);
     const glm::vec3 eye = centre + glm::vec3(0.0f, 2.0f, 14.0f);
-    vk::DrawSettings s;
+    vulkan::DrawSettings s;
     s.view_proj = headless::view_projection(eye, centre, 45.0f, float(W) / float(H));
     s.camera_position = eye;
     s.width = W;
@@ -339,14 +339,14 @@ headless::Image render_pair(headless::Device& d, const GregoryRun& g, const Clot
     s.outline = true;
     (void)headless::render(d, *t, glm::vec4(0.80f, 0.86f, 0.93f, 1.0f), [&](VkCommandBuffer cmd) -> Status {
         headless::draw_mesh(cmd, host, mesh, s.view_proj, glm::vec3(0.55f, 0.62f, 0.86f), s.light_direction, W, H);
-        Result<vk::DrawStats> st = vk::record_draw(*r, cmd, *pb, 0, s);
+        Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, 0, s);
         return st ? Status{} : Status{st.error()};
     });
     headless::Image img = headless::copy_pixels(*t);
     headless::destroy_mesh(d, mesh);
     headless::destroy_mesh_renderer(d, host);
-    vk::destroy_patch_buffer(d.context(), pb);
-    vk::destroy_renderer(r);
+    vulkan::destroy_patch_buffer(d.context(), pb);
+    vulkan::destroy_renderer(r);
     headless::destroy_target(d, t);
     return img;
 }

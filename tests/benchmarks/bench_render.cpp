@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
     headless::Device& d = *dev.value();
     const std::uint32_t W = 1280, H = 720;
     headless::Target* target = headless::create_target(d, W, H).value();
-    vk::Renderer* renderer = headless::create_renderer_for(d, *target).value();
+    vulkan::Renderer* renderer = headless::create_renderer_for(d, *target).value();
     headless::MeshRenderer mesh_renderer = headless::create_mesh_renderer(d, target->color_format, target->depth_format).value();
 
     std::printf("device: %s, %ux%u, median of frames within ~%.1f s per path\n", d.name.c_str(), W, H, seconds);
@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
                 "mesh/patch", "patch B/frame", "mesh B/frame", "B ratio");
     for (int n : counts) {
         const std::vector<Patch> patches = tiled_patches(n);
-        vk::PatchBuffer* pb = vk::create_patch_buffer(d.context(), {std::uint32_t(n), 2}).value();
+        vulkan::PatchBuffer* pb = vulkan::create_patch_buffer(d.context(), {std::uint32_t(n), 2}).value();
         for (int level : levels) {
             const int g = level + 1;
             // The mesh path: the same (u, v) grid as the tessellator's equal
@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
                 }
             }
             headless::Mesh mesh = headless::create_mesh(d, verts, indices).value();
-            vk::DrawSettings s;
+            vulkan::DrawSettings s;
             s.view_proj = camera(n);
             s.width = W;
             s.height = H;
@@ -142,9 +142,9 @@ int main(int argc, char** argv) {
                             return {};
                         });
                     } else {
-                        (void)vk::upload(*pb, frame, patches);
+                        (void)vulkan::upload(*pb, frame, patches);
                         ok = headless::render(d, *target, glm::vec4(1), [&](VkCommandBuffer cmd) -> Status {
-                            Result<vk::DrawStats> st = vk::record_draw(*renderer, cmd, *pb, frame, s);
+                            Result<vulkan::DrawStats> st = vulkan::record_draw(*renderer, cmd, *pb, frame, s);
                             return st ? Status{} : Status{st.error()};
                         });
                         ++frame;
@@ -169,10 +169,10 @@ int main(int argc, char** argv) {
             std::fflush(stdout);
             headless::destroy_mesh(d, mesh);
         }
-        vk::destroy_patch_buffer(d.context(), pb);
+        vulkan::destroy_patch_buffer(d.context(), pb);
     }
     headless::destroy_mesh_renderer(d, mesh_renderer);
-    vk::destroy_renderer(renderer);
+    vulkan::destroy_renderer(renderer);
     headless::destroy_target(d, target);
     headless::destroy_device(&d);
     return 0;

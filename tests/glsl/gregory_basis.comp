@@ -4,7 +4,7 @@
 // GLSL. Evaluates one (u, v) per invocation into a buffer.
 #extension GL_GOOGLE_include_directive : require
 #define GF_GLSL
-#include "gregory_basis.h"
+#include "gregfold/gpu/gregory_basis.h"
 
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) writeonly buffer Weights { float weights[]; };

@@ -98,22 +98,22 @@ PatchNetwork curved_g1_pair() {
 
 class Golden : public test::VulkanTest {
 protected:
-    headless::Image render_scene(std::span<const Patch> patches, const vk::DrawSettings& settings) {
-        vk::Renderer* r = make_renderer();
-        vk::PatchBuffer* pb = make_patch_buffer(patches);
+    headless::Image render_scene(std::span<const Patch> patches, const vulkan::DrawSettings& settings) {
+        vulkan::Renderer* r = make_renderer();
+        vulkan::PatchBuffer* pb = make_patch_buffer(patches);
         headless::Target* t = headless::create_target(device(), kW, kH).value();
         EXPECT_TRUE(headless::render(device(), *t, glm::vec4(0.93f, 0.93f, 0.96f, 1.0f), [&](VkCommandBuffer cmd) -> Status {
-            Result<vk::DrawStats> st = vk::record_draw(*r, cmd, *pb, 0, settings);
+            Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, 0, settings);
             return st ? Status{} : Status{st.error()};
         }));
         headless::Image img = headless::copy_pixels(*t);
         headless::destroy_target(device(), t);
-        vk::destroy_patch_buffer(device().context(), pb);
-        vk::destroy_renderer(r);
+        vulkan::destroy_patch_buffer(device().context(), pb);
+        vulkan::destroy_renderer(r);
         return img;
     }
-    static vk::DrawSettings camera(const glm::vec3& eye) {
-        vk::DrawSettings s;
+    static vulkan::DrawSettings camera(const glm::vec3& eye) {
+        vulkan::DrawSettings s;
         s.view_proj = test::view_projection(eye, {0, 0, 0}, 45.0f, float(kW) / float(kH));
         s.camera_position = eye;
         s.width = kW;
@@ -136,8 +136,8 @@ TEST_F(Golden, BezierEquivalentPatch) {
         g[k] = glm::vec3(x, y, 0.35f * (x * x - y * y));
     }
     const Patch p = make_bezier_patch(g);
-    vk::DrawSettings s = camera({3.0f, -3.5f, 4.5f});
-    s.shading = vk::Shading::normals;
+    vulkan::DrawSettings s = camera({3.0f, -3.5f, 4.5f});
+    s.shading = vulkan::Shading::normals;
     compare_with_golden("bezier_patch", render_scene(std::span<const Patch>(&p, 1), s));
 }
 
@@ -149,7 +149,7 @@ TEST_F(Golden, CurvedG1Pair) {
 TEST_F(Golden, WireframeAndCage) {
     if (!device().features.fill_mode_non_solid) GTEST_SKIP() << "device lacks fillModeNonSolid";
     const PatchNetwork net = curved_g1_pair();
-    vk::DrawSettings s = camera({1.0f, -6.0f, 5.0f});
+    vulkan::DrawSettings s = camera({1.0f, -6.0f, 5.0f});
     s.tess_level = 8.0f;
     s.wireframe = true;
     s.cage = true;
@@ -181,7 +181,7 @@ TEST_F(Golden, SleeveFoldAtThreeDrives) {
         }
         centre /= float(sleeve.network.patches.size() * kPatchPoints);
         const glm::vec3 eye = centre + glm::vec3(1.5f, 2.0f, 8.0f);
-        vk::DrawSettings s = camera(eye);
+        vulkan::DrawSettings s = camera(eye);
         s.view_proj = test::view_projection(eye, centre, 45.0f, float(kW) / float(kH));
         s.tess_level = 12.0f;
         compare_with_golden("sleeve_fold_" + std::to_string(int(raise)), render_scene(sleeve.network.patches, s));
@@ -195,7 +195,7 @@ TEST_F(Golden, OutlinedSleeveFold) {
     pose.angle = 3.14159265f;
     ASSERT_TRUE(update_sleeve(sleeve, pose, 1.0));
     const glm::vec3 centre(-0.2f, 1.8f, 0.0f), eye = centre + glm::vec3(1.5f, 2.0f, 8.0f);
-    vk::DrawSettings s = camera(eye);
+    vulkan::DrawSettings s = camera(eye);
     s.view_proj = test::view_projection(eye, centre, 45.0f, float(kW) / float(kH));
     s.tess_level = 12.0f;
     const headless::Image plain = render_scene(sleeve.network.patches, s);
@@ -221,7 +221,7 @@ TEST_F(Golden, ImportedGarment) {
     ASSERT_TRUE(m) << m.error().message;
     Result<GarmentBuild> b = build_garment(m.value().mesh);
     ASSERT_TRUE(b) << b.error().message;
-    vk::DrawSettings s = camera({2.0f, -3.0f, 5.0f});
+    vulkan::DrawSettings s = camera({2.0f, -3.0f, 5.0f});
     s.view_proj = test::view_projection({2.0f, -3.0f, 5.0f}, {2.0f, 1.5f, 0.0f}, 45.0f, float(kW) / float(kH));
     s.outline = true;
     compare_with_golden("imported_garment", render_scene(b.value().network.patches, s));

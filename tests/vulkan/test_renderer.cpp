@@ -42,22 +42,22 @@ TEST_F(Renderer, GpuEqualsCpuAtLevels1_7_16_64) {
         for (int k = 0; k < 16; ++k) g[k] = glm::vec3(float(k % 4), float(k / 4), 0.3f * float((k * 7) % 5)) - 1.5f;
         return g;
     }()));
-    vk::Renderer* r = make_renderer();
-    vk::PatchBuffer* pb = make_patch_buffer(patches);
+    vulkan::Renderer* r = make_renderer();
+    vulkan::PatchBuffer* pb = make_patch_buffer(patches);
     ASSERT_TRUE(r && pb);
     headless::Target* t = headless::create_target(device(), kW, kH).value();
     for (float level : {1.0f, 7.0f, 16.0f, 64.0f}) {
         const std::uint32_t per_patch = std::uint32_t((level + 1) * (level + 1));
         test::CaptureBuffer cap = test::make_capture(device(), std::uint32_t(patches.size()) * per_patch * 3);
-        ASSERT_TRUE(vk::set_capture_buffer(*r, cap.buffer.buffer, 0, cap.buffer.size));
-        vk::DrawSettings s;
+        ASSERT_TRUE(vulkan::set_capture_buffer(*r, cap.buffer.buffer, 0, cap.buffer.size));
+        vulkan::DrawSettings s;
         s.view_proj = test::view_projection({0, 0, 12}, {0, 0, 0}, 45.0f, 1.0f);
         s.width = kW;
         s.height = kH;
         s.tess_level = level;
         s.capture = true;
         ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
-            Result<vk::DrawStats> st = vk::record_draw(*r, cmd, *pb, 0, s);
+            Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, 0, s);
             if (!st) return st.error();
             return {};
         }));
@@ -87,8 +87,8 @@ TEST_F(Renderer, GpuEqualsCpuAtLevels1_7_16_64) {
         headless::destroy_buffer(device(), cap.buffer);
     }
     headless::destroy_target(device(), t);
-    vk::destroy_patch_buffer(device().context(), pb);
-    vk::destroy_renderer(r);
+    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_renderer(r);
 }
 
 TEST_F(Renderer, SharedEdgeGetsIdenticalVerticesWithAdaptiveLevels) {
@@ -105,12 +105,12 @@ TEST_F(Renderer, SharedEdgeGetsIdenticalVerticesWithAdaptiveLevels) {
     ASSERT_TRUE(net.edges[0].reversed);
     ASSERT_TRUE(connect_all(net));
 
-    vk::Renderer* r = make_renderer();
-    vk::PatchBuffer* pb = make_patch_buffer(net.patches);
+    vulkan::Renderer* r = make_renderer();
+    vulkan::PatchBuffer* pb = make_patch_buffer(net.patches);
     headless::Target* t = headless::create_target(device(), kW, kH).value();
     test::CaptureBuffer cap = test::make_capture(device(), 2 * 65 * 65 * 3);
-    ASSERT_TRUE(vk::set_capture_buffer(*r, cap.buffer.buffer, 0, cap.buffer.size));
-    vk::DrawSettings s;
+    ASSERT_TRUE(vulkan::set_capture_buffer(*r, cap.buffer.buffer, 0, cap.buffer.size));
+    vulkan::DrawSettings s;
     s.view_proj = test::view_projection({-4.0f, 3.5f, 2.5f}, {0, 0, 0}, 60.0f, 1.0f);
     s.width = kW;
     s.height = kH;
@@ -118,7 +118,7 @@ TEST_F(Renderer, SharedEdgeGetsIdenticalVerticesWithAdaptiveLevels) {
     s.pixels_per_segment = 6.0f;
     s.capture = true;
     ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
-        Result<vk::DrawStats> st = vk::record_draw(*r, cmd, *pb, 0, s);
+        Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, 0, s);
         return st ? Status{} : Status{st.error()};
     }));
     const SharedEdge& e = net.edges[0];
@@ -157,8 +157,8 @@ TEST_F(Renderer, SharedEdgeGetsIdenticalVerticesWithAdaptiveLevels) {
                 patch_size(a));
     headless::destroy_buffer(device(), cap.buffer);
     headless::destroy_target(device(), t);
-    vk::destroy_patch_buffer(device().context(), pb);
-    vk::destroy_renderer(r);
+    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_renderer(r);
 }
 
 namespace {
@@ -176,20 +176,20 @@ TEST_F(Renderer, FrontFaceIsTheSideDuCrossDvPointsTo) {
     std::mt19937 rng(72);
     const Patch front = facing_patch(rng); // du x dv ~ +z, towards the camera at +z
     const Patch back = test::reparameterize(front, {false, false, true}); // swap u, v: du x dv ~ -z
-    vk::Renderer* r = make_renderer();
+    vulkan::Renderer* r = make_renderer();
     headless::Target* t = headless::create_target(device(), kW, kH).value();
     for (bool flipped : {false, true}) {
         const Patch& p = flipped ? back : front;
         ASSERT_GT(evaluate(p, 0.5f, 0.5f).normal.z * (flipped ? -1.0f : 1.0f), 0.5f);
-        vk::PatchBuffer* pb = make_patch_buffer(std::span<const Patch>(&p, 1));
+        vulkan::PatchBuffer* pb = make_patch_buffer(std::span<const Patch>(&p, 1));
         for (bool cull : {false, true}) {
-            vk::DrawSettings s;
+            vulkan::DrawSettings s;
             s.view_proj = test::view_projection({0, 0, 8}, {0, 0, 0}, 45.0f, 1.0f);
             s.width = kW;
             s.height = kH;
             s.cull_back_faces = cull;
             ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
-                Result<vk::DrawStats> st = vk::record_draw(*r, cmd, *pb, 0, s);
+                Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, 0, s);
                 return st ? Status{} : Status{st.error()};
             }));
             const double cov = coverage(*t);
@@ -199,10 +199,10 @@ TEST_F(Renderer, FrontFaceIsTheSideDuCrossDvPointsTo) {
                 EXPECT_GT(cov, 0.05) << "flipped " << flipped << " cull " << cull;
             }
         }
-        vk::destroy_patch_buffer(device().context(), pb);
+        vulkan::destroy_patch_buffer(device().context(), pb);
     }
     headless::destroy_target(device(), t);
-    vk::destroy_renderer(r);
+    vulkan::destroy_renderer(r);
 }
 
 TEST_F(Renderer, HostMeshAndPatchesOccludeEachOtherInOneDepthBuffer) {
@@ -211,8 +211,8 @@ TEST_F(Renderer, HostMeshAndPatchesOccludeEachOtherInOneDepthBuffer) {
     std::array<glm::vec3, 16> grid;
     for (int k = 0; k < 16; ++k) grid[k] = glm::vec3(-2.0f + 4.0f / 3.0f * float(k % 4), -2.0f + 4.0f / 3.0f * float(k / 4), 0.0f);
     const Patch flat = make_bezier_patch(grid);
-    vk::Renderer* r = make_renderer();
-    vk::PatchBuffer* pb = make_patch_buffer(std::span<const Patch>(&flat, 1));
+    vulkan::Renderer* r = make_renderer();
+    vulkan::PatchBuffer* pb = make_patch_buffer(std::span<const Patch>(&flat, 1));
     headless::MeshRenderer host = headless::create_mesh_renderer(device(), VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_D32_SFLOAT).value();
     const glm::vec3 n = glm::normalize(glm::vec3(1, 0, 1));
     headless::Mesh quad = headless::create_mesh(device(),
@@ -220,16 +220,16 @@ TEST_F(Renderer, HostMeshAndPatchesOccludeEachOtherInOneDepthBuffer) {
                                                 {0, 1, 2, 0, 2, 3})
                               .value();
     headless::Target* t = headless::create_target(device(), kW, kH).value();
-    vk::DrawSettings s;
+    vulkan::DrawSettings s;
     s.view_proj = test::view_projection({0, 0, 6}, {0, 0, 0}, 50.0f, 1.0f);
     s.camera_position = {0, 0, 6};
     s.width = kW;
     s.height = kH;
-    s.shading = vk::Shading::patch_id;
+    s.shading = vulkan::Shading::patch_id;
     ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
         // The host draws first, then Gregfold, then the host again: state is rebound each time.
         headless::draw_mesh(cmd, host, quad, s.view_proj, {0, 0, 1}, {0, 0, 1}, kW, kH);
-        Result<vk::DrawStats> st = vk::record_draw(*r, cmd, *pb, 0, s);
+        Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, 0, s);
         if (!st) return st.error();
         return {};
     }));
@@ -245,8 +245,8 @@ TEST_F(Renderer, HostMeshAndPatchesOccludeEachOtherInOneDepthBuffer) {
     headless::destroy_target(device(), t);
     headless::destroy_mesh(device(), quad);
     headless::destroy_mesh_renderer(device(), host);
-    vk::destroy_patch_buffer(device().context(), pb);
-    vk::destroy_renderer(r);
+    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_renderer(r);
 }
 
 TEST_F(Renderer, ManyPatchesAtLevel64AreSplitIntoSafeDraws) {
@@ -263,23 +263,23 @@ TEST_F(Renderer, ManyPatchesAtLevel64AreSplitIntoSafeDraws) {
         }
         patches.push_back(make_bezier_patch(g));
     }
-    vk::Renderer* split = make_renderer();
-    vk::Renderer* single = make_renderer(65 * 65); // exactly one patch per draw at level 64
-    EXPECT_EQ(vk::patches_per_draw(*split, 64.0f), 15u);
-    EXPECT_EQ(vk::patches_per_draw(*single, 64.0f), 1u);
-    vk::PatchBuffer* pb = make_patch_buffer(patches);
+    vulkan::Renderer* split = make_renderer();
+    vulkan::Renderer* single = make_renderer(65 * 65); // exactly one patch per draw at level 64
+    EXPECT_EQ(vulkan::patches_per_draw(*split, 64.0f), 15u);
+    EXPECT_EQ(vulkan::patches_per_draw(*single, 64.0f), 1u);
+    vulkan::PatchBuffer* pb = make_patch_buffer(patches);
     headless::Target* t = headless::create_target(device(), kW, kH).value();
-    vk::DrawSettings s;
+    vulkan::DrawSettings s;
     s.view_proj = test::view_projection({0, 0, 22}, {0, 0, 0}, 45.0f, 1.0f);
     s.width = kW;
     s.height = kH;
     s.tess_level = 64.0f;
-    s.shading = vk::Shading::patch_id;
+    s.shading = vulkan::Shading::patch_id;
     std::vector<headless::Image> images;
-    for (vk::Renderer* r : {split, single}) {
-        vk::DrawStats stats;
+    for (vulkan::Renderer* r : {split, single}) {
+        vulkan::DrawStats stats;
         ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
-            Result<vk::DrawStats> st = vk::record_draw(*r, cmd, *pb, 0, s);
+            Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, 0, s);
             if (!st) return st.error();
             stats = st.value();
             return {};
@@ -290,45 +290,45 @@ TEST_F(Renderer, ManyPatchesAtLevel64AreSplitIntoSafeDraws) {
     EXPECT_EQ(images[0].rgba, images[1].rgba) << "split draws render exactly like one patch per draw";
     if (std::getenv("GREGFOLD_SHOW_UNSPLIT")) {
         // Diagnostic: the same frame in one unsplit draw, to see the driver fault.
-        vk::Renderer* unsplit = make_renderer(1u << 30);
+        vulkan::Renderer* unsplit = make_renderer(1u << 30);
         ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
-            Result<vk::DrawStats> st = vk::record_draw(*unsplit, cmd, *pb, 0, s);
+            Result<vulkan::DrawStats> st = vulkan::record_draw(*unsplit, cmd, *pb, 0, s);
             return st ? Status{} : Status{st.error()};
         }));
         const headless::Image img = headless::copy_pixels(*t);
         std::size_t diff = 0;
         for (std::size_t i = 0; i < img.rgba.size(); ++i) diff += img.rgba[i] != images[0].rgba[i] ? 1 : 0;
         std::printf("  unsplit draw: %zu of %zu bytes differ from the split draws\n", diff, img.rgba.size());
-        vk::destroy_renderer(unsplit);
+        vulkan::destroy_renderer(unsplit);
     }
     headless::destroy_target(device(), t);
-    vk::destroy_patch_buffer(device().context(), pb);
-    vk::destroy_renderer(split);
-    vk::destroy_renderer(single);
+    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_renderer(split);
+    vulkan::destroy_renderer(single);
 }
 
 TEST_F(Renderer, EachFrameInFlightKeepsItsOwnUpload) {
     std::mt19937 rng(73);
     const std::vector<Patch> one{facing_patch(rng)};
     const std::vector<Patch> three{facing_patch(rng, -4, -1), facing_patch(rng, -1.5f, -1), facing_patch(rng, 1, -1)};
-    Result<vk::PatchBuffer*> pbr = vk::create_patch_buffer(device().context(), {8, 2});
+    Result<vulkan::PatchBuffer*> pbr = vulkan::create_patch_buffer(device().context(), {8, 2});
     ASSERT_TRUE(pbr);
-    vk::PatchBuffer* pb = pbr.value();
-    ASSERT_TRUE(vk::upload(*pb, 0, one));
-    ASSERT_TRUE(vk::upload(*pb, 1, three));
-    const vk::UploadStats st = vk::upload_stats(*pb);
+    vulkan::PatchBuffer* pb = pbr.value();
+    ASSERT_TRUE(vulkan::upload(*pb, 0, one));
+    ASSERT_TRUE(vulkan::upload(*pb, 1, three));
+    const vulkan::UploadStats st = vulkan::upload_stats(*pb);
     EXPECT_EQ(st.bytes_last_upload, 3u * 240u);
     EXPECT_EQ(st.bytes_total, 4u * 240u);
-    vk::Renderer* r = make_renderer();
+    vulkan::Renderer* r = make_renderer();
     headless::Target* t = headless::create_target(device(), kW, kH).value();
     auto draw_frame = [&](std::uint64_t frame) {
-        vk::DrawStats stats;
-        vk::DrawSettings s;
+        vulkan::DrawStats stats;
+        vulkan::DrawSettings s;
         s.view_proj = test::view_projection({0, 0, 12}, {0, 0, 0}, 45.0f, 1.0f);
         s.width = kW;
         s.height = kH;
         EXPECT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
-            Result<vk::DrawStats> res = vk::record_draw(*r, cmd, *pb, frame, s);
+            Result<vulkan::DrawStats> res = vulkan::record_draw(*r, cmd, *pb, frame, s);
             if (!res) return res.error();
             stats = res.value();
             return {};
@@ -338,31 +338,31 @@ TEST_F(Renderer, EachFrameInFlightKeepsItsOwnUpload) {
     EXPECT_EQ(draw_frame(0), 1u);
     EXPECT_EQ(draw_frame(1), 3u);
     EXPECT_EQ(draw_frame(2), 1u) << "frame 2 reuses frame 0's region";
-    EXPECT_FALSE(vk::upload(*pb, 0, std::vector<Patch>(9))) << "over capacity";
+    EXPECT_FALSE(vulkan::upload(*pb, 0, std::vector<Patch>(9))) << "over capacity";
     headless::destroy_target(device(), t);
-    vk::destroy_renderer(r);
-    vk::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_renderer(r);
+    vulkan::destroy_patch_buffer(device().context(), pb);
 }
 
 TEST_F(Renderer, BadSettingsAreErrorsNotCrashes) {
     std::mt19937 rng(74);
     const std::vector<Patch> one{facing_patch(rng)};
-    vk::Renderer* r = make_renderer();
-    vk::PatchBuffer* pb = make_patch_buffer(one);
+    vulkan::Renderer* r = make_renderer();
+    vulkan::PatchBuffer* pb = make_patch_buffer(one);
     headless::Target* t = headless::create_target(device(), kW, kH).value();
-    auto draw_error = [&](vk::DrawSettings s, std::uint64_t frame) {
+    auto draw_error = [&](vulkan::DrawSettings s, std::uint64_t frame) {
         std::string message;
         EXPECT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
-            Result<vk::DrawStats> res = vk::record_draw(*r, cmd, *pb, frame, s);
+            Result<vulkan::DrawStats> res = vulkan::record_draw(*r, cmd, *pb, frame, s);
             if (!res) message = res.error().message;
             return {};
         }));
         return message;
     };
-    vk::DrawSettings ok;
+    vulkan::DrawSettings ok;
     ok.width = kW;
     ok.height = kH;
-    vk::DrawSettings s = ok;
+    vulkan::DrawSettings s = ok;
     s.tess_level = 65.0f;
     EXPECT_NE(draw_error(s, 0).find("tess_level"), std::string::npos);
     s = ok;
@@ -372,13 +372,13 @@ TEST_F(Renderer, BadSettingsAreErrorsNotCrashes) {
     s = ok;
     s.capture = true;
     EXPECT_NE(draw_error(s, 0).find("capture"), std::string::npos) << "no capture buffer set";
-    vk::RendererCreateInfo bad;
-    EXPECT_FALSE(vk::create_renderer(bad));
-    EXPECT_FALSE(vk::create_patch_buffer(device().context(), {0, 2}));
-    EXPECT_FALSE(vk::create_patch_buffer(device().context(), {4, 9}));
+    vulkan::RendererCreateInfo bad;
+    EXPECT_FALSE(vulkan::create_renderer(bad));
+    EXPECT_FALSE(vulkan::create_patch_buffer(device().context(), {0, 2}));
+    EXPECT_FALSE(vulkan::create_patch_buffer(device().context(), {4, 9}));
     headless::destroy_target(device(), t);
-    vk::destroy_patch_buffer(device().context(), pb);
-    vk::destroy_renderer(r);
+    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_renderer(r);
 }
 
 TEST_F(Renderer, ValidationLayerIsLive) {
@@ -453,22 +453,22 @@ TEST_F(Renderer, DrawsInsideAHostRenderPassLikeWithDynamicRendering) {
     VkFramebuffer fb = VK_NULL_HANDLE;
     ASSERT_EQ(vkCreateFramebuffer(device().device, &fi, nullptr, &fb), VK_SUCCESS);
 
-    vk::RendererCreateInfo info;
+    vulkan::RendererCreateInfo info;
     info.context = device().context();
     info.features = device().features;
     info.render_pass = pass;
     info.subpass = 0;
-    Result<vk::Renderer*> in_pass = vk::create_renderer(info);
+    Result<vulkan::Renderer*> in_pass = vulkan::create_renderer(info);
     ASSERT_TRUE(in_pass) << in_pass.error().message;
-    vk::Renderer* dynamic = make_renderer();
-    vk::PatchBuffer* pb = make_patch_buffer(patches);
-    vk::DrawSettings s;
+    vulkan::Renderer* dynamic = make_renderer();
+    vulkan::PatchBuffer* pb = make_patch_buffer(patches);
+    vulkan::DrawSettings s;
     s.view_proj = test::view_projection({1, -2, 7}, {0, 0, 0}, 45.0f, 1.0f);
     s.width = kW;
     s.height = kH;
 
     ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
-        Result<vk::DrawStats> st = vk::record_draw(*dynamic, cmd, *pb, 0, s);
+        Result<vulkan::DrawStats> st = vulkan::record_draw(*dynamic, cmd, *pb, 0, s);
         return st ? Status{} : Status{st.error()};
     }));
     const headless::Image with_dynamic = headless::copy_pixels(*t);
@@ -484,7 +484,7 @@ TEST_F(Renderer, DrawsInsideAHostRenderPassLikeWithDynamicRendering) {
         bi.clearValueCount = 2;
         bi.pClearValues = clears;
         vkCmdBeginRenderPass(cmd, &bi, VK_SUBPASS_CONTENTS_INLINE);
-        Result<vk::DrawStats> st = vk::record_draw(*in_pass.value(), cmd, *pb, 0, s);
+        Result<vulkan::DrawStats> st = vulkan::record_draw(*in_pass.value(), cmd, *pb, 0, s);
         if (!st) drawn = st.error();
         vkCmdEndRenderPass(cmd);
         VkBufferImageCopy region{};
@@ -501,9 +501,9 @@ TEST_F(Renderer, DrawsInsideAHostRenderPassLikeWithDynamicRendering) {
     EXPECT_GT(coverage(*t), 0.05);
     EXPECT_EQ(with_pass.rgba, with_dynamic.rgba) << "same picture inside the host's render pass";
 
-    vk::destroy_patch_buffer(device().context(), pb);
-    vk::destroy_renderer(dynamic);
-    vk::destroy_renderer(in_pass.value());
+    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_renderer(dynamic);
+    vulkan::destroy_renderer(in_pass.value());
     vkDestroyFramebuffer(device().device, fb, nullptr);
     vkDestroyRenderPass(device().device, pass, nullptr);
     headless::destroy_target(device(), t);
@@ -512,21 +512,21 @@ TEST_F(Renderer, DrawsInsideAHostRenderPassLikeWithDynamicRendering) {
 TEST_F(Renderer, TwoRenderersAndBuffersLiveSideBySide) {
     std::mt19937 rng(76);
     const std::vector<Patch> left{facing_patch(rng, -4.0f, -1.5f)}, right{facing_patch(rng, 1.0f, -1.5f)};
-    vk::Renderer* r1 = make_renderer();
-    vk::Renderer* r2 = make_renderer();
-    vk::PatchBuffer* b1 = make_patch_buffer(left);
-    vk::PatchBuffer* b2 = make_patch_buffer(right);
+    vulkan::Renderer* r1 = make_renderer();
+    vulkan::Renderer* r2 = make_renderer();
+    vulkan::PatchBuffer* b1 = make_patch_buffer(left);
+    vulkan::PatchBuffer* b2 = make_patch_buffer(right);
     headless::Target* t = headless::create_target(device(), kW, kH).value();
-    vk::DrawSettings s;
+    vulkan::DrawSettings s;
     s.view_proj = test::view_projection({0, 0, 12}, {0, 0, 0}, 45.0f, 1.0f);
     s.width = kW;
     s.height = kH;
-    s.shading = vk::Shading::patch_id;
+    s.shading = vulkan::Shading::patch_id;
     ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
-        if (Result<vk::DrawStats> a = vk::record_draw(*r1, cmd, *b1, 0, s); !a) return a.error();
-        vk::DrawSettings s2 = s;
-        s2.shading = vk::Shading::uv;
-        if (Result<vk::DrawStats> b = vk::record_draw(*r2, cmd, *b2, 0, s2); !b) return b.error();
+        if (Result<vulkan::DrawStats> a = vulkan::record_draw(*r1, cmd, *b1, 0, s); !a) return a.error();
+        vulkan::DrawSettings s2 = s;
+        s2.shading = vulkan::Shading::uv;
+        if (Result<vulkan::DrawStats> b = vulkan::record_draw(*r2, cmd, *b2, 0, s2); !b) return b.error();
         return {};
     }));
     auto covered = [&](int x0, int x1) {
@@ -539,8 +539,8 @@ TEST_F(Renderer, TwoRenderersAndBuffersLiveSideBySide) {
     EXPECT_GT(covered(0, kW / 2 - 10), 1000);
     EXPECT_GT(covered(kW / 2 + 10, kW), 1000);
     headless::destroy_target(device(), t);
-    vk::destroy_patch_buffer(device().context(), b1);
-    vk::destroy_patch_buffer(device().context(), b2);
-    vk::destroy_renderer(r1);
-    vk::destroy_renderer(r2);
+    vulkan::destroy_patch_buffer(device().context(), b1);
+    vulkan::destroy_patch_buffer(device().context(), b2);
+    vulkan::destroy_renderer(r1);
+    vulkan::destroy_renderer(r2);
 }

@@ -52,24 +52,24 @@ protected:
 
     headless::Device& device() { return *device_; }
 
-    vk::Renderer* make_renderer(std::uint32_t max_vertices_per_draw = 65535) {
-        vk::RendererCreateInfo info;
+    vulkan::Renderer* make_renderer(std::uint32_t max_vertices_per_draw = 65535) {
+        vulkan::RendererCreateInfo info;
         info.context = device_->context();
         info.features = device_->features;
         info.color_format = VK_FORMAT_R8G8B8A8_UNORM;
         info.depth_format = VK_FORMAT_D32_SFLOAT;
         info.max_vertices_per_draw = max_vertices_per_draw;
-        Result<vk::Renderer*> r = vk::create_renderer(info);
+        Result<vulkan::Renderer*> r = vulkan::create_renderer(info);
         EXPECT_TRUE(r) << r.error().message;
         return r ? r.value() : nullptr;
     }
 
-    vk::PatchBuffer* make_patch_buffer(std::span<const Patch> patches, std::uint32_t frames = 2) {
-        Result<vk::PatchBuffer*> pb =
-            vk::create_patch_buffer(device_->context(), {std::uint32_t(std::max<std::size_t>(patches.size(), 1)), frames});
+    vulkan::PatchBuffer* make_patch_buffer(std::span<const Patch> patches, std::uint32_t frames = 2) {
+        Result<vulkan::PatchBuffer*> pb =
+            vulkan::create_patch_buffer(device_->context(), {std::uint32_t(std::max<std::size_t>(patches.size(), 1)), frames});
         EXPECT_TRUE(pb) << pb.error().message;
         if (!pb) return nullptr;
-        EXPECT_TRUE(vk::upload(*pb.value(), 0, patches));
+        EXPECT_TRUE(vulkan::upload(*pb.value(), 0, patches));
         return pb.value();
     }
 

@@ -21,7 +21,7 @@
 #include "gregory_outline.tese.spv.h"
 #include "gregory.vert.spv.h"
 
-namespace gregfold::vk {
+namespace gregfold::vulkan {
 
 struct Renderer {
     Context ctx;
@@ -413,4 +413,4 @@ Result<DrawStats> record_draw(Renderer& r, VkCommandBuffer cmd, const PatchBuffe
     return stats;
 }
 
-} // namespace gregfold::vk
+} // namespace gregfold::vulkan

@@ -8,7 +8,7 @@
 
 #include "gregfold/vulkan/patch_buffer.h"
 
-namespace gregfold::vk {
+namespace gregfold::vulkan {
 
 inline constexpr std::uint32_t kMaxFramesInFlight = 8;
 // Control cage lines per patch: 12 + 12 grid lines through the k=0 points,
@@ -29,4 +29,4 @@ struct PatchBuffer {
     UploadStats stats;
 };
 
-} // namespace gregfold::vk
+} // namespace gregfold::vulkan

@@ -9,7 +9,7 @@
 
 #include "gregfold/result.h"
 
-namespace gregfold::vk::detail {
+namespace gregfold::vulkan::detail {
 
 const char* result_name(VkResult result);
 
@@ -26,12 +26,12 @@ inline Error vk_error(const char* call, VkResult result) {
 // Memory type with all `wanted` properties among those `type_bits` allows, or -1.
 int find_memory_type(VkPhysicalDevice physical_device, std::uint32_t type_bits, VkMemoryPropertyFlags wanted);
 
-} // namespace gregfold::vk::detail
+} // namespace gregfold::vulkan::detail
 
 // Returns an Error naming the call from the enclosing function when a Vulkan
 // call does not return VK_SUCCESS.
 #define GF_VK_TRY(call)                                                                                    \
     do {                                                                                                   \
         const VkResult gf_result_ = (call);                                                                \
-        if (gf_result_ != VK_SUCCESS) return ::gregfold::vk::detail::vk_error(#call, gf_result_);         \
+        if (gf_result_ != VK_SUCCESS) return ::gregfold::vulkan::detail::vk_error(#call, gf_result_);         \
     } while (0)

@@ -417,13 +417,13 @@ Status render(Device& d, Target& t, const glm::vec4& clear, const std::function<
     return submitted;
 }
 
-Result<vk::Renderer*> create_renderer_for(const Device& device, const Target& target) {
-    vk::RendererCreateInfo info;
+Result<vulkan::Renderer*> create_renderer_for(const Device& device, const Target& target) {
+    vulkan::RendererCreateInfo info;
     info.context = device.context();
     info.features = device.features;
     info.color_format = target.color_format;
     info.depth_format = target.depth_format;
-    return vk::create_renderer(info);
+    return vulkan::create_renderer(info);
 }
 
 glm::mat4 view_projection(const glm::vec3& eye, const glm::vec3& target, float fov_deg, float aspect, float near_plane,

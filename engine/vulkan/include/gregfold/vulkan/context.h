@@ -11,7 +11,7 @@
 
 #include <vulkan/vulkan.h>
 
-namespace gregfold::vk {
+namespace gregfold::vulkan {
 
 struct Context {
     VkInstance instance = VK_NULL_HANDLE;
@@ -32,4 +32,4 @@ struct Features {
     bool vertex_pipeline_stores_and_atomics = false; // capturing the tessellated vertices
 };
 
-} // namespace gregfold::vk
+} // namespace gregfold::vulkan

@@ -40,13 +40,13 @@ struct Device {
     VkCommandPool command_pool = VK_NULL_HANDLE;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
-    vk::Features features;
+    vulkan::Features features;
     std::string name;      // the physical device's name
     bool is_cpu = false;   // a software rasteriser such as lavapipe
     bool validation = false;
     std::vector<std::string> messages; // validation warnings and errors, in order
 
-    vk::Context context() const { return {instance, physical_device, device, queue, queue_family, nullptr}; }
+    vulkan::Context context() const { return {instance, physical_device, device, queue, queue_family, nullptr}; }
 };
 
 // Sets XDG_RUNTIME_DIR when it is unset (Mesa wants one). ErrorCode::unsupported
@@ -100,10 +100,10 @@ void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect
 
 struct Target;
 // A gregfold renderer for this device and an offscreen target's formats.
-Result<vk::Renderer*> create_renderer_for(const Device& device, const Target& target);
+Result<vulkan::Renderer*> create_renderer_for(const Device& device, const Target& target);
 
 // A camera at `eye` looking at `target` (y up), projected into Vulkan clip
-// space (y down, depth 0..1), as gregfold::vk::DrawSettings::view_proj wants.
+// space (y down, depth 0..1), as gregfold::vulkan::DrawSettings::view_proj wants.
 glm::mat4 view_projection(const glm::vec3& eye, const glm::vec3& target, float fov_deg, float aspect,
                           float near_plane = 0.1f, float far_plane = 100.0f);
 

@@ -25,7 +25,7 @@
 #include "gregfold/vulkan/context.h"
 #include "gregfold/vulkan/patch_buffer.h"
 
-namespace gregfold::vk {
+namespace gregfold::vulkan {
 
 struct RendererCreateInfo {
     Context context;
@@ -102,4 +102,4 @@ Status set_capture_buffer(Renderer& renderer, VkBuffer buffer, VkDeviceSize offs
 // Patches per draw call at tessellation level `level` under the split rule above.
 std::uint32_t patches_per_draw(const Renderer& renderer, float level);
 
-} // namespace gregfold::vk
+} // namespace gregfold::vulkan

@@ -7,7 +7,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec4.hpp>
 
-namespace gregfold::vk::detail {
+namespace gregfold::vulkan::detail {
 
 struct PushConstants {
     glm::mat4 view_proj;
@@ -24,4 +24,4 @@ static_assert(offsetof(PushConstants, camera) == 64 && offsetof(PushConstants, b
 constexpr std::uint32_t kShadeFlat = 4; // GF_SHADE_FLAT
 constexpr std::uint32_t kPatchBaseOffset = offsetof(PushConstants, misc) + 3 * sizeof(std::uint32_t);
 
-} // namespace gregfold::vk::detail
+} // namespace gregfold::vulkan::detail

@@ -7,7 +7,7 @@
 #include "patch_buffer_impl.h"
 #include "vk_util.h"
 
-namespace gregfold::vk {
+namespace gregfold::vulkan {
 namespace {
 
 // A host-visible, host-coherent buffer, mapped.
@@ -115,4 +115,4 @@ Status upload(PatchBuffer& pb, std::uint64_t frame, std::span<const Patch> patch
 
 UploadStats upload_stats(const PatchBuffer& pb) { return pb.stats; }
 
-} // namespace gregfold::vk
+} // namespace gregfold::vulkan

@@ -14,7 +14,7 @@
 #include "gregfold/result.h"
 #include "gregfold/vulkan/context.h"
 
-namespace gregfold::vk {
+namespace gregfold::vulkan {
 
 struct PatchBufferCreateInfo {
     std::uint32_t max_patches = 0;     // capacity of each frame's region
@@ -44,4 +44,4 @@ struct UploadStats {
 };
 UploadStats upload_stats(const PatchBuffer& buffer);
 
-} // namespace gregfold::vk
+} // namespace gregfold::vulkan

@@ -1,6 +1,6 @@
 #include "vk_util.h"
 
-namespace gregfold::vk::detail {
+namespace gregfold::vulkan::detail {
 
 const char* result_name(VkResult result) {
     switch (result) {
@@ -35,4 +35,4 @@ int find_memory_type(VkPhysicalDevice physical_device, std::uint32_t type_bits, 
     return -1;
 }
 
-} // namespace gregfold::vk::detail
+} // namespace gregfold::vulkan::detail

@@ -7,7 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "evaluate_detail.h"
-#include "gregory_basis.h"
+#include "gregfold/gpu/gregory_basis.h"
 
 namespace gregfold {
 namespace {

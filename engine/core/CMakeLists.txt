@@ -1,0 +1,34 @@
+# gregfold::core: the CPU core. GLM is its only public dependency; it never
+# includes Vulkan. nlohmann-json is used privately (header-only, build time).
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+
+add_library(gregfold_core
+  src/connect.cpp
+  src/evaluate.cpp
+  src/fold.cpp
+  src/garment_builder.cpp
+  src/measure.cpp
+  src/network.cpp
+  src/network_fold.cpp
+  src/network_json.cpp
+  src/patch.cpp
+  src/result.cpp
+  src/skinning.cpp
+  src/sleeve.cpp
+)
+file(GLOB core_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/gregfold/*.h)
+target_sources(gregfold_core PUBLIC FILE_SET HEADERS BASE_DIRS include FILES ${core_headers})
+add_library(gregfold::core ALIAS gregfold_core)
+set_target_properties(gregfold_core PROPERTIES
+  EXPORT_NAME core
+  POSITION_INDEPENDENT_CODE ON
+  VERSION ${PROJECT_VERSION})
+target_compile_features(gregfold_core PUBLIC cxx_std_20)
+target_include_directories(gregfold_core PRIVATE src)
+target_link_libraries(gregfold_core
+  PUBLIC glm::glm
+  PRIVATE
+    $<BUILD_INTERFACE:gregfold_gpu_headers>
+    $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+    $<BUILD_INTERFACE:gregfold_warnings>)

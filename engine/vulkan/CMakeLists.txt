@@ -1,0 +1,53 @@
+# gregfold::vulkan: uploads control cages and draws them with hardware
+# tessellation into the host's frame. The shaders (top-level shaders/) are
+# compiled to SPIR-V at build time and embedded, so a linking engine needs no
+# files at run time.
+find_package(Vulkan REQUIRED)
+find_program(GREGFOLD_GLSLANG_VALIDATOR glslangValidator REQUIRED)
+set(shader_dir ${PROJECT_SOURCE_DIR}/shaders)
+set(spv_dir ${CMAKE_CURRENT_BINARY_DIR}/spv)
+file(MAKE_DIRECTORY ${spv_dir})
+file(GLOB shader_includes CONFIGURE_DEPENDS ${shader_dir}/*.glsl ${shader_dir}/include/gregfold/gpu/*.h)
+set(spv_headers)
+# gregfold_embed_shader(<source in shaders/> <output name> [glslang flags...])
+function(gregfold_embed_shader source name)
+  string(REPLACE "." "_" var "gf_spv_${name}")
+  set(out ${spv_dir}/${name}.spv.h)
+  add_custom_command(OUTPUT ${out}
+    COMMAND ${GREGFOLD_GLSLANG_VALIDATOR} -V --target-env vulkan1.3 ${ARGN}
+            -I${shader_dir} -I${shader_dir}/include --vn ${var} -o ${out} ${shader_dir}/${source}
+    DEPENDS ${shader_dir}/${source} ${shader_includes}
+    COMMENT "glslang: ${source} -> ${name}.spv.h"
+    VERBATIM)
+  set(spv_headers ${spv_headers} ${out} PARENT_SCOPE)
+endfunction()
+gregfold_embed_shader(gregory.vert gregory.vert)
+gregfold_embed_shader(gregory.tesc gregory.tesc)
+gregfold_embed_shader(gregory.tese gregory.tese)
+gregfold_embed_shader(gregory.tese gregory_capture.tese -DGF_CAPTURE)
+gregfold_embed_shader(gregory.tese gregory_outline.tese -DGF_OUTLINE)
+gregfold_embed_shader(gregory.frag gregory.frag)
+gregfold_embed_shader(cage.vert cage.vert)
+gregfold_embed_shader(cage.frag cage.frag)
+
+add_library(gregfold_vulkan
+  src/patch_buffer.cpp
+  src/renderer.cpp
+  src/vk_util.cpp
+  ${spv_headers})
+file(GLOB vulkan_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/gregfold/vulkan/*.h)
+target_sources(gregfold_vulkan PUBLIC FILE_SET HEADERS BASE_DIRS include FILES ${vulkan_headers})
+add_library(gregfold::vulkan ALIAS gregfold_vulkan)
+set_target_properties(gregfold_vulkan PROPERTIES
+  EXPORT_NAME vulkan
+  POSITION_INDEPENDENT_CODE ON
+  VERSION ${PROJECT_VERSION})
+target_include_directories(gregfold_vulkan PRIVATE src ${spv_dir})
+# Vulkan structs are written `VkFooCreateInfo info{VK_STRUCTURE_TYPE_...};`,
+# which value-initialises the rest on purpose.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(gregfold_vulkan PRIVATE -Wno-missing-field-initializers)
+endif()
+target_link_libraries(gregfold_vulkan
+  PUBLIC gregfold_core Vulkan::Vulkan
+  PRIVATE $<BUILD_INTERFACE:gregfold_gpu_headers> $<BUILD_INTERFACE:gregfold_warnings>)
