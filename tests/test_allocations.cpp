@@ -23,11 +23,7 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 using namespace gregfold;
 
 TEST(Allocations, SleeveUpdateAllocatesNothingPerFrame) {
-    SleeveDesc d;
-    d.radius = 1.05f;
-    d.length = 4.2f;
-    d.skin_blend_length = 2.8f;
-    Sleeve s = make_sleeve(d).value();
+    Sleeve s = make_sleeve(SleeveDesc{}).value(); // the shoulder sample's sleeve
     ArmPose pose;
     pose.angle = 0.3f;
     ASSERT_TRUE(update_sleeve(s, pose, 0.2)); // the first frame may warm up (it does not, but is not counted)

@@ -13,14 +13,8 @@ using namespace gregfold;
 
 namespace {
 
-SleeveDesc desc() {
-    SleeveDesc d;
-    d.top_center = {0.0f, -0.3f, 0.0f};
-    d.radius = 1.05f;
-    d.length = 4.2f;
-    d.skin_blend_length = 2.8f;
-    return d;
-}
+// The shoulder sample's sleeve (SleeveDesc's defaults).
+SleeveDesc desc() { return SleeveDesc{}; }
 
 // The sleeve's ring seam as network edges: row 0's v1 edges.
 NetworkFoldDesc ring_seam(const Sleeve& s) {

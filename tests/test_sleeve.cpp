@@ -18,14 +18,8 @@ namespace {
 
 const glm::vec3 kJoint{0.0f, 0.0f, 0.0f};
 
-SleeveDesc sample_desc() {
-    SleeveDesc d;
-    d.top_center = {0.0f, -0.3f, 0.0f};
-    d.radius = 1.05f;
-    d.length = 4.2f;
-    d.skin_blend_length = 2.8f; // over the two seam rows
-    return d;
-}
+// The shoulder sample's sleeve (SleeveDesc's defaults).
+SleeveDesc sample_desc() { return SleeveDesc{}; }
 
 ArmPose raised(double degrees) {
     ArmPose p;

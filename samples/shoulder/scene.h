@@ -32,13 +32,8 @@ inline headless::MeshData body_mesh(double raise_deg) {
 }
 
 inline SleeveDesc sleeve_desc() {
-    SleeveDesc d;
-    d.top_center = kShoulderJoint + glm::vec3(0.0f, -0.3f, 0.0f);
-    d.axis = {0.0f, -1.0f, 0.0f};
-    d.lateral = {1.0f, 0.0f, 0.0f}; // the outer side of the arm faces up once raised
-    d.radius = 1.05f;
-    d.length = 4.2f;
-    d.skin_blend_length = 2.8f;
+    SleeveDesc d; // the defaults, hung from the body's shoulder; lateral +x faces up once raised
+    d.top_center += kShoulderJoint;
     return d;
 }
 

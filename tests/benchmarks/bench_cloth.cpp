@@ -49,15 +49,13 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 const glm::vec3 kJoint{0.0f, 0.0f, 0.0f};
-constexpr float kRadius = 1.05f, kLength = 4.2f, kArmRadius = 0.72f;
+const float kRadius = SleeveDesc{}.radius, kLength = SleeveDesc{}.length;
+constexpr float kArmRadius = 0.72f;
 constexpr int kLevel = 24; // the sample's tessellation level
 
 SleeveDesc sleeve_desc() {
-    SleeveDesc d;
-    d.top_center = kJoint + glm::vec3(0.0f, -0.3f, 0.0f);
-    d.radius = kRadius;
-    d.length = kLength;
-    d.skin_blend_length = 2.8f;
+    SleeveDesc d; // the shoulder sample's sleeve, hung from kJoint
+    d.top_center += kJoint;
     return d;
 }
 

@@ -21,12 +21,10 @@ using namespace gregfold;
 namespace {
 
 SleeveDesc desc(int around, int along) {
-    SleeveDesc d;
-    d.radius = 1.05f;
-    d.length = 4.2f * float(along) / 3.0f;
+    SleeveDesc d; // the shoulder sample's sleeve, with `along` rows of its row length
+    d.length *= float(along) / float(d.along);
     d.around = around;
     d.along = along;
-    d.skin_blend_length = 2.8f;
     return d;
 }
 

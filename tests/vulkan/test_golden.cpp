@@ -158,14 +158,8 @@ TEST_F(Golden, WireframeAndCage) {
 
 // The sleeve's fold at three drive values (the arm at 0, 90 and 180 degrees).
 namespace {
-// The shoulder sample's sleeve.
-Sleeve sample_sleeve() {
-    SleeveDesc d;
-    d.radius = 1.05f;
-    d.length = 4.2f;
-    d.skin_blend_length = 2.8f;
-    return make_sleeve(d).value();
-}
+// The shoulder sample's sleeve (SleeveDesc's defaults).
+Sleeve sample_sleeve() { return make_sleeve(SleeveDesc{}).value(); }
 } // namespace
 
 TEST_F(Golden, SleeveFoldAtThreeDrives) {

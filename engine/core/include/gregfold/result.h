@@ -31,8 +31,9 @@ struct Error {
 };
 
 // A value or an Error. Check ok() (or operator bool) before value().
+// [[nodiscard]]: a dropped Result is a dropped error.
 template <class T>
-class Result {
+class [[nodiscard]] Result {
 public:
     Result(T value) : state_(std::move(value)) {}
     Result(Error error) : state_(std::move(error)) {}
@@ -51,7 +52,7 @@ private:
 
 // Result<void>: success carries no value.
 template <>
-class Result<void> {
+class [[nodiscard]] Result<void> {
 public:
     Result() = default;
     Result(Error error) : error_(std::move(error)), ok_(false) {}

@@ -32,12 +32,14 @@
 
 namespace gregfold {
 
+// The defaults are the shoulder sample's sleeve (tests and benchmarks use it
+// as it is, the sample moves it onto its body's shoulder).
 struct SleeveDesc {
     glm::vec3 top_center{0.0f, -0.3f, 0.0f}; // centre of the shoulder-end ring, rest pose
     glm::vec3 axis{0.0f, -1.0f, 0.0f};       // unit, from the shoulder down the arm at rest
     glm::vec3 lateral{1.0f, 0.0f, 0.0f};     // unit, normal to axis: where the fold is deepest
-    float radius = 1.0f;
-    float length = 4.0f;
+    float radius = 1.05f;
+    float length = 4.2f;
     int around = 8;   // patches around the arm, >= 4
     int along = 3;    // rows along it, >= 2
     int fold_row = 1; // the seam is the ring between rows fold_row - 1 (lifts) and fold_row (tucks), 1..along-1
@@ -48,7 +50,7 @@ struct SleeveDesc {
     // Skinning: weight top_weight at the shoulder-end ring rising smoothly to
     // 1 over blend_length along the arm (the rows past the seam must be at 1).
     float skin_top_weight = 0.75f;
-    float skin_blend_length = 2.0f;
+    float skin_blend_length = 2.8f; // over the two seam rows
 };
 
 struct ArmPose {
