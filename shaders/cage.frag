@@ -1,6 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-#include "gregfold_push.glsl"
+#define GF_GLSL
+#include "gregfold/gpu/layout.h"
 
 layout(location = 0) out vec4 out_color;
 

@@ -1,7 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // The control cage overlay: control points as line endpoints.
-#include "gregfold_push.glsl"
+#define GF_GLSL
+#include "gregfold/gpu/layout.h"
 
 layout(location = 0) in vec3 in_position;
 

@@ -2,7 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 // Two-tone cel shading with a rim light, the look of anime cloth; and the
 // debug views (normals, uv, patch id) and a flat colour for wireframe.
-#include "gregfold_push.glsl"
+#define GF_GLSL
+#include "gregfold/gpu/layout.h"
 
 layout(location = 0) in vec3 t_world;
 layout(location = 1) in vec3 t_normal;
@@ -16,7 +17,7 @@ vec3 patch_color(uint id) {
 }
 
 void main() {
-    uint mode = pc.misc.z & 255u; // the bits above carry the outline width
+    uint mode = gf_shading_mode(pc.misc.z);
     if (mode == GF_SHADE_FLAT) {
         out_color = vec4(pc.base_color.rgb, 1.0);
         return;

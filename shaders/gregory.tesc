@@ -6,7 +6,8 @@
 // patches sharing an edge hold the same four points, and the sum below does
 // not depend on their order, so a shared edge always gets the same level
 // and the surface has no cracks.
-#include "gregfold_push.glsl"
+#define GF_GLSL
+#include "gregfold/gpu/layout.h"
 
 layout(vertices = 20) out;
 layout(location = 0) in vec3 v_position[];

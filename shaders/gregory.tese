@@ -15,7 +15,7 @@
 // silhouettes, a fold's lip among them, are drawn as lines.
 #define GF_GLSL
 #include "gregfold/gpu/gregory_basis.h"
-#include "gregfold_push.glsl"
+#include "gregfold/gpu/layout.h"
 
 layout(quads, equal_spacing, ccw) in;
 layout(location = 0) in vec3 c_position[];
@@ -26,12 +26,7 @@ layout(location = 2) out vec2 t_uv;
 layout(location = 3) flat out uint t_patch;
 
 #ifdef GF_CAPTURE
-struct CapturedVertex {
-    vec4 position_u; // xyz position, w u
-    vec4 normal_v;   // xyz unit normal, w v
-    uvec4 patch_id;  // x patch id
-};
-layout(std430, set = 0, binding = 0) buffer Capture {
+layout(std430, set = GF_CAPTURE_SET, binding = GF_CAPTURE_BINDING) buffer Capture {
     uint count;
     uint capacity;
     uint pad0;
@@ -86,7 +81,7 @@ void main() {
     vec2 dir = n_clip.xy;
     float dir_len = length(dir);
     dir = dir_len > 0.0 ? dir / dir_len : vec2(0.0);
-    float pixels = float(pc.misc.z >> 8u) / 16.0; // 1/16 pixel units above the shading mode
+    float pixels = gf_outline_pixels(pc.misc.z);
     gl_Position.xy += dir * (2.0 * pixels / vec2(pc.misc.xy)) * gl_Position.w;
     gl_Position.z += 4e-4 * gl_Position.w;
 #endif

@@ -33,12 +33,17 @@ if(TARGET gregfold-g1-demo)
     PASS_REGULAR_EXPRESSION "connect_all \\(spec section 3\\): +seam G1 error +0\\.00")
 endif()
 
-# The shared Gregory basis compiles as GLSL (the TES includes it).
+# The headers shared by C++ and GLSL compile as GLSL: the Gregory basis (the
+# TES includes it) and the GPU layout (every shader includes it; its C++ side's
+# static_asserts hold whenever gregfold::vulkan builds).
 find_program(GREGFOLD_GLSLANG glslangValidator)
 if(GREGFOLD_GLSLANG)
   add_test(NAME Shaders.GregoryBasisCompilesAsGlsl
     COMMAND ${GREGFOLD_GLSLANG} -V --target-env vulkan1.3 -I${PROJECT_SOURCE_DIR}/shaders/include
             ${CMAKE_CURRENT_SOURCE_DIR}/glsl/gregory_basis.comp -o ${CMAKE_CURRENT_BINARY_DIR}/gregory_basis.comp.spv)
+  add_test(NAME Shaders.GpuLayoutCompilesAsGlsl
+    COMMAND ${GREGFOLD_GLSLANG} -V --target-env vulkan1.3 -I${PROJECT_SOURCE_DIR}/shaders/include
+            ${CMAKE_CURRENT_SOURCE_DIR}/glsl/gpu_layout.frag -o ${CMAKE_CURRENT_BINARY_DIR}/gpu_layout.frag.spv)
 else()
   message(STATUS "Gregfold: glslangValidator not found (glslang-tools); the GLSL check of the basis is skipped")
 endif()

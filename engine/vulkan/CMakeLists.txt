@@ -35,8 +35,12 @@ add_library(gregfold_vulkan
   src/renderer.cpp
   src/vk_util.cpp
   ${spv_headers})
+# Its headers, and the C++/GLSL headers its shaders share with it (the GPU
+# layout, the Gregory basis): a host composing its own shaders includes them.
 file(GLOB vulkan_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/gregfold/vulkan/*.h)
-target_sources(gregfold_vulkan PUBLIC FILE_SET HEADERS BASE_DIRS include FILES ${vulkan_headers})
+file(GLOB gpu_headers CONFIGURE_DEPENDS ${shader_dir}/include/gregfold/gpu/*.h)
+target_sources(gregfold_vulkan PUBLIC FILE_SET HEADERS BASE_DIRS include ${shader_dir}/include
+  FILES ${vulkan_headers} ${gpu_headers})
 add_library(gregfold::vulkan ALIAS gregfold_vulkan)
 set_target_properties(gregfold_vulkan PROPERTIES
   EXPORT_NAME vulkan
@@ -50,4 +54,4 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 target_link_libraries(gregfold_vulkan
   PUBLIC gregfold_core Vulkan::Vulkan
-  PRIVATE $<BUILD_INTERFACE:gregfold_gpu_headers> $<BUILD_INTERFACE:gregfold_warnings>)
+  PRIVATE $<BUILD_INTERFACE:gregfold_warnings>)

@@ -1,5 +1,5 @@
 #version 450
-// Compiles the CPU core's Gregory basis (engine/src/gregory_basis.h) as GLSL,
+// Compiles the CPU core's Gregory basis (shaders/include/gregfold/gpu/gregory_basis.h) as GLSL,
 // so the header the tessellation evaluation shader will include stays valid
 // GLSL. Evaluates one (u, v) per invocation into a buffer.
 #extension GL_GOOGLE_include_directive : require

@@ -6,18 +6,21 @@
 
 #include <glm/vec3.hpp>
 
+#include <gregfold/gpu/layout.h>
+
 #include "headless.h"
 
 namespace gregfold::test {
 
+// One captured vertex, decoded from the record the capturing TES appends
+// (gregfold::gpu::CapturedVertex).
 struct CapturedVertex {
     glm::vec3 position;
     float u;
     glm::vec3 normal;
     float v;
-    std::uint32_t patch, pad[3];
+    std::uint32_t patch;
 };
-static_assert(sizeof(CapturedVertex) == 48, "matches the TES's capture record");
 
 struct CaptureBuffer {
     headless::Buffer buffer;
@@ -31,8 +34,14 @@ struct CaptureBuffer {
     std::uint32_t count() const { return static_cast<const std::uint32_t*>(buffer.mapped)[0]; }
     std::vector<CapturedVertex> vertices() const {
         const std::uint32_t n = std::min(count(), capacity);
-        std::vector<CapturedVertex> out(n);
-        std::memcpy(out.data(), static_cast<const char*>(buffer.mapped) + 16, n * sizeof(CapturedVertex));
+        std::vector<gpu::CapturedVertex> records(n);
+        std::memcpy(records.data(), static_cast<const char*>(buffer.mapped) + GF_CAPTURE_HEADER_BYTES,
+                    n * sizeof(gpu::CapturedVertex));
+        std::vector<CapturedVertex> out;
+        out.reserve(n);
+        for (const gpu::CapturedVertex& r : records) {
+            out.push_back({glm::vec3(r.position_u), r.position_u.w, glm::vec3(r.normal_v), r.normal_v.w, r.patch_id.x});
+        }
         return out;
     }
 };
@@ -40,7 +49,7 @@ struct CaptureBuffer {
 inline CaptureBuffer make_capture(headless::Device& d, std::uint32_t capacity) {
     CaptureBuffer c;
     c.capacity = capacity;
-    c.buffer = headless::create_buffer(d, 16 + VkDeviceSize(capacity) * sizeof(CapturedVertex),
+    c.buffer = headless::create_buffer(d, GF_CAPTURE_HEADER_BYTES + VkDeviceSize(capacity) * sizeof(gpu::CapturedVertex),
                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT)
                    .value();
     c.reset();

@@ -7,11 +7,12 @@
 
 #include <glm/geometric.hpp>
 
+#include "gregfold/gpu/layout.h"
+
 #include "patch_buffer_impl.h"
-#include "push_constants.h"
 #include "vk_util.h"
 
-// SPIR-V embedded at build time (engine/CMakeLists.txt, glslangValidator --vn).
+// SPIR-V embedded at build time (engine/vulkan/CMakeLists.txt, glslangValidator --vn).
 #include "cage.frag.spv.h"
 #include "cage.vert.spv.h"
 #include "gregory.frag.spv.h"
@@ -42,6 +43,10 @@ struct Renderer {
 };
 
 namespace {
+
+// The public shading modes are the GPU layout's.
+static_assert(std::uint32_t(Shading::cel) == gpu::GF_SHADE_CEL && std::uint32_t(Shading::normals) == gpu::GF_SHADE_NORMALS &&
+              std::uint32_t(Shading::uv) == gpu::GF_SHADE_UV && std::uint32_t(Shading::patch_id) == gpu::GF_SHADE_PATCH_ID);
 
 constexpr VkShaderStageFlags kPushStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT |
                                            VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
@@ -184,14 +189,14 @@ Status init(Renderer& r, const RendererCreateInfo& info) {
     if (props.limits.maxTessellationPatchSize < kPatchPoints) {
         return Error{ErrorCode::unsupported, "create_renderer: the device's maxTessellationPatchSize is below 20"};
     }
-    if (props.limits.maxPushConstantsSize < sizeof(detail::PushConstants)) {
+    if (props.limits.maxPushConstantsSize < sizeof(gpu::PushConstants)) {
         return Error{ErrorCode::unsupported, "create_renderer: maxPushConstantsSize below 128"};
     }
     r.max_level = std::clamp<std::uint32_t>(info.max_tess_level, 1, props.limits.maxTessellationGenerationLevel);
     r.max_vertices_per_draw = std::max<std::uint32_t>(info.max_vertices_per_draw, 4);
 
     VkDescriptorSetLayoutBinding binding{};
-    binding.binding = 0;
+    binding.binding = GF_CAPTURE_BINDING;
     binding.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     binding.descriptorCount = 1;
     binding.stageFlags = VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
@@ -200,7 +205,7 @@ Status init(Renderer& r, const RendererCreateInfo& info) {
     sl.pBindings = &binding;
     GF_VK_TRY(vkCreateDescriptorSetLayout(ctx.device, &sl, ctx.allocator, &r.set_layout));
 
-    const VkPushConstantRange range{kPushStages, 0, sizeof(detail::PushConstants)};
+    const VkPushConstantRange range{kPushStages, 0, sizeof(gpu::PushConstants)};
     VkPipelineLayoutCreateInfo pl{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     pl.setLayoutCount = 1;
     pl.pSetLayouts = &r.set_layout;
@@ -211,46 +216,32 @@ Status init(Renderer& r, const RendererCreateInfo& info) {
     Modules m;
     m.device = ctx.device;
     m.allocator = ctx.allocator;
-    if (Status s = make_module(ctx.device, ctx.allocator, gf_spv_gregory_vert, m.vert); !s) return s;
-    if (Status s = make_module(ctx.device, ctx.allocator, gf_spv_gregory_tesc, m.tesc); !s) return s;
-    if (Status s = make_module(ctx.device, ctx.allocator, gf_spv_gregory_tese, m.tese); !s) return s;
-    if (Status s = make_module(ctx.device, ctx.allocator, gf_spv_gregory_frag, m.frag); !s) return s;
-    if (Status s = make_module(ctx.device, ctx.allocator, gf_spv_gregory_outline_tese, m.tese_outline); !s) return s;
-    if (Status s = make_module(ctx.device, ctx.allocator, gf_spv_cage_vert, m.cage_vert); !s) return s;
-    if (Status s = make_module(ctx.device, ctx.allocator, gf_spv_cage_frag, m.cage_frag); !s) return s;
+    GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_gregory_vert, m.vert));
+    GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_gregory_tesc, m.tesc));
+    GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_gregory_tese, m.tese));
+    GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_gregory_frag, m.frag));
+    GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_gregory_outline_tese, m.tese_outline));
+    GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_cage_vert, m.cage_vert));
+    GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_cage_frag, m.cage_frag));
 
     const VkPrimitiveTopology patches = VK_PRIMITIVE_TOPOLOGY_PATCH_LIST;
     for (int cull = 0; cull < 2; ++cull) {
         const VkCullModeFlags mode = cull ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
-        if (Status s = make_pipeline(info, r.layout, {m.vert, m.tesc, m.tese, m.frag, patches, VK_POLYGON_MODE_FILL, mode, false},
-                                     r.surface[cull]);
-            !s) {
-            return s;
-        }
+        GF_TRY(make_pipeline(info, r.layout, {m.vert, m.tesc, m.tese, m.frag, patches, VK_POLYGON_MODE_FILL, mode, false},
+                             r.surface[cull]));
         if (info.features.fill_mode_non_solid) {
-            if (Status s = make_pipeline(info, r.layout,
-                                         {m.vert, m.tesc, m.tese, m.frag, patches, VK_POLYGON_MODE_LINE, mode, true},
-                                         r.wireframe[cull]);
-                !s) {
-                return s;
-            }
+            GF_TRY(make_pipeline(info, r.layout, {m.vert, m.tesc, m.tese, m.frag, patches, VK_POLYGON_MODE_LINE, mode, true},
+                                 r.wireframe[cull]));
         }
     }
-    if (Status s = make_pipeline(info, r.layout,
-                                 {m.vert, m.tesc, m.tese_outline, m.frag, patches, VK_POLYGON_MODE_FILL, VK_CULL_MODE_NONE, false},
-                                 r.outline);
-        !s) {
-        return s;
-    }
+    GF_TRY(make_pipeline(info, r.layout,
+                         {m.vert, m.tesc, m.tese_outline, m.frag, patches, VK_POLYGON_MODE_FILL, VK_CULL_MODE_NONE, false},
+                         r.outline));
     if (info.features.vertex_pipeline_stores_and_atomics) {
-        if (Status s = make_module(ctx.device, ctx.allocator, gf_spv_gregory_capture_tese, m.tese_capture); !s) return s;
-        if (Status s = make_pipeline(info, r.layout,
-                                     {m.vert, m.tesc, m.tese_capture, m.frag, patches, VK_POLYGON_MODE_FILL,
-                                      VK_CULL_MODE_NONE, false},
-                                     r.capture);
-            !s) {
-            return s;
-        }
+        GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_gregory_capture_tese, m.tese_capture));
+        GF_TRY(make_pipeline(info, r.layout,
+                             {m.vert, m.tesc, m.tese_capture, m.frag, patches, VK_POLYGON_MODE_FILL, VK_CULL_MODE_NONE, false},
+                             r.capture));
         VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1};
         VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
         dp.maxSets = 1;
@@ -263,13 +254,10 @@ Status init(Renderer& r, const RendererCreateInfo& info) {
         da.pSetLayouts = &r.set_layout;
         GF_VK_TRY(vkAllocateDescriptorSets(ctx.device, &da, &r.capture_set));
     }
-    if (Status s = make_pipeline(info, r.layout,
-                                 {m.cage_vert, VK_NULL_HANDLE, VK_NULL_HANDLE, m.cage_frag, VK_PRIMITIVE_TOPOLOGY_LINE_LIST,
-                                  VK_POLYGON_MODE_FILL, VK_CULL_MODE_NONE, true},
-                                 r.cage);
-        !s) {
-        return s;
-    }
+    GF_TRY(make_pipeline(info, r.layout,
+                         {m.cage_vert, VK_NULL_HANDLE, VK_NULL_HANDLE, m.cage_frag, VK_PRIMITIVE_TOPOLOGY_LINE_LIST,
+                          VK_POLYGON_MODE_FILL, VK_CULL_MODE_NONE, true},
+                         r.cage));
     return {};
 }
 
@@ -316,11 +304,13 @@ Status set_capture_buffer(Renderer& r, VkBuffer buffer, VkDeviceSize offset, VkD
         return Error{ErrorCode::unsupported, "set_capture_buffer: the renderer was created without "
                                              "vertex_pipeline_stores_and_atomics"};
     }
-    if (size < 16) return Error{ErrorCode::invalid_argument, "set_capture_buffer: the buffer needs at least its 16-byte header"};
+    if (size < GF_CAPTURE_HEADER_BYTES) {
+        return Error{ErrorCode::invalid_argument, "set_capture_buffer: the buffer needs at least its 16-byte header"};
+    }
     VkDescriptorBufferInfo bi{buffer, offset, size};
     VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     w.dstSet = r.capture_set;
-    w.dstBinding = 0;
+    w.dstBinding = GF_CAPTURE_BINDING;
     w.descriptorCount = 1;
     w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     w.pBufferInfo = &bi;
@@ -365,7 +355,7 @@ Result<DrawStats> record_draw(Renderer& r, VkCommandBuffer cmd, const PatchBuffe
     const VkDeviceSize offset = slot * pb.region_bytes;
     vkCmdBindVertexBuffers(cmd, 0, 1, &pb.buffer, &offset);
 
-    detail::PushConstants pc{};
+    gpu::PushConstants pc{};
     pc.view_proj = s.view_proj;
     pc.camera = glm::vec4(s.camera_position, s.tess_level);
     pc.base_color = glm::vec4(s.base_color, s.pixels_per_segment);
@@ -379,7 +369,7 @@ Result<DrawStats> record_draw(Renderer& r, VkCommandBuffer cmd, const PatchBuffe
         vkCmdPushConstants(cmd, r.layout, kPushStages, 0, sizeof(pc), &pc);
         for (std::uint32_t first = 0; first < count; first += per_draw) {
             // gl_PrimitiveID restarts at each draw: pass the first patch's id.
-            vkCmdPushConstants(cmd, r.layout, kPushStages, detail::kPatchBaseOffset, sizeof(std::uint32_t), &first);
+            vkCmdPushConstants(cmd, r.layout, kPushStages, gpu::GF_PUSH_PATCH_BASE, sizeof(std::uint32_t), &first);
             vkCmdDraw(cmd, std::min(per_draw, count - first) * kPatchPoints, 1, first * kPatchPoints, 0);
             ++stats.draw_calls;
         }
@@ -387,23 +377,23 @@ Result<DrawStats> record_draw(Renderer& r, VkCommandBuffer cmd, const PatchBuffe
     const int cull = s.cull_back_faces ? 1 : 0;
     if (s.surface || s.capture) {
         if (s.capture) {
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.layout, 0, 1, &r.capture_set, 0, nullptr);
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.layout, GF_CAPTURE_SET, 1, &r.capture_set, 0, nullptr);
         }
         draw_patches(s.capture ? r.capture : r.surface[cull]);
     }
     if (s.outline) {
         pc.base_color = glm::vec4(s.outline_color, s.pixels_per_segment);
-        pc.misc.z = detail::kShadeFlat | (std::uint32_t(std::lround(s.outline_pixels * 16.0f)) << 8);
+        pc.misc.z = gpu::gf_pack_shading(gpu::GF_SHADE_FLAT, std::uint32_t(std::lround(s.outline_pixels * 16.0f)));
         draw_patches(r.outline);
     }
     if (s.wireframe) {
         pc.base_color = glm::vec4(s.wire_color, s.pixels_per_segment);
-        pc.misc.z = detail::kShadeFlat;
+        pc.misc.z = gpu::GF_SHADE_FLAT;
         draw_patches(r.wireframe[cull]);
     }
     if (s.cage) {
         pc.base_color = glm::vec4(s.cage_color, 0.0f);
-        pc.misc.z = detail::kShadeFlat;
+        pc.misc.z = gpu::GF_SHADE_FLAT;
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.cage);
         vkCmdPushConstants(cmd, r.layout, kPushStages, 0, sizeof(pc), &pc);
         vkCmdBindIndexBuffer(cmd, pb.cage_indices, 0, VK_INDEX_TYPE_UINT32);

@@ -35,3 +35,9 @@ int find_memory_type(VkPhysicalDevice physical_device, std::uint32_t type_bits, 
         const VkResult gf_result_ = (call);                                                                \
         if (gf_result_ != VK_SUCCESS) return ::gregfold::vulkan::detail::vk_error(#call, gf_result_);         \
     } while (0)
+
+// Returns the error from the enclosing function when a Gregfold call fails.
+#define GF_TRY(status_expr)                                                                                \
+    do {                                                                                                   \
+        if (::gregfold::Status gf_status_ = (status_expr); !gf_status_) return gf_status_.error();         \
+    } while (0)

@@ -92,9 +92,9 @@ struct DrawStats {
 Result<DrawStats> record_draw(Renderer& renderer, VkCommandBuffer cmd, const PatchBuffer& patches,
                               std::uint64_t frame, const DrawSettings& settings);
 
-// Where capturing draws append their vertices: a storage buffer laid out as
-//   uint count; uint capacity; uint pad[2]; then records of 48 bytes:
-//   vec4 (position, u), vec4 (unit normal, v), uvec4 (patch id, 0, 0, 0).
+// Where capturing draws append their vertices: a storage buffer of a 16-byte
+// header (uint count, capacity, two pad words) and then one
+// gregfold::gpu::CapturedVertex (gregfold/gpu/layout.h, 48 bytes) per vertex.
 // The host zeroes count, sets capacity, and reads it back after the draw.
 // Call only while no submitted work uses the renderer.
 Status set_capture_buffer(Renderer& renderer, VkBuffer buffer, VkDeviceSize offset, VkDeviceSize size);
