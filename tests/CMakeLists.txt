@@ -24,6 +24,14 @@ foreach(mode install subdirectory)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
   set_tests_properties(Package.ConsumableBy_${mode} PROPERTIES TIMEOUT 300)
 endforeach()
+# A library switched off installs none of its headers.
+foreach(mode without_vulkan without_gltf)
+  add_test(NAME Package.InstallsNoHeaderOfAMissingLibrary_${mode}
+    COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_${mode}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
+  set_tests_properties(Package.InstallsNoHeaderOfAMissingLibrary_${mode} PROPERTIES TIMEOUT 600)
+endforeach()
 
 # The demo runs and its connected seam is G1 (< 0.01 degrees).
 if(TARGET gregfold-g1-demo)

@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "area_rule.h"
 #include "evaluate_detail.h"
 #include "gregfold/gpu/gregory_basis.h"
 

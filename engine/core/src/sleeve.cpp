@@ -9,7 +9,7 @@
 
 #include "gregfold/measure.h"
 
-#include "evaluate_detail.h"
+#include "area_rule.h"
 
 namespace gregfold {
 namespace {

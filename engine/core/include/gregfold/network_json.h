@@ -1,7 +1,8 @@
 // gregfold/network_json.h: the patch network's JSON file format.
 //
-// The interchange format written by the fold sample and the glTF importer,
-// simple enough to check with any JSON tool:
+// The interchange format written by the shoulder sample (--dump-patches) and
+// the glTF importer (gregfold-import), simple enough to check with any JSON
+// tool:
 //
 //   {
 //     "patches": [ [[x,y,z], ... 20 points in canonical order], ... ],
@@ -16,7 +17,7 @@
 //   in opposite directions on the two patches: the point at parameter t on a
 //   is at 1 - t on b.
 // - Other top-level keys are ignored, so writers may add their own
-//   (e.g. the fold sample's drive value).
+//   (e.g. the shoulder sample's drive value).
 #pragma once
 
 #include <filesystem>
