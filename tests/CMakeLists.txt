@@ -16,21 +16,19 @@ add_executable(gregfold_core_tests
 target_link_libraries(gregfold_core_tests PRIVATE gregfold::core gregfold_warnings GTest::gtest_main)
 gtest_discover_tests(gregfold_core_tests DISCOVERY_TIMEOUT 60)
 
-# The installed package and the source tree are consumable by a separate project.
-foreach(mode install subdirectory)
-  add_test(NAME Package.ConsumableBy_${mode}
-    COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-            -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
-  set_tests_properties(Package.ConsumableBy_${mode} PROPERTIES TIMEOUT 300)
-endforeach()
-# A library switched off installs none of its headers.
-foreach(mode without_vulkan without_gltf)
-  add_test(NAME Package.InstallsNoHeaderOfAMissingLibrary_${mode}
+# The installed package and the source tree are consumable by a separate
+# project; a library switched off installs none of its headers.
+foreach(mode install subdirectory without_vulkan without_gltf)
+  if(mode MATCHES "^without_")
+    set(name Package.InstallsNoHeaderOfAMissingLibrary_${mode})
+  else()
+    set(name Package.ConsumableBy_${mode})
+  endif()
+  add_test(NAME ${name}
     COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
             -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_${mode}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
-  set_tests_properties(Package.InstallsNoHeaderOfAMissingLibrary_${mode} PROPERTIES TIMEOUT 600)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600)
 endforeach()
 
 # The demo runs and its connected seam is G1 (< 0.01 degrees).
@@ -54,6 +52,18 @@ if(GREGFOLD_GLSLANG)
             ${CMAKE_CURRENT_SOURCE_DIR}/glsl/gpu_layout.frag -o ${CMAKE_CURRENT_BINARY_DIR}/gpu_layout.frag.spv)
 else()
   message(STATUS "Gregfold: glslangValidator not found (glslang-tools); the GLSL check of the basis is skipped")
+endif()
+
+# Every function in engine/, host/ and samples/ is at most 120 lines (needs
+# clang-tidy and the compile commands the top level exports).
+find_program(GREGFOLD_CLANG_TIDY NAMES clang-tidy clang-tidy-14)
+if(GREGFOLD_CLANG_TIDY AND CMAKE_EXPORT_COMPILE_COMMANDS)
+  add_test(NAME Style.NoFunctionOver120Lines
+    COMMAND ${CMAKE_COMMAND} -DCLANG_TIDY=${GREGFOLD_CLANG_TIDY} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+            -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DLIMIT=120 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_function_size.cmake)
+  set_tests_properties(Style.NoFunctionOver120Lines PROPERTIES TIMEOUT 600)
+else()
+  message(STATUS "Gregfold: clang-tidy not found (clang-tidy); the function-size check is skipped")
 endif()
 
 # Vulkan layer tests, headless, validation on. Lavapipe is forced when it is
