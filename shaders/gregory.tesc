@@ -1,11 +1,11 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Tessellation levels for one Gregory patch (20 control points, canonical
-// order of engine/include/gregfold/patch.h). A fixed level, or adaptive per
-// edge from the projected length of the edge's four boundary points: both
-// patches sharing an edge hold the same four points, and the sum below does
-// not depend on their order, so a shared edge always gets the same level
-// and the surface has no cracks.
+// Tessellation levels for one Gregory patch (20 control points in the
+// canonical order, docs/gregory-patch.md#canonical-order). A fixed level, or
+// adaptive per edge from the projected length of the edge's four boundary
+// points: both patches sharing an edge hold the same four points, and the sum
+// below does not depend on their order, so a shared edge always gets the same
+// level and the surface has no cracks.
 #define GF_GLSL
 #include "gregfold/gpu/layout.h"
 

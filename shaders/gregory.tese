@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Evaluates the Gregory patch at the tessellator's (u, v) with the same basis
-// the CPU core uses (engine/src/gregory_basis.h, spec section 2), relative to
+// the CPU core uses (gregfold/gpu/gregory_basis.h, docs/gregory-patch.md#formula), relative to
 // P0 as the core does. The pipeline sets the domain origin to lower-left, so
 // (u, v) = gl_TessCoord.xy and ccw triangles wind counter-clockwise in
 // (u, v): the front face is the side du x dv points to.

@@ -36,7 +36,7 @@ if(TARGET gregfold-g1-demo)
   add_test(NAME Samples.G1DemoRuns
     COMMAND gregfold-g1-demo --out ${CMAKE_CURRENT_BINARY_DIR}/g1_demo_out)
   set_tests_properties(Samples.G1DemoRuns PROPERTIES
-    PASS_REGULAR_EXPRESSION "connect_all \\(spec section 3\\): +seam G1 error +0\\.00")
+    PASS_REGULAR_EXPRESSION "connect_all \\(docs/g1-connection.md\\): +seam G1 error +0\\.00")
 endif()
 
 # The headers shared by C++ and GLSL compile as GLSL: the Gregory basis (the
@@ -53,6 +53,11 @@ if(GREGFOLD_GLSLANG)
 else()
   message(STATUS "Gregfold: glslangValidator not found (glslang-tools); the GLSL check of the basis is skipped")
 endif()
+
+# Every citation of docs/ in the code resolves to a document and heading, and
+# nothing cites a specification outside the repository.
+add_test(NAME Docs.EveryCitationResolves
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_doc_citations.cmake)
 
 # Every function in engine/, host/ and samples/ is at most 120 lines (needs
 # clang-tidy and the compile commands the top level exports).

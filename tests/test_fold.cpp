@@ -1,4 +1,4 @@
-// The seed's two-patch fold (spec section 4), its words turned into numbers.
+// The seed's two-patch fold (docs/fold.md#seed-fold), its words turned into numbers.
 #include <gtest/gtest.h>
 
 #include <algorithm>

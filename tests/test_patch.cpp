@@ -66,7 +66,7 @@ TEST(Patch, BoundaryCurvesRunAlongTheirEdgeParameter) {
 }
 
 TEST(Patch, EdgeIndicesPairBoundaryWithTheTwinsThatGovernIt) {
-    // u edges are governed by k=1 twins, v edges by k=0 twins (spec section 2).
+    // u edges are governed by k=1 twins, v edges by k=0 twins (docs/gregory-patch.md#twins-and-edges).
     EXPECT_EQ(edge_indices(Edge::u0).inner[1], point_index(1, 1, 1));
     EXPECT_EQ(edge_indices(Edge::u1).inner[2], point_index(2, 2, 1));
     EXPECT_EQ(edge_indices(Edge::v0).inner[2], point_index(2, 1, 0));

@@ -1,4 +1,4 @@
-// The sleeve: the seed's fold past its limits (spec section 4), on a tube of
+// The sleeve: the seed's fold past its limits (docs/fold.md#seed-limits), on a tube of
 // patches around a rounded arm, driven by the arm's raise.
 #include <gtest/gtest.h>
 

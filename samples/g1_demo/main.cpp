@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "error: %s\n", report.error().message.c_str());
         return 1;
     }
-    print_seam("connect_all (spec section 3):", net);
+    print_seam("connect_all (docs/g1-connection.md):", net);
     const G1Connection coeffs = [&] {
         PatchNetwork copy = net;
         return connect_g1(copy.patches[0], Edge::u1, copy.patches[1], Edge::u0, false).value();

@@ -57,7 +57,7 @@ Result<SeedFoldResult> apply_seed_fold(const TwoPatchFold& rest, double t, const
     s0.at(2, 0) = rest.s0.at(2, 0) + move;
     s0.at(2, 3) = rest.s0.at(2, 3) + move;
 
-    // Step 2: reconnect. The correction (spec section 3's last paragraph):
+    // Step 2: reconnect. The correction (docs/g1-connection.md#smooth-end-points):
     // S1_100 = V0 - a0 and S1_130 = V3 - a3, S1's crossing curves mirroring
     // S0's at the seam (k0 = k1 = -1, h0 = h1 = 0), so they are G1 there too
     // and both outer columns are pulled in alike in step 3.

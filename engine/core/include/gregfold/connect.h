@@ -1,5 +1,6 @@
 // gregfold/connect.h: G1 connection of two patches across a shared edge
-// (spec section 3) and the measure of how G1 a shared edge is.
+// (docs/g1-connection.md#the-condition) and the measure of how G1 a shared
+// edge is.
 #pragma once
 
 #include "gregfold/patch.h"
@@ -7,15 +8,16 @@
 
 namespace gregfold {
 
-// Which form of the b1/b2 formula to use. `corrected` is spec section 3's
-// (and the only one that gives G1); `seed_printed` is the seed's eq. 3.8 as
-// printed (no factor 1/3; its k2 read as k0), kept to document the correction.
+// Which form of the b1/b2 formula to use. `corrected` is the one derived in
+// docs/g1-connection.md#b1-and-b2 (and the only one that gives G1);
+// `seed_printed` is the seed's eq. 3.8 as printed (no factor 1/3; its k2 read
+// as k0), kept to document the correction (docs/g1-connection.md#correction-to-the-seed).
 enum class G1Formula { corrected, seed_printed };
 
 struct G1Options {
     G1Formula formula = G1Formula::corrected;
     // Also make the boundary curves that cross the edge G1 at its end points
-    // (spec section 3, last paragraph): b0 is set opposite to a0 and b3
+    // (docs/g1-connection.md#smooth-end-points): b0 is set opposite to a0 and b3
     // opposite to a3, keeping their lengths (then h0 = h1 = 0, k0, k1 < 0).
     bool smooth_crossing_curves = false;
     // Move b0 / b3 onto the plane of a0, c0 / a3, c2 when they are off it
@@ -25,7 +27,7 @@ struct G1Options {
     bool project_end_points = true;
 };
 
-// The coefficients of b(t) = k(t) a(t) + h(t) c(t) (spec eq. 3.9).
+// The coefficients of b(t) = k(t) a(t) + h(t) c(t) (docs/g1-connection.md#finding-k-and-h).
 struct G1Connection {
     double k0 = 0.0, h0 = 0.0, k1 = 0.0, h1 = 0.0;
     // b0 (or b3) was not in the plane of a0, c0 (or a3, c2): k, h were solved

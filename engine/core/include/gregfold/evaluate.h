@@ -19,7 +19,7 @@ struct SurfacePoint {
     glm::vec3 normal{0.0f}; // unit du x dv; see evaluate() for degenerate points
 };
 
-// S(u, v) of spec section 2 for (u, v) in [0,1]^2 (clamped), with both first
+// S(u, v) of docs/gregory-patch.md#formula for (u, v) in [0,1]^2 (clamped), with both first
 // partials and the unit normal. Finite and continuous everywhere, corners
 // included. Where du x dv vanishes (a collapsed edge at a corner) the normal
 // is the limit taken from slightly inside the patch; where the whole patch is

@@ -1,10 +1,10 @@
-// gregfold/fold.h: the seed's two-patch fold (spec section 4), step by step.
+// gregfold/fold.h: the seed's two-patch fold (docs/fold.md#seed-fold), step by step.
 //
 // Two patches S0 (left) and S1 (right), S0's u=1 edge being S1's u=0 edge,
 // at rest. For a fold amount t >= 0:
 //   1. S0_200 and S0_230 (S0's boundary points next to the seam) move from
 //      rest by t * direction (the seed's x:y = 5:1, eq. 4.1-4.3);
-//   2. the seam is reconnected (spec section 3): S0's seam twins by eq. 3.7,
+//   2. the seam is reconnected (docs/g1-connection.md#b1-and-b2): S0's seam twins by eq. 3.7,
 //      and with the seam correction S1_100 and S1_130 are set opposite to
 //      S0's a0 and a3 (b0 = -a0, b3 = -a3), then S1's twins by b1/b2;
 //   3. with the cloth correction, S0's outer column S0_000..S0_030 moves by

@@ -1,5 +1,5 @@
 // gregfold/network_fold.h: the fold on any patch network, such as an
-// imported garment's: the seed's method (spec section 4) along a seam that
+// imported garment's: the seed's method (docs/fold.md#seed-fold) along a seam that
 // is a chain of shared edges, each seam vertex treated in its own frame as
 // gregfold/sleeve.h does for its ring.
 //

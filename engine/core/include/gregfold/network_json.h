@@ -9,7 +9,7 @@
 //     "edges": [ {"a": 0, "ea": "u1", "b": 1, "eb": "u0", "reversed": false}, ... ]
 //   }
 //
-// - Points are in gregfold/patch.h's canonical order (spec section 2), as
+// - Points are in gregfold/patch.h's canonical order (docs/gregory-patch.md#canonical-order), as
 //   numbers that round-trip float exactly.
 // - "a", "b" index "patches"; "ea", "eb" name edges: "u0" is the edge u=0 run
 //   along v, "u1" the edge u=1 along v, "v0" the edge v=0 along u, "v1" the

@@ -1,6 +1,6 @@
 // gregfold/patch.h: the bicubic Gregory patch and its 20 control points.
 //
-// Canonical order (spec section 2; also the GPU upload order):
+// Canonical order (docs/gregory-patch.md#canonical-order; also the GPU upload order):
 //
 //     v
 //     ^   12 ---- 13 ---- 14 ---- 15        index = i + 4*j on the 4x4 grid,

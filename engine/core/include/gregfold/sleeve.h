@@ -1,6 +1,6 @@
 // gregfold/sleeve.h: a sleeve garment that follows the arm and folds at the
-// shoulder, past the seed's limits (spec section 4's "more patches and more
-// moved points"): a closed tube of Gregory patches around a rounded arm, a
+// shoulder, past the seed's limits (docs/fold.md#seed-limits: "more patches
+// and more moved points"; docs/fold.md#sleeve): a closed tube of Gregory patches around a rounded arm, a
 // fold seam along a whole ring of shared edges, the seed's treatment applied
 // per seam vertex in the surface's own frame, the fold amount varying
 // smoothly around the arm, and the cloth's area held to its rest value.

@@ -1,7 +1,7 @@
 // The Gregory basis: the 20 weights of a patch's control points at (u, v) and
 // their partial derivatives. Written once in the common subset of C++ and
 // GLSL so that the CPU core and the tessellation evaluation shader compute the
-// same formula (spec section 2). C++ includes it as is (Real is a template
+// same formula (docs/gregory-patch.md#formula). C++ includes it as is (Real is a template
 // parameter); a shader defines GF_GLSL before including it (Real is float).
 //
 // With w, wu, wv from gf_gregory_basis:
@@ -26,7 +26,7 @@
 #define GF_OUT_ARRAY(T, name, n) out T name[n]
 #endif
 
-// Cubic Bernstein polynomials B_i(t) and their derivatives (spec section 2).
+// Cubic Bernstein polynomials B_i(t) and their derivatives (docs/gregory-patch.md#formula).
 GF_TEMPLATE GF_INLINE void gf_bernstein3(Real t, GF_OUT_ARRAY(Real, b, 4), GF_OUT_ARRAY(Real, d, 4))
 {
     Real s = Real(1) - t;
@@ -41,7 +41,7 @@ GF_TEMPLATE GF_INLINE void gf_bernstein3(Real t, GF_OUT_ARRAY(Real, b, 4), GF_OU
 }
 
 // The rational blend of one twin pair, Q = (f P_k0 + g P_k1) / (f + g)
-// (spec section 2), as the share a = f/(f+g) of the k=0 twin and its partial
+// (docs/gregory-patch.md#formula), as the share a = f/(f+g) of the k=0 twin and its partial
 // derivatives; f depends on u only (derivative df), g on v only (dg).
 // At the patch corner where f + g = 0 the share is 0/0; there the pair's
 // Bernstein weight and its derivatives vanish too, so any finite share gives
@@ -81,7 +81,7 @@ GF_TEMPLATE GF_INLINE void gf_twin_share(Real f, Real g, Real df, Real dg,
         wv[k1] = wv_ * (Real(1) - a_) - w_ * a_v_;                             \
     }
 
-// The 20 weights at (u, v) and their u and v derivatives (spec section 2,
+// The 20 weights at (u, v) and their u and v derivatives (docs/gregory-patch.md#formula,
 // eq. 3.1-3.6 of the seed), in the canonical point order.
 GF_TEMPLATE GF_INLINE void gf_gregory_basis(Real u, Real v, GF_OUT_ARRAY(Real, w, 20),
                                             GF_OUT_ARRAY(Real, wu, 20), GF_OUT_ARRAY(Real, wv, 20))
