@@ -61,7 +61,7 @@ struct NetworkFold {
 Result<NetworkFold> make_network_fold(const PatchNetwork& network, const NetworkFoldDesc& desc);
 
 // Steps 1-2 of the fold on the network's current points (drive clamped to
-// [0, 1]); then connect_all. Allocates nothing.
+// [0, 1]). It does not reconnect: call connect_all next. Allocates nothing.
 Status apply_fold(PatchNetwork& network, const NetworkFold& fold, double drive);
 
 } // namespace gregfold
