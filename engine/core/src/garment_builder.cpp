@@ -23,6 +23,14 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
     return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
 }
 
+// Bitwise-equal positions hash equal, which the weld and the fold weights'
+// lookup rely on; -0 and +0 do not.
+std::uint64_t position_hash(const glm::vec3& p) {
+    std::uint32_t bits[3];
+    std::memcpy(bits, &p, sizeof(bits));
+    return (std::uint64_t(bits[0]) * 73856093u) ^ (std::uint64_t(bits[1]) * 19349663u) ^ (std::uint64_t(bits[2]) * 83492791u);
+}
+
 glm::vec3 face_normal(const std::vector<glm::vec3>& p, const std::vector<std::uint32_t>& v) {
     glm::vec3 n(0.0f);
     for (std::size_t i = 0; i < v.size(); ++i) n += glm::cross(p[v[i]], p[v[(i + 1) % v.size()]]); // Newell
@@ -97,60 +105,71 @@ SkinMix normalized_skin(const glm::uvec4& joints, const glm::vec4& weights) {
     return m;
 }
 
-} // namespace
+// Joints and weights of another size than the positions leave the garment
+// unskinned; they are not an error.
+bool has_skin(const TriangleMesh& mesh) {
+    return !mesh.joints.empty() && mesh.joints.size() == mesh.positions.size() && mesh.weights.size() == mesh.positions.size();
+}
 
-Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildOptions& options) {
-    GarmentBuild out;
-    GarmentBuildReport& rep = out.report;
+Status check_sizes(const TriangleMesh& mesh) {
     if (mesh.indices.size() % 3 != 0) {
         return Error{ErrorCode::invalid_argument, "build_garment: index count " + std::to_string(mesh.indices.size()) +
                                                       " is not a multiple of 3"};
     }
-    const bool has_normals = !mesh.normals.empty();
-    if (has_normals && mesh.normals.size() != mesh.positions.size()) {
+    if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size()) {
         return Error{ErrorCode::invalid_argument, "build_garment: " + std::to_string(mesh.normals.size()) +
                                                       " normals for " + std::to_string(mesh.positions.size()) + " positions"};
     }
-    rep.triangles = mesh.indices.size() / 3;
-    if (rep.triangles == 0) return Error{ErrorCode::invalid_argument, "build_garment: the mesh has no triangles"};
-
+    if (mesh.indices.empty()) return Error{ErrorCode::invalid_argument, "build_garment: the mesh has no triangles"};
     if (!mesh.fold.empty() && mesh.fold.size() != mesh.positions.size()) {
         return Error{ErrorCode::invalid_argument, "build_garment: " + std::to_string(mesh.fold.size()) + " fold weights for " +
                                                       std::to_string(mesh.positions.size()) + " positions"};
     }
-    const bool has_skin = !mesh.joints.empty() && mesh.joints.size() == mesh.positions.size() &&
-                          mesh.weights.size() == mesh.positions.size();
-    // 1. Weld bitwise-equal positions.
-    std::vector<glm::vec3> pos;
-    std::vector<SkinMix> vskin; // per welded vertex, with a skin
-    std::vector<std::uint32_t> weld(mesh.positions.size());
-    {
-        std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> buckets;
-        for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-            const glm::vec3& p = mesh.positions[i];
-            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-                return Error{ErrorCode::non_finite, "build_garment: position " + std::to_string(i) + " is not finite"};
-            }
-            std::uint32_t bits[3];
-            std::memcpy(bits, &p, sizeof(bits));
-            const std::uint64_t h = (std::uint64_t(bits[0]) * 73856093u) ^ (std::uint64_t(bits[1]) * 19349663u) ^
-                                    (std::uint64_t(bits[2]) * 83492791u);
-            std::uint32_t id = std::uint32_t(pos.size());
-            for (std::uint32_t cand : buckets[h]) {
-                if (pos[cand] == p) id = cand;
-            }
-            if (id == pos.size()) {
-                buckets[h].push_back(id);
-                pos.push_back(p);
-                if (has_skin) vskin.push_back(normalized_skin(mesh.joints[i], mesh.weights[i]));
-            }
-            weld[i] = id;
-        }
-    }
+    return {};
+}
 
-    // Triangles as faces with their corner normals; degenerate ones are errors.
-    std::vector<Face> tris(rep.triangles);
-    for (std::size_t t = 0; t < rep.triangles; ++t) {
+// The patch mesh's vertices: the welded positions, then subdivision's new ones.
+struct Vertices {
+    std::vector<glm::vec3> pos;
+    std::vector<SkinMix> skin; // one per vertex when the mesh has a skin, else empty
+};
+
+struct Weld {
+    Vertices verts;
+    std::vector<std::uint32_t> of; // input position -> welded vertex
+};
+
+// 1. Bitwise-equal positions become one vertex, with the first one's skin.
+Result<Weld> weld_positions(const TriangleMesh& mesh, bool skinned) {
+    Weld w;
+    w.of.resize(mesh.positions.size());
+    std::vector<glm::vec3>& pos = w.verts.pos;
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> buckets;
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+        const glm::vec3& p = mesh.positions[i];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+            return Error{ErrorCode::non_finite, "build_garment: position " + std::to_string(i) + " is not finite"};
+        }
+        const std::uint64_t h = position_hash(p);
+        std::uint32_t id = std::uint32_t(pos.size());
+        for (std::uint32_t cand : buckets[h]) {
+            if (pos[cand] == p) id = cand;
+        }
+        if (id == pos.size()) {
+            buckets[h].push_back(id);
+            pos.push_back(p);
+            if (skinned) w.verts.skin.push_back(normalized_skin(mesh.joints[i], mesh.weights[i]));
+        }
+        w.of[i] = id;
+    }
+    return w;
+}
+
+// The triangles on the welded vertices; degenerate ones are errors.
+Result<std::vector<Face>> welded_triangles(const TriangleMesh& mesh, const Weld& weld) {
+    const std::vector<glm::vec3>& pos = weld.verts.pos;
+    std::vector<Face> tris(mesh.indices.size() / 3);
+    for (std::size_t t = 0; t < tris.size(); ++t) {
         Face& f = tris[t];
         for (int k = 0; k < 3; ++k) {
             const std::uint32_t i = mesh.indices[3 * t + std::size_t(k)];
@@ -159,7 +178,7 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
                                                               std::to_string(i) + " is out of range (" +
                                                               std::to_string(mesh.positions.size()) + " positions)"};
             }
-            f.v.push_back(weld[i]);
+            f.v.push_back(weld.of[i]);
         }
         const glm::vec3 e1 = pos[f.v[1]] - pos[f.v[0]], e2 = pos[f.v[2]] - pos[f.v[0]];
         const float area2 = glm::length(glm::cross(e1, e2));
@@ -171,16 +190,25 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
                                                     std::to_string(mesh.indices[3 * t + 2]) + ") is degenerate"};
         }
     }
-    // Without NORMAL, the area-weighted vertex normals (no split normals, no creases).
+    return tris;
+}
+
+// Without NORMAL, the area-weighted vertex normals (no split normals, no creases).
+std::vector<glm::vec3> area_normals(const std::vector<Face>& tris, const std::vector<glm::vec3>& pos) {
     std::vector<glm::vec3> area_normal(pos.size(), glm::vec3(0.0f));
-    if (!has_normals) {
-        for (const Face& f : tris) {
-            const glm::vec3 c = glm::cross(pos[f.v[1]] - pos[f.v[0]], pos[f.v[2]] - pos[f.v[0]]);
-            for (std::uint32_t v : f.v) area_normal[v] += c;
-        }
-        for (glm::vec3& n : area_normal) n = glm::normalize(n);
+    for (const Face& f : tris) {
+        const glm::vec3 c = glm::cross(pos[f.v[1]] - pos[f.v[0]], pos[f.v[2]] - pos[f.v[0]]);
+        for (std::uint32_t v : f.v) area_normal[v] += c;
     }
-    for (std::size_t t = 0; t < rep.triangles; ++t) {
+    for (glm::vec3& n : area_normal) n = glm::normalize(n);
+    return area_normal;
+}
+
+// A given normal that cannot be normalised falls back to the face's normal.
+void add_corner_normals(std::vector<Face>& tris, const TriangleMesh& mesh, const std::vector<glm::vec3>& pos) {
+    const bool has_normals = !mesh.normals.empty();
+    const std::vector<glm::vec3> area_normal = has_normals ? std::vector<glm::vec3>() : area_normals(tris, pos);
+    for (std::size_t t = 0; t < tris.size(); ++t) {
         Face& f = tris[t];
         const glm::vec3 fn = face_normal(pos, f.v);
         for (int k = 0; k < 3; ++k) {
@@ -193,17 +221,20 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
             f.n.push_back(n);
         }
     }
+}
 
-    // 2. Pair triangles into quads, best quality first.
+struct Candidate {
+    double quality;
+    std::uint32_t t1, t2;
+    int k1, k2;
+};
+
+// Every pair of triangles that makes an acceptable quad, best quality first.
+std::vector<Candidate> quad_candidates(const std::vector<Face>& tris, const std::vector<glm::vec3>& pos) {
     std::unordered_map<std::uint64_t, std::vector<EdgeUse>> tri_edges;
     for (std::uint32_t t = 0; t < tris.size(); ++t) {
         for (int k = 0; k < 3; ++k) tri_edges[edge_key(tris[t].v[k], tris[t].v[(k + 1) % 3])].push_back({t, k});
     }
-    struct Candidate {
-        double quality;
-        std::uint32_t t1, t2;
-        int k1, k2;
-    };
     std::vector<Candidate> candidates;
     for (const auto& [key, uses] : tri_edges) {
         if (uses.size() != 2) continue;
@@ -224,9 +255,19 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
     std::sort(candidates.begin(), candidates.end(), [](const Candidate& l, const Candidate& r) {
         return l.quality != r.quality ? l.quality < r.quality : std::pair(l.t1, l.t2) < std::pair(r.t1, r.t2);
     });
+    return candidates;
+}
+
+struct Pairing {
+    std::vector<Face> quads;
+    std::vector<Face> leftovers; // the triangles no quad took, in input order
+};
+
+// 2. Best-first matching: a candidate whose triangles a better quad took is skipped.
+Pairing pair_triangles(const std::vector<Face>& tris, const std::vector<glm::vec3>& pos) {
+    Pairing out;
     std::vector<bool> used(tris.size(), false);
-    std::vector<Face> faces;
-    for (const Candidate& c : candidates) {
+    for (const Candidate& c : quad_candidates(tris, pos)) {
         if (used[c.t1] || used[c.t2]) continue;
         used[c.t1] = used[c.t2] = true;
         const Face &a = tris[c.t1], &b = tris[c.t2];
@@ -234,248 +275,376 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
         Face q;
         q.v = {a.v[(ka + 2) % 3], a.v[ka], b.v[(kb + 2) % 3], a.v[(ka + 1) % 3]};
         q.n = {a.n[(ka + 2) % 3], a.n[ka], b.n[(kb + 2) % 3], a.n[(ka + 1) % 3]};
-        faces.push_back(std::move(q));
-        ++rep.quads_paired;
+        out.quads.push_back(std::move(q));
     }
-    std::vector<Face> leftovers;
     for (std::uint32_t t = 0; t < tris.size(); ++t) {
-        if (!used[t]) leftovers.push_back(tris[t]);
+        if (!used[t]) out.leftovers.push_back(tris[t]);
     }
+    return out;
+}
 
-    // Leftover triangles: split every face at edge midpoints and its centre.
-    if (!leftovers.empty()) {
-        rep.triangles_split = leftovers.size();
-        rep.quads_subdivided = faces.size();
-        for (Face& l : leftovers) faces.push_back(std::move(l));
-        std::unordered_map<std::uint64_t, std::uint32_t> midpoint;
-        auto mid = [&](std::uint32_t a, std::uint32_t b) {
-            const std::uint64_t k = edge_key(a, b);
-            auto it = midpoint.find(k);
-            if (it != midpoint.end()) return it->second;
-            const std::uint32_t id = std::uint32_t(pos.size());
-            // From the ordered pair, so both faces compute the same point.
-            pos.push_back(0.5f * (pos[std::min(a, b)] + pos[std::max(a, b)]));
-            if (has_skin) {
-                SkinMix m;
-                m.add(vskin[a], 0.5f);
-                m.add(vskin[b], 0.5f);
-                vskin.push_back(m);
-            }
-            midpoint.emplace(k, id);
-            return id;
-        };
-        std::vector<Face> split;
-        for (const Face& f : faces) {
-            const std::size_t n = f.v.size();
-            glm::vec3 centre(0.0f), centre_normal(0.0f);
-            for (std::size_t i = 0; i < n; ++i) {
-                centre += pos[f.v[i]];
-                centre_normal += f.n[i];
-            }
-            const std::uint32_t c = std::uint32_t(pos.size());
-            pos.push_back(centre / float(n));
-            if (has_skin) {
-                SkinMix m;
-                for (std::size_t i = 0; i < n; ++i) m.add(vskin[f.v[i]], 1.0f / float(n));
-                vskin.push_back(m);
-            }
-            centre_normal = glm::normalize(centre_normal);
-            for (std::size_t i = 0; i < n; ++i) {
-                const std::size_t prev = (i + n - 1) % n, next = (i + 1) % n;
-                Face q;
-                q.v = {f.v[i], mid(f.v[i], f.v[next]), c, mid(f.v[prev], f.v[i])};
-                q.n = {f.n[i], glm::normalize(f.n[i] + f.n[next]), centre_normal, glm::normalize(f.n[prev] + f.n[i])};
-                split.push_back(std::move(q));
-            }
+// Splits faces at their edge midpoints and centres, adding those vertices.
+struct Splitter {
+    Vertices& verts;
+    std::unordered_map<std::uint64_t, std::uint32_t> midpoint;
+
+    std::uint32_t mid(std::uint32_t a, std::uint32_t b) {
+        const std::uint64_t k = edge_key(a, b);
+        auto it = midpoint.find(k);
+        if (it != midpoint.end()) return it->second;
+        const std::uint32_t id = std::uint32_t(verts.pos.size());
+        // From the ordered pair, so both faces compute the same point.
+        verts.pos.push_back(0.5f * (verts.pos[std::min(a, b)] + verts.pos[std::max(a, b)]));
+        if (!verts.skin.empty()) {
+            SkinMix m;
+            m.add(verts.skin[a], 0.5f);
+            m.add(verts.skin[b], 0.5f);
+            verts.skin.push_back(m);
         }
-        faces = std::move(split);
+        midpoint.emplace(k, id);
+        return id;
     }
-    rep.patches = faces.size();
 
-    // Edges of the quad mesh and what they are.
-    std::unordered_map<std::uint64_t, std::vector<EdgeUse>> edges;
+    // A face of n corners becomes n quads around its centre.
+    void split(const Face& f, std::vector<Face>& out) {
+        const std::size_t n = f.v.size();
+        glm::vec3 centre(0.0f), centre_normal(0.0f);
+        for (std::size_t i = 0; i < n; ++i) {
+            centre += verts.pos[f.v[i]];
+            centre_normal += f.n[i];
+        }
+        const std::uint32_t c = std::uint32_t(verts.pos.size());
+        verts.pos.push_back(centre / float(n));
+        if (!verts.skin.empty()) {
+            SkinMix m;
+            for (std::size_t i = 0; i < n; ++i) m.add(verts.skin[f.v[i]], 1.0f / float(n));
+            verts.skin.push_back(m);
+        }
+        centre_normal = glm::normalize(centre_normal);
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t prev = (i + n - 1) % n, next = (i + 1) % n;
+            Face q;
+            q.v = {f.v[i], mid(f.v[i], f.v[next]), c, mid(f.v[prev], f.v[i])};
+            q.n = {f.n[i], glm::normalize(f.n[i] + f.n[next]), centre_normal, glm::normalize(f.n[prev] + f.n[i])};
+            out.push_back(std::move(q));
+        }
+    }
+};
+
+// The quads of the patch mesh: the paired quads as they are when every
+// triangle paired up, else every face split, so there are no T-junctions.
+std::vector<Face> all_quads(const std::vector<Face>& tris, Vertices& verts, GarmentBuildReport& rep) {
+    Pairing paired = pair_triangles(tris, verts.pos);
+    rep.quads_paired = paired.quads.size();
+    if (paired.leftovers.empty()) return std::move(paired.quads);
+    rep.triangles_split = paired.leftovers.size();
+    rep.quads_subdivided = paired.quads.size();
+    std::vector<Face> faces = std::move(paired.quads);
+    for (Face& l : paired.leftovers) faces.push_back(std::move(l));
+    Splitter splitter{verts, {}};
+    std::vector<Face> split;
+    for (const Face& f : faces) splitter.split(f, split);
+    return split;
+}
+
+enum class Kind { interior, boundary, crease, non_manifold };
+
+struct QuadEdge {
+    std::vector<EdgeUse> uses;
+    Kind kind = Kind::interior;
+};
+
+using EdgeMap = std::unordered_map<std::uint64_t, QuadEdge>;
+
+Kind edge_kind(const std::vector<Face>& faces, const std::vector<EdgeUse>& uses) {
+    if (uses.size() == 1) return Kind::boundary;
+    if (uses.size() > 2) return Kind::non_manifold;
+    const Face &a = faces[uses[0].face], &b = faces[uses[1].face];
+    const std::size_t ka = std::size_t(uses[0].local), kb = std::size_t(uses[1].local);
+    const std::uint32_t a0 = a.v[ka];
+    // b's normals at the same two vertices, whichever way b runs the edge.
+    const glm::vec3 bn_at_a0 = b.v[kb] == a0 ? b.n[kb] : b.n[(kb + 1) % 4];
+    const glm::vec3 bn_at_a1 = b.v[kb] == a0 ? b.n[(kb + 1) % 4] : b.n[kb];
+    if (!same_normal(a.n[ka], bn_at_a0) || !same_normal(a.n[(ka + 1) % 4], bn_at_a1)) return Kind::crease;
+    return Kind::interior;
+}
+
+// The edges of the quad mesh, the faces that use them and what they are.
+EdgeMap classify_edges(const std::vector<Face>& faces) {
+    EdgeMap edges;
     for (std::uint32_t f = 0; f < faces.size(); ++f) {
-        for (int k = 0; k < 4; ++k) edges[edge_key(faces[f].v[std::size_t(k)], faces[f].v[std::size_t((k + 1) % 4)])].push_back({f, k});
-    }
-    enum class Kind { interior, boundary, crease, non_manifold };
-    std::unordered_map<std::uint64_t, Kind> kind;
-    for (const auto& [key, uses] : edges) {
-        Kind k = Kind::interior;
-        if (uses.size() == 1) k = Kind::boundary;
-        else if (uses.size() > 2) k = Kind::non_manifold;
-        else {
-            const Face &a = faces[uses[0].face], &b = faces[uses[1].face];
-            const std::size_t ka = std::size_t(uses[0].local), kb = std::size_t(uses[1].local);
-            const std::uint32_t a0 = a.v[ka];
-            // b's normals at the same two vertices, whichever way b runs the edge.
-            const glm::vec3 bn_at_a0 = b.v[kb] == a0 ? b.n[kb] : b.n[(kb + 1) % 4];
-            const glm::vec3 bn_at_a1 = b.v[kb] == a0 ? b.n[(kb + 1) % 4] : b.n[kb];
-            if (!same_normal(a.n[ka], bn_at_a0) || !same_normal(a.n[(ka + 1) % 4], bn_at_a1)) k = Kind::crease;
+        for (int k = 0; k < 4; ++k) {
+            edges[edge_key(faces[f].v[std::size_t(k)], faces[f].v[std::size_t((k + 1) % 4)])].uses.push_back({f, k});
         }
-        kind[key] = k;
-        rep.boundary_edges += k == Kind::boundary;
-        rep.crease_edges += k == Kind::crease;
-        rep.non_manifold_edges += k == Kind::non_manifold;
     }
+    for (auto& [key, e] : edges) e.kind = edge_kind(faces, e.uses);
+    return edges;
+}
 
-    // Per vertex: the smooth normal (mean of its corner normals) and its
-    // boundary neighbours.
-    std::vector<glm::vec3> vnormal(pos.size(), glm::vec3(0.0f));
-    std::vector<std::vector<std::uint32_t>> boundary_neighbours(pos.size());
+void count_edges(const EdgeMap& edges, GarmentBuildReport& rep) {
+    for (const auto& [key, e] : edges) {
+        rep.boundary_edges += e.kind == Kind::boundary;
+        rep.crease_edges += e.kind == Kind::crease;
+        rep.non_manifold_edges += e.kind == Kind::non_manifold;
+    }
+}
+
+struct VertexFrames {
+    std::vector<glm::vec3> normal; // the smooth normal: the mean of the vertex's corner normals
+    std::vector<std::vector<std::uint32_t>> boundary_neighbours;
+};
+
+VertexFrames vertex_frames(const std::vector<Face>& faces, const EdgeMap& edges, std::size_t vertex_count) {
+    VertexFrames out;
+    out.normal.assign(vertex_count, glm::vec3(0.0f));
+    out.boundary_neighbours.resize(vertex_count);
     for (const Face& f : faces) {
-        for (std::size_t i = 0; i < 4; ++i) vnormal[f.v[i]] += f.n[i];
+        for (std::size_t i = 0; i < 4; ++i) out.normal[f.v[i]] += f.n[i];
     }
-    for (const auto& [key, k] : kind) {
-        if (k != Kind::boundary) continue;
+    for (const auto& [key, e] : edges) {
+        if (e.kind != Kind::boundary) continue;
         const std::uint32_t a = std::uint32_t(key >> 32), b = std::uint32_t(key & 0xffffffffu);
-        boundary_neighbours[a].push_back(b);
-        boundary_neighbours[b].push_back(a);
+        out.boundary_neighbours[a].push_back(b);
+        out.boundary_neighbours[b].push_back(a);
     }
-    for (glm::vec3& n : vnormal) {
+    for (glm::vec3& n : out.normal) {
         const float l = glm::length(n);
         n = l > 0.0f ? n / l : glm::vec3(0.0f, 0.0f, 1.0f);
     }
+    return out;
+}
 
-    // 3. Edge points: a third of the way along the edge, in the tangent plane
-    //    of the face's side of the vertex; computed per directed edge so that
-    //    both faces of an edge get bitwise the same point.
-    auto edge_point = [&](const Face& f, std::size_t i, std::size_t j) -> glm::vec3 {
-        const std::uint32_t a = f.v[i], b = f.v[j];
-        const glm::vec3 pa = pos[a], d = pos[b] - pa;
-        const float third = glm::length(d) / 3.0f;
-        const Kind k = kind[edge_key(a, b)];
-        const bool crease_vertex = !same_normal(f.n[i], vnormal[a]);
-        const glm::vec3 n = crease_vertex ? f.n[i] : vnormal[a];
-        glm::vec3 t;
-        if (k == Kind::crease) {
-            // Both sides' planes hold the crease's tangent: their intersection.
-            const auto& uses = edges[edge_key(a, b)];
-            const Face& other = faces[uses[0].face].v == f.v ? faces[uses[1].face] : faces[uses[0].face];
-            glm::vec3 n_other = n;
-            for (std::size_t m = 0; m < 4; ++m) {
-                if (other.v[m] == a) n_other = other.n[m];
-            }
-            // Order the pair so both faces compute the same direction.
-            const glm::vec3 c = glm::cross(n, n_other);
-            t = glm::length(c) > 1e-6f ? glm::normalize(c) : glm::normalize(d);
-            if (glm::dot(t, d) < 0.0f) t = -t;
-        } else if (k == Kind::boundary && boundary_neighbours[a].size() == 2) {
-            // Smooth along the boundary: the two boundary tangents are opposite.
-            const std::uint32_t b0 = std::min(boundary_neighbours[a][0], boundary_neighbours[a][1]);
-            const std::uint32_t b1 = std::max(boundary_neighbours[a][0], boundary_neighbours[a][1]);
-            glm::vec3 along = pos[b1] - pos[b0];
-            along -= glm::dot(along, n) * n;
-            t = glm::length(along) > 0.0f ? glm::normalize(along) : glm::normalize(d);
-            if (b == b0) t = -t;
-        } else {
-            t = d - glm::dot(d, n) * n;
-            t = glm::length(t) > 0.0f ? glm::normalize(t) : glm::normalize(d);
-        }
-        return pa + third * t;
-    };
+// What placing the edge points reads.
+struct QuadMesh {
+    const std::vector<glm::vec3>& pos;
+    const std::vector<Face>& faces;
+    const EdgeMap& edges;
+    const VertexFrames& frames;
+};
 
-    out.network.patches.resize(faces.size());
+// Both sides' planes hold the crease's tangent: their intersection.
+glm::vec3 crease_tangent(const QuadMesh& m, const Face& f, const QuadEdge& e, std::uint32_t a, const glm::vec3& n,
+                         const glm::vec3& d) {
+    const Face& other = m.faces[e.uses[0].face].v == f.v ? m.faces[e.uses[1].face] : m.faces[e.uses[0].face];
+    glm::vec3 n_other = n;
+    for (std::size_t k = 0; k < 4; ++k) {
+        if (other.v[k] == a) n_other = other.n[k];
+    }
+    // Order the pair so both faces compute the same direction.
+    const glm::vec3 c = glm::cross(n, n_other);
+    glm::vec3 t = glm::length(c) > 1e-6f ? glm::normalize(c) : glm::normalize(d);
+    if (glm::dot(t, d) < 0.0f) t = -t;
+    return t;
+}
+
+// Smooth along the boundary: the two boundary tangents are opposite.
+glm::vec3 boundary_tangent(const QuadMesh& m, std::uint32_t a, std::uint32_t b, const glm::vec3& n, const glm::vec3& d) {
+    const std::vector<std::uint32_t>& nb = m.frames.boundary_neighbours[a];
+    const std::uint32_t b0 = std::min(nb[0], nb[1]), b1 = std::max(nb[0], nb[1]);
+    glm::vec3 along = m.pos[b1] - m.pos[b0];
+    along -= glm::dot(along, n) * n;
+    glm::vec3 t = glm::length(along) > 0.0f ? glm::normalize(along) : glm::normalize(d);
+    if (b == b0) t = -t;
+    return t;
+}
+
+// 3. A third of the way along the edge v[i] -> v[j], in the tangent plane of
+//    the face's side of the vertex; computed per directed edge so that both
+//    faces of an edge get bitwise the same point.
+glm::vec3 edge_point(const QuadMesh& m, const Face& f, std::size_t i, std::size_t j) {
+    const std::uint32_t a = f.v[i], b = f.v[j];
+    const glm::vec3 pa = m.pos[a], d = m.pos[b] - pa;
+    const float third = glm::length(d) / 3.0f;
+    const QuadEdge& e = m.edges.at(edge_key(a, b));
+    const bool crease_vertex = !same_normal(f.n[i], m.frames.normal[a]);
+    const glm::vec3 n = crease_vertex ? f.n[i] : m.frames.normal[a];
+    glm::vec3 t;
+    if (e.kind == Kind::crease) {
+        t = crease_tangent(m, f, e, a, n, d);
+    } else if (e.kind == Kind::boundary && m.frames.boundary_neighbours[a].size() == 2) {
+        t = boundary_tangent(m, a, b, n, d);
+    } else {
+        t = d - glm::dot(d, n) * n;
+        t = glm::length(t) > 0.0f ? glm::normalize(t) : glm::normalize(d);
+    }
+    return pa + third * t;
+}
+
+Patch make_patch(const QuadMesh& m, const Face& f) {
+    Patch p;
+    p.at(0, 0) = m.pos[f.v[0]];
+    p.at(3, 0) = m.pos[f.v[1]];
+    p.at(3, 3) = m.pos[f.v[2]];
+    p.at(0, 3) = m.pos[f.v[3]];
+    p.at(1, 0) = edge_point(m, f, 0, 1);
+    p.at(2, 0) = edge_point(m, f, 1, 0);
+    p.at(3, 1) = edge_point(m, f, 1, 2);
+    p.at(3, 2) = edge_point(m, f, 2, 1);
+    p.at(2, 3) = edge_point(m, f, 2, 3);
+    p.at(1, 3) = edge_point(m, f, 3, 2);
+    p.at(0, 2) = edge_point(m, f, 3, 0);
+    p.at(0, 1) = edge_point(m, f, 0, 3);
+    // Interior points by the parallelogram rule; shared edges get theirs from connect_all.
+    for (int k = 0; k < 2; ++k) {
+        p.at(1, 1, k) = p.at(1, 0) + p.at(0, 1) - p.at(0, 0);
+        p.at(2, 1, k) = p.at(2, 0) + p.at(3, 1) - p.at(3, 0);
+        p.at(1, 2, k) = p.at(0, 2) + p.at(1, 3) - p.at(0, 3);
+        p.at(2, 2, k) = p.at(2, 3) + p.at(3, 2) - p.at(3, 3);
+    }
+    return p;
+}
+
+std::vector<Patch> make_patches(const QuadMesh& m) {
+    std::vector<Patch> patches(m.faces.size());
+    for (std::size_t fi = 0; fi < m.faces.size(); ++fi) patches[fi] = make_patch(m, m.faces[fi]);
+    return patches;
+}
+
+// Each control point's skin: the corners' skins blended bilinearly at the
+// point's grid position (twins share their grid position's).
+std::vector<PointSkin> control_point_skins(const std::vector<Face>& faces, const std::vector<SkinMix>& vskin) {
+    std::vector<PointSkin> skin(faces.size() * kPatchPoints);
     for (std::size_t fi = 0; fi < faces.size(); ++fi) {
         const Face& f = faces[fi];
-        Patch& p = out.network.patches[fi];
-        p.at(0, 0) = pos[f.v[0]];
-        p.at(3, 0) = pos[f.v[1]];
-        p.at(3, 3) = pos[f.v[2]];
-        p.at(0, 3) = pos[f.v[3]];
-        p.at(1, 0) = edge_point(f, 0, 1);
-        p.at(2, 0) = edge_point(f, 1, 0);
-        p.at(3, 1) = edge_point(f, 1, 2);
-        p.at(3, 2) = edge_point(f, 2, 1);
-        p.at(2, 3) = edge_point(f, 2, 3);
-        p.at(1, 3) = edge_point(f, 3, 2);
-        p.at(0, 2) = edge_point(f, 3, 0);
-        p.at(0, 1) = edge_point(f, 0, 3);
-        // Interior points by the parallelogram rule; shared edges get theirs from connect_all.
-        for (int k = 0; k < 2; ++k) {
-            p.at(1, 1, k) = p.at(1, 0) + p.at(0, 1) - p.at(0, 0);
-            p.at(2, 1, k) = p.at(2, 0) + p.at(3, 1) - p.at(3, 0);
-            p.at(1, 2, k) = p.at(0, 2) + p.at(1, 3) - p.at(0, 3);
-            p.at(2, 2, k) = p.at(2, 3) + p.at(3, 2) - p.at(3, 3);
-        }
-    }
-
-    // Each control point's skin: the corners' skins blended bilinearly at the
-    // point's grid position (twins share their grid position's).
-    if (has_skin) {
-        out.skin.resize(faces.size() * kPatchPoints);
-        for (std::size_t fi = 0; fi < faces.size(); ++fi) {
-            const Face& f = faces[fi];
-            for (int j = 0; j < 4; ++j) {
-                for (int i = 0; i < 4; ++i) {
-                    const float u = float(i) / 3.0f, v = float(j) / 3.0f;
-                    SkinMix m;
-                    m.add(vskin[f.v[0]], (1 - u) * (1 - v));
-                    m.add(vskin[f.v[1]], u * (1 - v));
-                    m.add(vskin[f.v[2]], u * v);
-                    m.add(vskin[f.v[3]], (1 - u) * v);
-                    const PointSkin ps = m.top4();
-                    out.skin[fi * kPatchPoints + std::size_t(point_index(i, j, 0))] = ps;
-                    out.skin[fi * kPatchPoints + std::size_t(point_index(i, j, 1))] = ps;
-                }
+        for (int j = 0; j < 4; ++j) {
+            for (int i = 0; i < 4; ++i) {
+                const float u = float(i) / 3.0f, v = float(j) / 3.0f;
+                SkinMix m;
+                m.add(vskin[f.v[0]], (1 - u) * (1 - v));
+                m.add(vskin[f.v[1]], u * (1 - v));
+                m.add(vskin[f.v[2]], u * v);
+                m.add(vskin[f.v[3]], (1 - u) * v);
+                const PointSkin ps = m.top4();
+                skin[fi * kPatchPoints + std::size_t(point_index(i, j, 0))] = ps;
+                skin[fi * kPatchPoints + std::size_t(point_index(i, j, 1))] = ps;
             }
         }
     }
+    return skin;
+}
 
-    // The joined edges: interior, manifold, smooth.
-    // Quad edge k runs v[k] -> v[k+1]; as a patch edge (and where its
-    // parameter starts): 0 = v0 (from v0), 1 = u1 (from v1), 2 = v1 (from v3),
-    // 3 = u0 (from v0).
+// The joined edges: interior, manifold, smooth.
+// Quad edge k runs v[k] -> v[k+1]; as a patch edge (and where its
+// parameter starts): 0 = v0 (from v0), 1 = u1 (from v1), 2 = v1 (from v3),
+// 3 = u0 (from v0).
+std::vector<SharedEdge> joined_edges(const std::vector<Face>& faces, const EdgeMap& edges) {
     const Edge patch_edge[4] = {Edge::v0, Edge::u1, Edge::v1, Edge::u0};
     auto param_start = [&](const Face& f, int k) { return k == 2 ? f.v[3] : (k == 3 ? f.v[0] : f.v[std::size_t(k)]); };
-    for (const auto& [key, uses] : edges) {
-        if (kind[key] != Kind::interior) continue;
-        const EdgeUse &x = uses[0], &y = uses[1];
-        out.network.edges.push_back({x.face, patch_edge[x.local], y.face, patch_edge[y.local],
-                                     param_start(faces[x.face], x.local) != param_start(faces[y.face], y.local)});
+    std::vector<SharedEdge> joined;
+    for (const auto& [key, e] : edges) {
+        if (e.kind != Kind::interior) continue;
+        const EdgeUse &x = e.uses[0], &y = e.uses[1];
+        joined.push_back({x.face, patch_edge[x.local], y.face, patch_edge[y.local],
+                          param_start(faces[x.face], x.local) != param_start(faces[y.face], y.local)});
     }
-    std::sort(out.network.edges.begin(), out.network.edges.end(), [](const SharedEdge& l, const SharedEdge& r) {
+    std::sort(joined.begin(), joined.end(), [](const SharedEdge& l, const SharedEdge& r) {
         return std::pair(l.a, int(l.ea)) < std::pair(r.a, int(r.ea));
     });
+    return joined;
+}
+
+// The fold weight at a patch mesh position: its vertex's (subdivision's new
+// vertices stay at 0), or 0 where no vertex is there.
+class FoldWeights {
+public:
+    FoldWeights(const TriangleMesh& mesh, const std::vector<std::uint32_t>& welded, const std::vector<glm::vec3>& pos)
+        : pos_(pos), weight_(pos.size(), 0.0f) {
+        for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+            const float w = std::isfinite(mesh.fold[i]) ? std::clamp(mesh.fold[i], 0.0f, 1.0f) : 0.0f;
+            weight_[welded[i]] = std::max(weight_[welded[i]], w);
+        }
+        for (std::uint32_t v = 0; v < pos.size(); ++v) by_position_.emplace(position_hash(pos[v]), v);
+    }
+
+    float at(const glm::vec3& p) const {
+        const auto range = by_position_.equal_range(position_hash(p));
+        for (auto it = range.first; it != range.second; ++it) {
+            if (pos_[it->second] == p) return weight_[it->second];
+        }
+        return 0.0f;
+    }
+
+private:
+    const std::vector<glm::vec3>& pos_;
+    std::vector<float> weight_;
+    std::unordered_multimap<std::uint64_t, std::uint32_t> by_position_;
+};
+
+// Each seam vertex once, in the order the seam first reaches it; == decides
+// "the same", so -0 and +0 must share a bucket.
+class SeamVertices {
+public:
+    void add(std::vector<FoldWeight>& weights, const glm::vec3& p, float w) {
+        std::vector<std::size_t>& bucket = seen_[position_hash(with_positive_zeros(p))];
+        for (std::size_t i : bucket) {
+            if (weights[i].position == p) return;
+        }
+        bucket.push_back(weights.size());
+        weights.push_back({p, w});
+    }
+
+private:
+    static glm::vec3 with_positive_zeros(glm::vec3 p) {
+        for (int k = 0; k < 3; ++k) {
+            if (p[k] == 0.0f) p[k] = 0.0f;
+        }
+        return p;
+    }
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> seen_;
+};
+
+// The fold seam the weights mark: every joined edge with both ends painted.
+NetworkFoldDesc fold_seam(const TriangleMesh& mesh, const std::vector<std::uint32_t>& welded, const std::vector<glm::vec3>& pos,
+                          const PatchNetwork& net) {
+    NetworkFoldDesc fold;
+    const FoldWeights weight(mesh, welded, pos);
+    SeamVertices seen;
+    for (std::uint32_t e = 0; e < net.edges.size(); ++e) {
+        const SharedEdge& se = net.edges[e];
+        const EdgeIndices idx = edge_indices(se.ea);
+        const glm::vec3 p0 = net.patches[se.a].points[idx.boundary[0]];
+        const glm::vec3 p3 = net.patches[se.a].points[idx.boundary[3]];
+        const float w0 = weight.at(p0), w3 = weight.at(p3);
+        if (w0 > 0.0f && w3 > 0.0f) {
+            fold.seam.push_back(e);
+            seen.add(fold.weights, p0, w0);
+            seen.add(fold.weights, p3, w3);
+        }
+    }
+    return fold;
+}
+
+} // namespace
+
+Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildOptions& options) {
+    if (Status s = check_sizes(mesh); !s) return s.error();
+    GarmentBuild out;
+    GarmentBuildReport& rep = out.report;
+    rep.triangles = mesh.indices.size() / 3;
+    const bool skinned = has_skin(mesh);
+
+    Result<Weld> welded = weld_positions(mesh, skinned);
+    if (!welded) return welded.error();
+    Weld& weld = welded.value();
+    Result<std::vector<Face>> tris = welded_triangles(mesh, weld);
+    if (!tris) return tris.error();
+    add_corner_normals(tris.value(), mesh, weld.verts.pos);
+
+    Vertices& verts = weld.verts;
+    const std::vector<Face> faces = all_quads(tris.value(), verts, rep);
+    rep.patches = faces.size();
+    const EdgeMap edges = classify_edges(faces);
+    count_edges(edges, rep);
+    const VertexFrames frames = vertex_frames(faces, edges, verts.pos.size());
+
+    out.network.patches = make_patches({verts.pos, faces, edges, frames});
+    if (skinned) out.skin = control_point_skins(faces, verts.skin);
+    out.network.edges = joined_edges(faces, edges);
 
     // 4. G1 across every joined edge.
     Result<ConnectReport> connected = connect_all(out.network);
     if (!connected) return Error{connected.error().code, "build_garment: " + connected.error().message};
-    // The fold seam the weights mark.
-    if (!mesh.fold.empty()) {
-        std::vector<float> weight(pos.size(), 0.0f); // subdivision's new vertices stay at 0
-        for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-            weight[weld[i]] = std::max(weight[weld[i]], std::isfinite(mesh.fold[i]) ? std::clamp(mesh.fold[i], 0.0f, 1.0f) : 0.0f);
-        }
-        auto bits = [](const glm::vec3& p) {
-            std::uint32_t b[3];
-            std::memcpy(b, &p, sizeof(b));
-            return (std::uint64_t(b[0]) * 73856093u) ^ (std::uint64_t(b[1]) * 19349663u) ^ (std::uint64_t(b[2]) * 83492791u);
-        };
-        std::unordered_multimap<std::uint64_t, std::uint32_t> by_position;
-        for (std::uint32_t v = 0; v < pos.size(); ++v) by_position.emplace(bits(pos[v]), v);
-        auto weight_at = [&](const glm::vec3& p) {
-            const auto range = by_position.equal_range(bits(p));
-            for (auto it = range.first; it != range.second; ++it) {
-                if (pos[it->second] == p) return weight[it->second];
-            }
-            return 0.0f;
-        };
-        for (std::uint32_t e = 0; e < out.network.edges.size(); ++e) {
-            const SharedEdge& se = out.network.edges[e];
-            const EdgeIndices idx = edge_indices(se.ea);
-            const glm::vec3 p0 = out.network.patches[se.a].points[idx.boundary[0]];
-            const glm::vec3 p3 = out.network.patches[se.a].points[idx.boundary[3]];
-            const float w0 = weight_at(p0), w3 = weight_at(p3);
-            if (w0 > 0.0f && w3 > 0.0f) {
-                out.fold.seam.push_back(e);
-                for (auto [p, w] : {std::pair{p0, w0}, std::pair{p3, w3}}) {
-                    bool known = false;
-                    for (const FoldWeight& fw : out.fold.weights) known = known || fw.position == p;
-                    if (!known) out.fold.weights.push_back({p, w});
-                }
-            }
-        }
-    }
+    if (!mesh.fold.empty()) out.fold = fold_seam(mesh, weld.of, verts.pos, out.network);
     if (options.measure_g1) {
         Result<double> g1 = max_g1_error_degrees(out.network);
         if (!g1) return Error{g1.error().code, "build_garment: " + g1.error().message};
