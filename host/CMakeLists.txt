@@ -1,5 +1,6 @@
-# The headless host used by tests, benchmarks and samples (not for engines):
-# device and offscreen target, PNG I/O, and the host's own mesh drawing.
+# The host used by tests, benchmarks and samples (not for engines): device
+# (headless, or for a window), buffers and images, the offscreen target, PNG
+# I/O, the camera, and the host's own mesh drawing.
 set(spv_dir ${CMAKE_CURRENT_BINARY_DIR}/spv)
 file(MAKE_DIRECTORY ${spv_dir})
 set(host_spv)
@@ -14,7 +15,8 @@ foreach(stage vert frag)
   list(APPEND host_spv ${out})
 endforeach()
 
-add_library(gregfold_headless STATIC headless.cpp mesh_renderer.cpp shapes.cpp ${host_spv})
+add_library(gregfold_headless STATIC
+  camera.cpp device.cpp image_io.cpp mesh_renderer.cpp render_target.cpp resources.cpp shapes.cpp ${host_spv})
 target_include_directories(gregfold_headless PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${spv_dir})
 target_link_libraries(gregfold_headless PUBLIC gregfold::vulkan PRIVATE gregfold_warnings)
 target_compile_options(gregfold_headless PRIVATE -Wno-missing-field-initializers)

@@ -1,11 +1,14 @@
 #include "mesh_renderer.h"
 
+#include <algorithm>
+#include <cstddef>
 #include <cstring>
 
 #include <glm/vec4.hpp>
 
 #include "mesh.frag.spv.h"
 #include "mesh.vert.spv.h"
+#include "vk_check.h"
 
 namespace gregfold::headless {
 namespace {
@@ -16,31 +19,65 @@ struct MeshPush {
     glm::vec4 light;
 };
 
-Error vk_error(const char* call, VkResult r) {
-    return Error{ErrorCode::graphics_api, std::string(call) + " failed (VkResult " + std::to_string(int(r)) + ")", int(r)};
+Status make_shader_module(const Device& d, const std::uint32_t* code, std::size_t bytes, VkShaderModule& module) {
+    VkShaderModuleCreateInfo sm{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    sm.codeSize = bytes;
+    sm.pCode = code;
+    HOST_VK_TRY(vkCreateShaderModule(d.device, &sm, nullptr, &module));
+    return {};
 }
 
-} // namespace
+// The pipeline's fixed-function state: positions and normals in, filled
+// triangles, depth-tested, viewport and scissor set at draw time. Filled in
+// place, since the create-infos point at each other.
+struct FixedFunction {
+    VkVertexInputBindingDescription binding{0, sizeof(MeshVertex), VK_VERTEX_INPUT_RATE_VERTEX};
+    VkVertexInputAttributeDescription attributes[2] = {
+        {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, position)},
+        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, normal)}};
+    VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    VkPipelineColorBlendAttachmentState blend{};
+    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    VkDynamicState dynamic[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkPipelineDynamicStateCreateInfo dyn{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
 
-Result<MeshRenderer> create_mesh_renderer(Device& d, VkFormat color_format, VkFormat depth_format, bool cull) {
-    MeshRenderer mr;
-    VkShaderModule vs = VK_NULL_HANDLE, fs = VK_NULL_HANDLE;
-    VkShaderModuleCreateInfo sm{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    sm.codeSize = sizeof(gf_spv_mesh_vert);
-    sm.pCode = gf_spv_mesh_vert;
-    if (VkResult r = vkCreateShaderModule(d.device, &sm, nullptr, &vs); r != VK_SUCCESS) return vk_error("vkCreateShaderModule", r);
-    sm.codeSize = sizeof(gf_spv_mesh_frag);
-    sm.pCode = gf_spv_mesh_frag;
-    if (VkResult r = vkCreateShaderModule(d.device, &sm, nullptr, &fs); r != VK_SUCCESS) {
-        vkDestroyShaderModule(d.device, vs, nullptr);
-        return vk_error("vkCreateShaderModule", r);
+    FixedFunction(const FixedFunction&) = delete;
+    explicit FixedFunction(bool cull) {
+        vi.vertexBindingDescriptionCount = 1;
+        vi.pVertexBindingDescriptions = &binding;
+        vi.vertexAttributeDescriptionCount = 2;
+        vi.pVertexAttributeDescriptions = attributes;
+        ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+        vp.viewportCount = 1;
+        vp.scissorCount = 1;
+        rs.polygonMode = VK_POLYGON_MODE_FILL;
+        rs.cullMode = cull ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
+        rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+        rs.lineWidth = 1.0f;
+        ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+        ds.depthTestEnable = VK_TRUE;
+        ds.depthWriteEnable = VK_TRUE;
+        ds.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+        blend.colorWriteMask = 0xF;
+        cb.attachmentCount = 1;
+        cb.pAttachments = &blend;
+        dyn.dynamicStateCount = 2;
+        dyn.pDynamicStates = dynamic;
     }
+};
+
+Status make_pipeline(const Device& d, VkShaderModule vs, VkShaderModule fs, VkFormat color_format, VkFormat depth_format,
+                     bool cull, MeshRenderer& mr) {
     const VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(MeshPush)};
     VkPipelineLayoutCreateInfo pl{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     pl.pushConstantRangeCount = 1;
     pl.pPushConstantRanges = &range;
-    VkResult r = vkCreatePipelineLayout(d.device, &pl, nullptr, &mr.layout);
-
+    HOST_VK_TRY(vkCreatePipelineLayout(d.device, &pl, nullptr, &mr.layout));
     VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
                                                  {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
     stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -49,40 +86,7 @@ Result<MeshRenderer> create_mesh_renderer(Device& d, VkFormat color_format, VkFo
     stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
     stages[1].module = fs;
     stages[1].pName = "main";
-    const VkVertexInputBindingDescription binding{0, sizeof(MeshVertex), VK_VERTEX_INPUT_RATE_VERTEX};
-    const VkVertexInputAttributeDescription attributes[2] = {
-        {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, position)},
-        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, normal)}};
-    VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    vi.vertexBindingDescriptionCount = 1;
-    vi.pVertexBindingDescriptions = &binding;
-    vi.vertexAttributeDescriptionCount = 2;
-    vi.pVertexAttributeDescriptions = attributes;
-    VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-    VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-    vp.viewportCount = 1;
-    vp.scissorCount = 1;
-    VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-    rs.polygonMode = VK_POLYGON_MODE_FILL;
-    rs.cullMode = cull ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
-    rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
-    rs.lineWidth = 1.0f;
-    VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-    ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-    VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-    ds.depthTestEnable = VK_TRUE;
-    ds.depthWriteEnable = VK_TRUE;
-    ds.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
-    VkPipelineColorBlendAttachmentState blend{};
-    blend.colorWriteMask = 0xF;
-    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-    cb.attachmentCount = 1;
-    cb.pAttachments = &blend;
-    const VkDynamicState dynamic[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-    VkPipelineDynamicStateCreateInfo dyn{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-    dyn.dynamicStateCount = 2;
-    dyn.pDynamicStates = dynamic;
+    const FixedFunction ff(cull);
     VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
     rendering.colorAttachmentCount = 1;
     rendering.pColorAttachmentFormats = &color_format;
@@ -91,21 +95,32 @@ Result<MeshRenderer> create_mesh_renderer(Device& d, VkFormat color_format, VkFo
     pi.pNext = &rendering;
     pi.stageCount = 2;
     pi.pStages = stages;
-    pi.pVertexInputState = &vi;
-    pi.pInputAssemblyState = &ia;
-    pi.pViewportState = &vp;
-    pi.pRasterizationState = &rs;
-    pi.pMultisampleState = &ms;
-    pi.pDepthStencilState = &ds;
-    pi.pColorBlendState = &cb;
-    pi.pDynamicState = &dyn;
+    pi.pVertexInputState = &ff.vi;
+    pi.pInputAssemblyState = &ff.ia;
+    pi.pViewportState = &ff.vp;
+    pi.pRasterizationState = &ff.rs;
+    pi.pMultisampleState = &ff.ms;
+    pi.pDepthStencilState = &ff.ds;
+    pi.pColorBlendState = &ff.cb;
+    pi.pDynamicState = &ff.dyn;
     pi.layout = mr.layout;
-    if (r == VK_SUCCESS) r = vkCreateGraphicsPipelines(d.device, VK_NULL_HANDLE, 1, &pi, nullptr, &mr.pipeline);
-    vkDestroyShaderModule(d.device, vs, nullptr);
-    vkDestroyShaderModule(d.device, fs, nullptr);
-    if (r != VK_SUCCESS) {
+    HOST_VK_TRY(vkCreateGraphicsPipelines(d.device, VK_NULL_HANDLE, 1, &pi, nullptr, &mr.pipeline));
+    return {};
+}
+
+} // namespace
+
+Result<MeshRenderer> create_mesh_renderer(Device& d, VkFormat color_format, VkFormat depth_format, bool cull) {
+    MeshRenderer mr;
+    VkShaderModule vs = VK_NULL_HANDLE, fs = VK_NULL_HANDLE;
+    Status made = make_shader_module(d, gf_spv_mesh_vert, sizeof(gf_spv_mesh_vert), vs);
+    if (made) made = make_shader_module(d, gf_spv_mesh_frag, sizeof(gf_spv_mesh_frag), fs);
+    if (made) made = make_pipeline(d, vs, fs, color_format, depth_format, cull, mr);
+    if (vs) vkDestroyShaderModule(d.device, vs, nullptr);
+    if (fs) vkDestroyShaderModule(d.device, fs, nullptr);
+    if (!made) {
         destroy_mesh_renderer(d, mr);
-        return vk_error("vkCreateGraphicsPipelines", r);
+        return made.error();
     }
     return mr;
 }

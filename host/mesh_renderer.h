@@ -9,7 +9,8 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
-#include "headless.h"
+#include "device.h"
+#include "resources.h"
 
 namespace gregfold::headless {
 

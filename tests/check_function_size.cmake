@@ -2,8 +2,17 @@
 # LIMIT lines (clang-tidy's readability-function-size), so each reads as named
 # steps. Inputs: CLANG_TIDY, BUILD_DIR (with compile_commands.json),
 # SOURCE_DIR, LIMIT.
-file(GLOB_RECURSE sources
+file(GLOB_RECURSE all_sources
   "${SOURCE_DIR}/engine/*.cpp" "${SOURCE_DIR}/host/*.cpp" "${SOURCE_DIR}/samples/*.cpp")
+# Only what this build compiles (a library switched off is not in the database).
+file(READ "${BUILD_DIR}/compile_commands.json" database)
+set(sources "")
+foreach(f IN LISTS all_sources)
+  string(FIND "${database}" "\"file\": \"${f}\"" at)
+  if(NOT at EQUAL -1)
+    list(APPEND sources "${f}")
+  endif()
+endforeach()
 execute_process(
   COMMAND "${CLANG_TIDY}" -p "${BUILD_DIR}" --quiet
           "--checks=-*,readability-function-size"

@@ -1,4 +1,6 @@
 find_package(glfw3 CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
 add_executable(shoulder main.cpp window.cpp)
-target_link_libraries(shoulder PRIVATE gregfold_headless gregfold::core gregfold::gltf glfw gregfold_warnings)
+target_link_libraries(shoulder PRIVATE gregfold_headless gregfold::core gregfold::gltf glfw nlohmann_json::nlohmann_json
+                      gregfold_warnings)
 target_compile_options(shoulder PRIVATE -Wno-missing-field-initializers)

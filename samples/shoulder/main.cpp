@@ -22,11 +22,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
 
 #include <gregfold/fold.h>
 #include <gregfold/measure.h>
@@ -37,10 +39,13 @@
 #include <gregfold/sleeve.h>
 #include <gregfold/vulkan/renderer.h>
 
-#include "headless.h"
+#include "device.h"
+#include "image_io.h"
 #include "mesh_renderer.h"
+#include "render_target.h"
 #include "scene.h"
 #include "shapes.h"
+#include "vk_check.h"
 
 using namespace gregfold;
 using namespace shoulder;
@@ -61,9 +66,53 @@ struct Options {
     std::uint32_t width = 640, height = 400;
 };
 
-PatchNetwork fold_network(const TwoPatchFold& rest, double t, const SeedFoldOptions& opts) {
-    const SeedFoldResult f = apply_seed_fold(rest, t, opts).value();
-    return PatchNetwork{{f.s0, f.s1}, {{0, Edge::u1, 1, Edge::u0, false}}};
+Error usage_error(const std::string& message) { return Error{ErrorCode::invalid_argument, message}; }
+
+// One option that takes a value; `value` is null when the command line ended.
+Status set_option(Options& o, const std::string& name, const char* value) {
+    const bool known = name == "--keys" || name == "--exit-after" || name == "--out" || name == "--garment" ||
+                       name == "--dump-patches" || name == "--frames" || name == "--size";
+    if (!known) return usage_error("unknown option " + name);
+    if (!value) return usage_error(name + " needs a value");
+    if (name == "--keys") o.keys = value;
+    else if (name == "--out") o.out = value;
+    else if (name == "--garment") o.garment = value;
+    else if (name == "--dump-patches") o.dump = value;
+    else if (name == "--exit-after") {
+        if ((o.exit_after = std::atoi(value)) < 1) return usage_error("--exit-after needs N >= 1");
+    } else if (name == "--frames") {
+        if ((o.frames = std::atoi(value)) < 2 || o.frames > 10000) return usage_error("--frames needs 2 <= N <= 10000");
+    } else {
+        unsigned w = 0, h = 0;
+        if (std::sscanf(value, "%ux%u", &w, &h) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192) {
+            return usage_error("--size needs WxH, each from 16 to 8192");
+        }
+        o.width = w;
+        o.height = h;
+    }
+    return {};
+}
+
+Result<Options> parse_args(int argc, char** argv) {
+    Options o;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--window") {
+            o.window = true;
+        } else if (a == "--validate") {
+            o.validate = true;
+        } else {
+            const char* value = i + 1 < argc ? argv[++i] : nullptr;
+            HOST_TRY(set_option(o, a, value));
+        }
+    }
+    return o;
+}
+
+Result<PatchNetwork> fold_network(const TwoPatchFold& rest, double t, const SeedFoldOptions& opts) {
+    Result<SeedFoldResult> f = apply_seed_fold(rest, t, opts);
+    if (!f) return f.error();
+    return PatchNetwork{{f.value().s0, f.value().s1}, {{0, Edge::u1, 1, Edge::u0, false}}};
 }
 
 double total_area(const PatchNetwork& net) {
@@ -92,267 +141,306 @@ headless::Image contact_sheet(const std::vector<headless::Image>& tiles, int col
     return sheet;
 }
 
-bool parse(int argc, char** argv, Options& o) {
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-        if (a == "--window") {
-            o.window = true;
-        } else if (a == "--validate") {
-            o.validate = true;
-        } else if (a == "--keys") {
-            const char* v = next();
-            if (!v) return false;
-            o.keys = v;
-        } else if (a == "--exit-after") {
-            const char* v = next();
-            if (!v || (o.exit_after = std::atoi(v)) < 1) return false;
-        } else if (a == "--out") {
-            const char* v = next();
-            if (!v) return false;
-            o.out = v;
-        } else if (a == "--garment") {
-            const char* v = next();
-            if (!v) return false;
-            o.garment = v;
-        } else if (a == "--dump-patches") {
-            const char* v = next();
-            if (!v) return false;
-            o.dump = v;
-        } else if (a == "--frames") {
-            const char* v = next();
-            if (!v || (o.frames = std::atoi(v)) < 2 || o.frames > 10000) return false;
-        } else if (a == "--size") {
-            const char* v = next();
-            unsigned w = 0, h = 0;
-            if (!v || std::sscanf(v, "%ux%u", &w, &h) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192) return false;
-            o.width = w;
-            o.height = h;
-        } else {
-            return false;
+// What the headless run draws with: the host's device and offscreen target,
+// gregfold's renderer and cages, and the body as the host's own mesh.
+struct Gpu {
+    headless::Device* device = nullptr;
+    headless::Target* target = nullptr;
+    vulkan::Renderer* renderer = nullptr;
+    vulkan::PatchBuffer* cages = nullptr;
+    headless::MeshRenderer host;
+    headless::Mesh body;
+    std::uint64_t frame_index = 0; // one a picture: the cages' frame slot
+};
+
+Status create_gpu(Gpu& g, std::uint32_t width, std::uint32_t height) {
+    Result<headless::Device*> device = headless::create_device({false});
+    if (!device) return device.error();
+    g.device = device.value();
+    headless::Device& d = *g.device;
+    Result<headless::Target*> target = headless::create_target(d, width, height);
+    if (!target) return target.error();
+    g.target = target.value();
+    Result<vulkan::Renderer*> renderer = headless::create_renderer_for(d, *g.target);
+    if (!renderer) return renderer.error();
+    g.renderer = renderer.value();
+    Result<vulkan::PatchBuffer*> cages = vulkan::create_patch_buffer(d.context(), {64, 2});
+    if (!cages) return cages.error();
+    g.cages = cages.value();
+    Result<headless::MeshRenderer> host =
+        headless::create_mesh_renderer(d, g.target->color_format, g.target->depth_format, true);
+    if (!host) return host.error();
+    g.host = host.value();
+    const headless::MeshData body = body_mesh(0.0);
+    Result<headless::Mesh> body_gpu = headless::create_mesh(d, body.vertices, body.indices);
+    if (!body_gpu) return body_gpu.error();
+    g.body = body_gpu.value();
+    return {};
+}
+
+void destroy_gpu(Gpu& g) {
+    if (!g.device) return;
+    headless::Device& d = *g.device;
+    headless::destroy_mesh(d, g.body);
+    headless::destroy_mesh_renderer(d, g.host);
+    vulkan::destroy_patch_buffer(d.context(), g.cages);
+    vulkan::destroy_renderer(g.renderer);
+    headless::destroy_target(d, g.target);
+    headless::destroy_device(g.device);
+    g = Gpu{};
+}
+
+// Where a picture is seen from, and how the cloth is shaded.
+struct View {
+    glm::vec3 eye, look;
+    vulkan::Shading shading = vulkan::Shading::cel;
+};
+const View kFrontView{{5.0f, 1.0f, 15.0f}, {5.0f, -0.8f, -1.5f}};            // the motion's frames
+const View kCloseView{kShoulderJoint + glm::vec3(1.6f, 1.8f, 11.5f),           // the contact sheet
+                      kShoulderJoint + glm::vec3(1.6f, 0.4f, 0.0f)};
+const View kSeamView{{4.6f, 4.2f, 3.5f}, {3.2f, 0.0f, -1.5f}};               // the seed's two patches
+
+// Renders one picture of the scene into `out`; returns the frame time in ms.
+Result<double> render_picture(Gpu& g, const PatchNetwork& net, double raise_deg, const View& view, headless::Image& out) {
+    const Clock::time_point t0 = Clock::now();
+    headless::Target& t = *g.target;
+    headless::update_mesh(g.body, body_mesh(raise_deg).vertices);
+    HOST_TRY(vulkan::upload(*g.cages, g.frame_index, net.patches));
+    vulkan::DrawSettings s = view_settings(view.eye, view.look, t.width, t.height);
+    s.tess_level = 24.0f;
+    s.shading = view.shading;
+    s.outline = view.shading == vulkan::Shading::cel; // ink lines on silhouettes and the fold's lip
+    const Status ok = headless::render(*g.device, t, kBackground, [&](VkCommandBuffer cmd) -> Status {
+        return draw_scene(cmd, g.host, g.body, *g.renderer, *g.cages, g.frame_index, s);
+    });
+    ++g.frame_index;
+    if (!ok) return Error{ok.error().code, "render failed: " + ok.error().message, ok.error().api_result};
+    out = headless::copy_pixels(t);
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// A garment from glTF, with its skin (when the file has one) and its _FOLD
+// seam (when painted); prints what it found.
+Result<ImportedGarment> import_garment(const std::filesystem::path& path) {
+    Result<GltfMesh> mesh = load_gltf(path);
+    if (!mesh) return mesh.error();
+    Result<GarmentBuild> built = build_garment(mesh.value().mesh);
+    if (!built) return Error{built.error().code, path.string() + ": " + built.error().message};
+    ImportedGarment g;
+    g.rest = built.value().network;
+    g.network = g.rest;
+    if (!built.value().skin.empty() && !mesh.value().skin.joint_names.empty()) {
+        g.skin = built.value().skin;
+        for (const std::string& name : mesh.value().skin.joint_names) g.joint_is_arm.push_back(name.find("arm") != std::string::npos);
+        g.joint_matrices.resize(g.joint_is_arm.size());
+    }
+    Result<ConnectPlan> plan = make_connect_plan(g.network);
+    if (!plan) return Error{plan.error().code, path.string() + ": " + plan.error().message};
+    g.plan = std::move(plan.value());
+    NetworkFoldDesc fold = built.value().fold;
+    fold.lift_side = -sleeve_desc().axis; // the row nearer the shoulder lifts
+    if (!fold.seam.empty()) {
+        Result<NetworkFold> f = make_network_fold(g.rest, fold);
+        if (!f) return Error{f.error().code, path.string() + ": " + f.error().message};
+        g.fold = std::move(f.value());
+        g.folds = true;
+    }
+    std::printf("shoulder: garment %s: %zu patches, %s, %s\n", path.string().c_str(), g.rest.patches.size(),
+                g.folds ? (std::to_string(fold.seam.size()) + " seam edges from _FOLD").c_str()
+                        : "no _FOLD seam (it follows the arm without folding)",
+                g.skin.empty() ? "no skin (positions follow the arm)"
+                               : (std::to_string(g.joint_is_arm.size()) + " skin joints drive the cage").c_str());
+    return g;
+}
+
+// The garment the arm wears: the built-in sleeve, or one imported from glTF.
+struct Garment {
+    Sleeve sleeve;
+    ImportedGarment imported;
+    bool use_import = false;
+    double rest_area = 0.0;
+
+    PatchNetwork& network() { return use_import ? imported.network : sleeve.network; }
+};
+
+Status set_up_garment(const Options& opt, Garment& g) {
+    Result<Sleeve> made = make_sleeve(sleeve_desc());
+    if (!made) return made.error();
+    g.sleeve = std::move(made.value());
+    g.use_import = !opt.garment.empty();
+    if (g.use_import) {
+        Result<ImportedGarment> imported = import_garment(opt.garment);
+        if (!imported) return imported.error();
+        g.imported = std::move(imported.value());
+    }
+    g.rest_area = total_area(g.use_import ? g.imported.rest : g.sleeve.network);
+    return {};
+}
+
+// One step of the CPU module for the arm at `raise` degrees, timed.
+Result<SleeveUpdate> update_garment(Garment& g, double raise, double& update_us) {
+    const Clock::time_point u0 = Clock::now();
+    if (g.use_import) {
+        const Status ok = update_imported(g.imported, raise);
+        update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
+        if (!ok) return ok.error();
+        SleeveUpdate u;
+        u.fold_amount = g.imported.folds ? double(g.imported.fold.max_fold) * raise / 180.0 : 0.0;
+        return u;
+    }
+    Result<SleeveUpdate> u = update_sleeve(g.sleeve, pose_of(raise), raise / 180.0);
+    update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
+    return u;
+}
+
+// The frame's patch network in the core's JSON format, with the drive (the
+// raise, degrees) and the fold amount first, to 6 decimals as they always
+// were (the raise's cosine leaves 134.99999999999997 for 135).
+Status write_patch_dump(const std::filesystem::path& path, const PatchNetwork& net, double raise, double fold_amount) {
+    const auto six_decimals = [](double x) { return std::round(x * 1e6) / 1e6; };
+    nlohmann::ordered_json doc;
+    doc["drive"] = six_decimals(raise);
+    doc["fold_amount"] = six_decimals(fold_amount);
+    const nlohmann::ordered_json network = nlohmann::ordered_json::parse(to_json(net), nullptr, false);
+    if (network.is_discarded()) return Error{ErrorCode::parse, path.string() + ": to_json wrote invalid JSON"};
+    for (const auto& [key, value] : network.items()) doc[key] = value;
+    std::ofstream file(path, std::ios::binary);
+    file << doc.dump(2) << '\n';
+    if (!file) return Error{ErrorCode::io, "cannot write " + path.string()};
+    return {};
+}
+
+// The worst figures over the motion.
+struct Motion {
+    double worst_g1 = 0.0, worst_drift = 0.0;
+};
+
+// One frame of the motion: update, measure, render, write, print its row.
+Status play_frame(Gpu& gpu, Garment& g, const Options& opt, int f, Motion& m) {
+    // Up and down again: 0 -> 180 -> 0 degrees.
+    const double raise = 90.0 * (1.0 - std::cos(2.0 * std::numbers::pi * f / (opt.frames - 1)));
+    double update_us = 0.0;
+    Result<SleeveUpdate> u = update_garment(g, raise, update_us);
+    if (!u) return u.error();
+    const PatchNetwork& net = g.network();
+    Result<double> g1 = max_g1_error_degrees(net);
+    if (!g1) return g1.error();
+    const double drift = 100.0 * (total_area(net) - g.rest_area) / g.rest_area;
+    m.worst_g1 = std::max(m.worst_g1, g1.value());
+    m.worst_drift = std::max(m.worst_drift, std::abs(drift));
+    headless::Image img;
+    Result<double> frame_ms = render_picture(gpu, net, raise, kFrontView, img);
+    if (!frame_ms) return frame_ms.error();
+    char name[64];
+    std::snprintf(name, sizeof(name), "frame_%03d.png", f);
+    HOST_TRY(headless::write_png(opt.out / "frames" / name, img));
+    if (!opt.dump.empty()) {
+        std::snprintf(name, sizeof(name), "frame_%03d.json", f);
+        HOST_TRY(write_patch_dump(opt.dump / name, net, raise, u.value().fold_amount));
+    }
+    std::printf("%6d %7.1f° %8.3f %14.6f %11.3f%% %16.1f %14.2f\n", f, raise, u.value().fold_amount, g1.value(), drift,
+                update_us, frame_ms.value());
+    return {};
+}
+
+// The frames of the motion, with the figures of each.
+Result<Motion> play_motion(Gpu& gpu, Garment& g, const Options& opt) {
+    std::error_code ec;
+    std::filesystem::create_directories(opt.out / "frames", ec);
+    if (!opt.dump.empty()) std::filesystem::create_directories(opt.dump, ec);
+    std::printf("shoulder: %s, %ux%u, %d frames, writing to %s\n", gpu.device->name.c_str(), opt.width, opt.height,
+                opt.frames, opt.out.string().c_str());
+    std::printf("%6s %8s %8s %14s %12s %16s %14s\n", "frame", "raise", "fold", "max G1 (deg)", "area drift",
+                "CPU update (us)", "frame (ms)");
+    Motion m;
+    for (int f = 0; f < opt.frames; ++f) HOST_TRY(play_frame(gpu, g, opt, f, m));
+    return m;
+}
+
+// The fold forming over the motion (fig. 5.1): the shoulder close up.
+Status write_contact_sheet(Gpu& gpu, Garment& g, const Options& opt) {
+    std::vector<headless::Image> tiles;
+    for (int i = 0; i < 8; ++i) {
+        const double raise = 180.0 * i / 7.0;
+        double us = 0.0;
+        Result<SleeveUpdate> u = update_garment(g, raise, us);
+        if (!u) return u.error();
+        headless::Image img;
+        Result<double> ms = render_picture(gpu, g.network(), raise, kCloseView, img);
+        if (!ms) return ms.error();
+        tiles.push_back(std::move(img));
+    }
+    return headless::write_png(opt.out / "contact_sheet.png", contact_sheet(tiles, 4));
+}
+
+// The seed's two-patch seam without (left) and with (right) the
+// correction, cel-shaded (top) and as normals (bottom), at t = 2.
+Status write_seam_comparison(Gpu& gpu, const TwoPatchFold& rest, const Options& opt) {
+    std::vector<headless::Image> tiles;
+    SeedFoldOptions uncorrected;
+    uncorrected.seam_correction = false;
+    for (vulkan::Shading shading : {vulkan::Shading::cel, vulkan::Shading::normals}) {
+        for (bool corrected : {false, true}) {
+            Result<PatchNetwork> net = fold_network(rest, kLargestFold, corrected ? SeedFoldOptions{} : uncorrected);
+            if (!net) return net.error();
+            View view = kSeamView;
+            view.shading = shading;
+            headless::Image img;
+            // The seed's own set-up: the two patches alone (the body far below, arm down).
+            Result<double> ms = render_picture(gpu, net.value(), 0.0, view, img);
+            if (!ms) return ms.error();
+            tiles.push_back(std::move(img));
         }
     }
-    return true;
+    return headless::write_png(opt.out / "seam_correction.png", contact_sheet(tiles, 2));
+}
+
+Status print_summary(const Motion& m, const TwoPatchFold& rest, const Options& opt) {
+    SeedFoldOptions uncorrected;
+    uncorrected.seam_correction = false;
+    Result<PatchNetwork> crease = fold_network(rest, kLargestFold, uncorrected);
+    if (!crease) return crease.error();
+    Result<double> crease_g1 = max_g1_error_degrees(crease.value());
+    if (!crease_g1) return crease_g1.error();
+    const std::string out = opt.out.string();
+    std::printf("over the motion: max G1 error %.6f deg, max |area drift| %.3f%%\n", m.worst_g1, m.worst_drift);
+    std::printf("seam at t = %.1f without the correction: G1 error %.2f deg\n", kLargestFold, crease_g1.value());
+    std::printf("wrote %s/frames/frame_*.png, %s/contact_sheet.png, %s/seam_correction.png\n", out.c_str(), out.c_str(),
+                out.c_str());
+    return {};
+}
+
+// The headless run: the motion's frames, the contact sheet, the seam
+// comparison, the summary.
+Status run_headless(Gpu& gpu, const Options& opt) {
+    HOST_TRY(create_gpu(gpu, opt.width, opt.height));
+    const TwoPatchFold rest = seed_rest_pair(3.0f, 3.0f);
+    Garment garment;
+    HOST_TRY(set_up_garment(opt, garment));
+    Result<Motion> motion = play_motion(gpu, garment, opt);
+    if (!motion) return motion.error();
+    HOST_TRY(write_contact_sheet(gpu, garment, opt));
+    HOST_TRY(write_seam_comparison(gpu, rest, opt));
+    return print_summary(motion.value(), rest, opt);
 }
 
 } // namespace
 
 int main(int argc, char** argv) {
-    Options opt;
-    if (!parse(argc, argv, opt)) {
+    Result<Options> opt = parse_args(argc, argv);
+    if (!opt) {
+        std::fprintf(stderr, "shoulder: %s\n", opt.error().message.c_str());
         std::fprintf(stderr, "usage: %s [--out DIR] [--frames N>=2] [--size WxH] [--dump-patches DIR] [--garment FILE.gltf|.glb]\n"
                              "       %s --window [--exit-after N] [--validate] [--keys KEYS]\n", argv[0], argv[0]);
         return 2;
     }
-    if (opt.window) return shoulder::run_window(opt.exit_after, opt.validate, opt.keys);
-    Result<headless::Device*> dev = headless::create_device({false});
-    if (!dev) {
-        std::fprintf(stderr, "shoulder: %s\n", dev.error().message.c_str());
+    if (opt.value().window) return shoulder::run_window(opt.value().exit_after, opt.value().validate, opt.value().keys);
+    Gpu gpu;
+    const Status ran = run_headless(gpu, opt.value());
+    destroy_gpu(gpu);
+    if (!ran) {
+        std::fprintf(stderr, "shoulder: %s\n", ran.error().message.c_str());
         return 1;
     }
-    headless::Device& d = *dev.value();
-    const std::uint32_t W = opt.width, H = opt.height;
-    headless::Target* target = headless::create_target(d, W, H).value();
-    Result<vulkan::Renderer*> renderer = headless::create_renderer_for(d, *target);
-    if (!renderer) {
-        std::fprintf(stderr, "shoulder: %s\n", renderer.error().message.c_str());
-        return 1;
-    }
-    vulkan::PatchBuffer* cages = vulkan::create_patch_buffer(d.context(), {64, 2}).value();
-    headless::MeshRenderer host = headless::create_mesh_renderer(d, target->color_format, target->depth_format, true).value();
-    headless::MeshData body = body_mesh(0.0);
-    headless::Mesh body_gpu = headless::create_mesh(d, body.vertices, body.indices).value();
-
-    const TwoPatchFold rest = seed_rest_pair(3.0f, 3.0f);
-    Result<Sleeve> made = make_sleeve(sleeve_desc());
-    if (!made) {
-        std::fprintf(stderr, "shoulder: %s\n", made.error().message.c_str());
-        return 1;
-    }
-    Sleeve sleeve = std::move(made.value());
-    ImportedGarment imported;
-    const bool use_import = !opt.garment.empty();
-    if (use_import) {
-        Result<GltfMesh> mesh = load_gltf(opt.garment);
-        if (!mesh) {
-            std::fprintf(stderr, "shoulder: %s\n", mesh.error().message.c_str());
-            return 1;
-        }
-        Result<GarmentBuild> built = build_garment(mesh.value().mesh);
-        if (!built) {
-            std::fprintf(stderr, "shoulder: %s: %s\n", opt.garment.string().c_str(), built.error().message.c_str());
-            return 1;
-        }
-        imported.rest = built.value().network;
-        imported.network = imported.rest;
-        if (!built.value().skin.empty() && !mesh.value().skin.joint_names.empty()) {
-            imported.skin = built.value().skin;
-            for (const std::string& name : mesh.value().skin.joint_names) {
-                imported.joint_is_arm.push_back(name.find("arm") != std::string::npos);
-            }
-            imported.joint_matrices.resize(imported.joint_is_arm.size());
-        }
-        imported.plan = make_connect_plan(imported.network).value();
-        NetworkFoldDesc fold = built.value().fold;
-        fold.lift_side = -sleeve_desc().axis; // the row nearer the shoulder lifts
-        if (!fold.seam.empty()) {
-            Result<NetworkFold> f = make_network_fold(imported.rest, fold);
-            if (!f) {
-                std::fprintf(stderr, "shoulder: %s: %s\n", opt.garment.string().c_str(), f.error().message.c_str());
-                return 1;
-            }
-            imported.fold = std::move(f.value());
-            imported.folds = true;
-        }
-        std::printf("shoulder: garment %s: %zu patches, %s, %s\n", opt.garment.string().c_str(), imported.rest.patches.size(),
-                    imported.folds ? (std::to_string(fold.seam.size()) + " seam edges from _FOLD").c_str()
-                                   : "no _FOLD seam (it follows the arm without folding)",
-                    imported.skin.empty() ? "no skin (positions follow the arm)"
-                                          : (std::to_string(imported.joint_is_arm.size()) + " skin joints drive the cage").c_str());
-    }
-    PatchNetwork& garment = use_import ? imported.network : sleeve.network;
-    const double rest_area = total_area(use_import ? imported.rest : sleeve.network);
-    std::error_code ec;
-    std::filesystem::create_directories(opt.out / "frames", ec);
-    if (!opt.dump.empty()) std::filesystem::create_directories(opt.dump, ec);
-    std::printf("shoulder: %s, %ux%u, %d frames, writing to %s\n", d.name.c_str(), W, H, opt.frames, opt.out.string().c_str());
-
-    std::uint64_t frame_index = 0;
-    // Renders one picture of the scene; returns the frame time in ms.
-    auto render = [&](const PatchNetwork& net, double raise_deg, const glm::vec3& eye, const glm::vec3& look,
-                      vulkan::Shading shading, headless::Image* out) -> double {
-        const Clock::time_point t0 = Clock::now();
-        headless::update_mesh(body_gpu, body_mesh(raise_deg).vertices);
-        (void)vulkan::upload(*cages, frame_index, net.patches);
-        vulkan::DrawSettings s;
-        s.view_proj = headless::view_projection(eye, look, 40.0f, float(W) / float(H));
-        s.camera_position = eye;
-        s.light_direction = kLight;
-        s.base_color = kCloth;
-        s.width = W;
-        s.height = H;
-        s.tess_level = 24.0f;
-        s.shading = shading;
-        s.outline = shading == vulkan::Shading::cel; // ink lines on silhouettes and the fold's lip
-        s.outline_pixels = 2.0f;
-        Status ok = headless::render(d, *target, glm::vec4(0.80f, 0.86f, 0.93f, 1.0f), [&](VkCommandBuffer cmd) -> Status {
-            headless::draw_mesh(cmd, host, body_gpu, s.view_proj, kSkin, kLight, W, H);
-            Result<vulkan::DrawStats> st = vulkan::record_draw(*renderer.value(), cmd, *cages, frame_index, s);
-            return st ? Status{} : Status{st.error()};
-        });
-        ++frame_index;
-        if (!ok) {
-            std::fprintf(stderr, "shoulder: render failed: %s\n", ok.error().message.c_str());
-            std::exit(1);
-        }
-        if (out) *out = headless::copy_pixels(*target);
-        return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    };
-
-    const glm::vec3 front_eye{5.0f, 1.0f, 15.0f}, look{5.0f, -0.8f, -1.5f};
-    std::printf("%6s %8s %8s %14s %12s %16s %14s\n", "frame", "raise", "fold", "max G1 (deg)", "area drift", "CPU update (us)",
-                "frame (ms)");
-    double worst_g1 = 0.0, worst_drift = 0.0;
-    auto update = [&](double raise, double& update_us) {
-        const Clock::time_point u0 = Clock::now();
-        if (use_import) {
-            const Status ok = update_imported(imported, raise);
-            update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
-            if (!ok) {
-                std::fprintf(stderr, "shoulder: %s\n", ok.error().message.c_str());
-                std::exit(1);
-            }
-            SleeveUpdate u;
-            u.fold_amount = imported.folds ? double(imported.fold.max_fold) * raise / 180.0 : 0.0;
-            return u;
-        }
-        Result<SleeveUpdate> u = update_sleeve(sleeve, pose_of(raise), raise / 180.0);
-        update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
-        if (!u) {
-            std::fprintf(stderr, "shoulder: %s\n", u.error().message.c_str());
-            std::exit(1);
-        }
-        return u.value();
-    };
-    for (int f = 0; f < opt.frames; ++f) {
-        // Up and down again: 0 -> 180 -> 0 degrees.
-        const double raise = 90.0 * (1.0 - std::cos(2.0 * std::numbers::pi * f / (opt.frames - 1)));
-        double update_us = 0.0;
-        const SleeveUpdate u = update(raise, update_us);
-        const PatchNetwork& net = garment;
-        const double g1 = max_g1_error_degrees(net).value();
-        const double drift = 100.0 * (total_area(net) - rest_area) / rest_area;
-        worst_g1 = std::max(worst_g1, g1);
-        worst_drift = std::max(worst_drift, std::abs(drift));
-        headless::Image img;
-        const double frame_ms = render(net, raise, front_eye, look, vulkan::Shading::cel, &img);
-        char name[64];
-        std::snprintf(name, sizeof(name), "frame_%03d.png", f);
-        if (Status s = headless::write_png(opt.out / "frames" / name, img); !s) {
-            std::fprintf(stderr, "shoulder: %s\n", s.error().message.c_str());
-            return 1;
-        }
-        if (!opt.dump.empty()) {
-            std::string json = to_json(net);
-            json.insert(1, "\n  \"drive\": " + std::to_string(raise) + ",\n  \"fold_amount\": " + std::to_string(u.fold_amount) + ",");
-            std::snprintf(name, sizeof(name), "frame_%03d.json", f);
-            std::FILE* file = std::fopen((opt.dump / name).string().c_str(), "wb");
-            if (!file || std::fwrite(json.data(), 1, json.size(), file) != json.size()) {
-                std::fprintf(stderr, "shoulder: cannot write %s\n", (opt.dump / name).string().c_str());
-                return 1;
-            }
-            std::fclose(file);
-        }
-        std::printf("%6d %7.1f° %8.3f %14.6f %11.3f%% %16.1f %14.2f\n", f, raise, u.fold_amount, g1, drift, update_us, frame_ms);
-    }
-
-    // The fold forming over the motion (fig. 5.1): the shoulder close up.
-    std::vector<headless::Image> tiles;
-    const glm::vec3 close_eye = kShoulderJoint + glm::vec3(1.6f, 1.8f, 11.5f), close_look = kShoulderJoint + glm::vec3(1.6f, 0.4f, 0.0f);
-    for (int i = 0; i < 8; ++i) {
-        const double raise = 180.0 * i / 7.0;
-        double us = 0.0;
-        update(raise, us);
-        headless::Image img;
-        render(garment, raise, close_eye, close_look, vulkan::Shading::cel, &img);
-        tiles.push_back(std::move(img));
-    }
-    if (Status s = headless::write_png(opt.out / "contact_sheet.png", contact_sheet(tiles, 4)); !s) {
-        std::fprintf(stderr, "shoulder: %s\n", s.error().message.c_str());
-        return 1;
-    }
-
-    // The seed's two-patch seam without (left) and with (right) the
-    // correction, cel-shaded (top) and as normals (bottom), at t = 2.
-    tiles.clear();
-    const glm::vec3 seam_eye{4.6f, 4.2f, 3.5f}, seam_look{3.2f, 0.0f, -1.5f};
-    SeedFoldOptions uncorrected;
-    uncorrected.seam_correction = false;
-    for (vulkan::Shading shading : {vulkan::Shading::cel, vulkan::Shading::normals}) {
-        for (bool corrected : {false, true}) {
-            headless::Image img;
-            // The seed's own set-up: the two patches alone (the body far below, arm down).
-            render(fold_network(rest, kLargestFold, corrected ? SeedFoldOptions{} : uncorrected), 0.0, seam_eye, seam_look,
-                   shading, &img);
-            tiles.push_back(std::move(img));
-        }
-    }
-    if (Status s = headless::write_png(opt.out / "seam_correction.png", contact_sheet(tiles, 2)); !s) {
-        std::fprintf(stderr, "shoulder: %s\n", s.error().message.c_str());
-        return 1;
-    }
-    const PatchNetwork crease = fold_network(rest, kLargestFold, uncorrected);
-    std::printf("over the motion: max G1 error %.6f deg, max |area drift| %.3f%%\n", worst_g1, worst_drift);
-    std::printf("seam at t = %.1f without the correction: G1 error %.2f deg\n", kLargestFold,
-                max_g1_error_degrees(crease).value());
-    std::printf("wrote %s/frames/frame_*.png, %s/contact_sheet.png, %s/seam_correction.png\n", opt.out.string().c_str(),
-                opt.out.string().c_str(), opt.out.string().c_str());
-
-    headless::destroy_mesh(d, body_gpu);
-    headless::destroy_mesh_renderer(d, host);
-    vulkan::destroy_patch_buffer(d.context(), cages);
-    vulkan::destroy_renderer(renderer.value());
-    headless::destroy_target(d, target);
-    headless::destroy_device(&d);
     return 0;
 }

@@ -1,16 +1,23 @@
 // The shoulder scene shared by the headless run and the window: the body
-// (host meshes), the sleeve's description and the arm's pose.
+// (host meshes), the sleeve's description, the arm's pose, and how the two
+// are drawn.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <gregfold/network_fold.h>
 #include <gregfold/skinning.h>
 #include <gregfold/sleeve.h>
+#include <gregfold/vulkan/renderer.h>
 
+#include "camera.h"
+#include "mesh_renderer.h"
 #include "shapes.h"
 
 namespace shoulder {
@@ -19,6 +26,7 @@ using namespace gregfold;
 
 inline const glm::vec3 kShoulderJoint{6.4f, -1.45f, -1.5f};
 inline const glm::vec3 kCloth{0.86f, 0.33f, 0.42f}, kSkin{0.98f, 0.84f, 0.72f}, kLight{0.45f, 0.85f, 0.5f};
+inline const glm::vec4 kBackground{0.80f, 0.86f, 0.93f, 1.0f};
 
 inline headless::MeshData body_mesh(double raise_deg) {
     const float a = float(glm::radians(raise_deg));
@@ -92,6 +100,31 @@ inline Status update_imported(ImportedGarment& g, double raise_deg) {
     Result<ConnectReport> r = connect_all(g.network, g.plan);
     if (!r) return r.error();
     return {};
+}
+
+// The settings both modes draw the cloth with, seen from `eye` looking at
+// `look`; each mode adds its level and views.
+inline vulkan::DrawSettings view_settings(const glm::vec3& eye, const glm::vec3& look, std::uint32_t width,
+                                          std::uint32_t height) {
+    vulkan::DrawSettings s;
+    s.view_proj = headless::view_projection(eye, look, 40.0f, float(width) / float(height));
+    s.camera_position = eye;
+    s.light_direction = kLight;
+    s.base_color = kCloth;
+    s.width = width;
+    s.height = height;
+    s.outline_pixels = 2.0f;
+    return s;
+}
+
+// Inside the host's rendering: the body as the host's own mesh, then the
+// garment through gregfold, from the cages uploaded for `frame`.
+inline Status draw_scene(VkCommandBuffer cmd, const headless::MeshRenderer& host, const headless::Mesh& body,
+                         vulkan::Renderer& renderer, const vulkan::PatchBuffer& cages, std::uint64_t frame,
+                         const vulkan::DrawSettings& s) {
+    headless::draw_mesh(cmd, host, body, s.view_proj, kSkin, kLight, s.width, s.height);
+    Result<vulkan::DrawStats> drawn = vulkan::record_draw(renderer, cmd, cages, frame, s);
+    return drawn ? Status{} : Status{drawn.error()};
 }
 
 // The window mode (window.cpp): orbit camera, keys for the arm and the views.

@@ -40,8 +40,11 @@
 #include <gregfold/sleeve.h>
 #include <gregfold/vulkan/renderer.h>
 
-#include "headless.h"
+#include "camera.h"
+#include "device.h"
+#include "image_io.h"
 #include "mesh_renderer.h"
+#include "render_target.h"
 
 using namespace gregfold;
 using Clock = std::chrono::steady_clock;
@@ -306,13 +309,13 @@ struct ClothRun {
     }
 };
 
-headless::Image render_pair(headless::Device& d, const GregoryRun& g, const ClothRun& c, double raise) {
+Result<headless::Image> render_pair(headless::Device& d, const GregoryRun& g, const ClothRun& c, double raise) {
     // The two garments side by side (the cloth 7 units to the right), at one arm angle.
     const std::uint32_t W = 480, H = 360;
     headless::Target* t = headless::create_target(d, W, H).value();
     vulkan::Renderer* r = headless::create_renderer_for(d, *t).value();
     vulkan::PatchBuffer* pb = vulkan::create_patch_buffer(d.context(), {64, 1}).value();
-    (void)vulkan::upload(*pb, 0, g.sleeve.network.patches);
+    Status ok = vulkan::upload(*pb, 0, g.sleeve.network.patches);
     headless::MeshRenderer host = headless::create_mesh_renderer(d, t->color_format, t->depth_format).value();
     std::vector<headless::MeshVertex> verts;
     std::vector<std::uint32_t> idx;
@@ -335,17 +338,20 @@ headless::Image render_pair(headless::Device& d, const GregoryRun& g, const Clot
     s.height = H;
     s.tess_level = float(kLevel);
     s.outline = true;
-    (void)headless::render(d, *t, glm::vec4(0.80f, 0.86f, 0.93f, 1.0f), [&](VkCommandBuffer cmd) -> Status {
-        headless::draw_mesh(cmd, host, mesh, s.view_proj, glm::vec3(0.55f, 0.62f, 0.86f), s.light_direction, W, H);
-        Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, 0, s);
-        return st ? Status{} : Status{st.error()};
-    });
+    if (ok) {
+        ok = headless::render(d, *t, glm::vec4(0.80f, 0.86f, 0.93f, 1.0f), [&](VkCommandBuffer cmd) -> Status {
+            headless::draw_mesh(cmd, host, mesh, s.view_proj, glm::vec3(0.55f, 0.62f, 0.86f), s.light_direction, W, H);
+            Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, 0, s);
+            return st ? Status{} : Status{st.error()};
+        });
+    }
     headless::Image img = headless::copy_pixels(*t);
     headless::destroy_mesh(d, mesh);
     headless::destroy_mesh_renderer(d, host);
     vulkan::destroy_patch_buffer(d.context(), pb);
     vulkan::destroy_renderer(r);
     headless::destroy_target(d, t);
+    if (!ok) return ok.error();
     return img;
 }
 
@@ -396,8 +402,13 @@ int main(int argc, char** argv) {
         pose.joint = kJoint;
         pose.angle = angle;
         auto t0 = Clock::now();
-        (void)update_sleeve(gregory.sleeve, pose, raise / 180.0);
+        const Result<SleeveUpdate> updated = update_sleeve(gregory.sleeve, pose, raise / 180.0);
         const double g_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        if (!updated) {
+            std::fprintf(stderr, "gregfold_bench_cloth: %s\n", updated.error().message.c_str());
+            if (dev) headless::destroy_device(dev.value());
+            return 1;
+        }
         gregory.refresh_surface();
         sg.add(gregory.surface, g_rest, g_ms, backtrack(gregory.lateral_line(), arm_axis) / row);
         t0 = Clock::now();
@@ -409,7 +420,15 @@ int main(int argc, char** argv) {
         const double c2_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         s2.add(cloth2.surface, c2_rest, c2_ms, backtrack(cloth2.lateral_line(), arm_axis) / row);
         // The picture: the frames at 90 degrees (a quarter through) and 180 (half way).
-        if (dev && (f == (frames - 1) / 4 || f == (frames - 1) / 2)) tiles.push_back(render_pair(*dev.value(), gregory, cloth1, raise));
+        if (dev && (f == (frames - 1) / 4 || f == (frames - 1) / 2)) {
+            Result<headless::Image> pair = render_pair(*dev.value(), gregory, cloth1, raise);
+            if (!pair) {
+                std::fprintf(stderr, "gregfold_bench_cloth: %s\n", pair.error().message.c_str());
+                headless::destroy_device(dev.value());
+                return 1;
+            }
+            tiles.push_back(std::move(pair.value()));
+        }
     }
 
     auto row_of = [&](const Series& s) {
@@ -435,10 +454,14 @@ int main(int argc, char** argv) {
             sheet.height += tiles[1].height;
             sheet.rgba.insert(sheet.rgba.end(), tiles[1].rgba.begin(), tiles[1].rgba.end());
         }
-        (void)headless::write_png(picture, sheet);
+        const Status written = headless::write_png(picture, sheet);
+        headless::destroy_device(dev.value());
+        if (!written) {
+            std::fprintf(stderr, "gregfold_bench_cloth: %s\n", written.error().message.c_str());
+            return 1;
+        }
         std::printf("wrote %s (Gregory left, cloth right; top %.0f, bottom %.0f degrees)\n", picture.c_str(),
                     raise_at((frames - 1) / 4, frames), raise_at((frames - 1) / 2, frames));
-        headless::destroy_device(dev.value());
     }
     return complete && finite_all ? 0 : 1;
 }

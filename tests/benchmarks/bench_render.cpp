@@ -23,8 +23,10 @@
 #include <gregfold/evaluate.h>
 #include <gregfold/vulkan/renderer.h>
 
-#include "headless.h"
+#include "camera.h"
+#include "device.h"
 #include "mesh_renderer.h"
+#include "render_target.h"
 
 using namespace gregfold;
 using Clock = std::chrono::steady_clock;
@@ -142,11 +144,13 @@ int main(int argc, char** argv) {
                             return {};
                         });
                     } else {
-                        (void)vulkan::upload(*pb, frame, patches);
-                        ok = headless::render(d, *target, glm::vec4(1), [&](VkCommandBuffer cmd) -> Status {
-                            Result<vulkan::DrawStats> st = vulkan::record_draw(*renderer, cmd, *pb, frame, s);
-                            return st ? Status{} : Status{st.error()};
-                        });
+                        ok = vulkan::upload(*pb, frame, patches);
+                        if (ok) {
+                            ok = headless::render(d, *target, glm::vec4(1), [&](VkCommandBuffer cmd) -> Status {
+                                Result<vulkan::DrawStats> st = vulkan::record_draw(*renderer, cmd, *pb, frame, s);
+                                return st ? Status{} : Status{st.error()};
+                            });
+                        }
                         ++frame;
                     }
                     if (!ok) {

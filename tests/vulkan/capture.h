@@ -8,7 +8,7 @@
 
 #include <gregfold/gpu/layout.h>
 
-#include "headless.h"
+#include "resources.h"
 
 namespace gregfold::test {
 

@@ -20,6 +20,8 @@
 #include <gregfold/sleeve.h>
 
 #include "../test_util.h"
+#include "image_io.h"
+#include "render_target.h"
 #include "vulkan_fixture.h"
 
 using namespace gregfold;
@@ -29,6 +31,13 @@ namespace {
 constexpr std::uint32_t kW = 320, kH = 240;
 constexpr int kChannelThreshold = 16;
 constexpr double kMaxDifferingFraction = 0.005;
+
+// Writes a picture for review after a failure; returns a note for the
+// failure message when it cannot be written (the error names the file).
+std::string write_for_review(const std::filesystem::path& path, const headless::Image& image) {
+    const Status written = headless::write_png(path, image);
+    return written ? std::string() : "; " + written.error().message;
+}
 
 void compare_with_golden(const std::string& name, const headless::Image& actual) {
     const std::filesystem::path golden = std::filesystem::path(GREGFOLD_GOLDEN_DIR) / (name + ".png");
@@ -40,9 +49,9 @@ void compare_with_golden(const std::string& name, const headless::Image& actual)
     }
     Result<headless::Image> expected = headless::read_png(golden);
     if (!expected) {
-        (void)headless::write_png(out / (name + ".actual.png"), actual);
+        const std::string note = write_for_review(out / (name + ".actual.png"), actual);
         FAIL() << expected.error().message << " (actual written to " << (out / (name + ".actual.png")).string()
-               << "; see the header of test_golden.cpp to regenerate)";
+               << "; see the header of test_golden.cpp to regenerate)" << note;
     }
     const headless::Image& e = expected.value();
     ASSERT_EQ(e.width, actual.width);
@@ -61,10 +70,10 @@ void compare_with_golden(const std::string& name, const headless::Image& actual)
     std::printf("  %s: %.3f%% of pixels differ (limit %.1f%%)\n", name.c_str(), 100.0 * fraction,
                 100.0 * kMaxDifferingFraction);
     if (fraction > kMaxDifferingFraction) {
-        (void)headless::write_png(out / (name + ".actual.png"), actual);
-        (void)headless::write_png(out / (name + ".expected.png"), e);
-        (void)headless::write_png(out / (name + ".diff.png"), diff);
-        ADD_FAILURE() << name << ": " << differing << " pixels differ; images in " << out.string();
+        const std::string notes = write_for_review(out / (name + ".actual.png"), actual) +
+                                  write_for_review(out / (name + ".expected.png"), e) +
+                                  write_for_review(out / (name + ".diff.png"), diff);
+        ADD_FAILURE() << name << ": " << differing << " pixels differ; images in " << out.string() << notes;
     }
 }
 

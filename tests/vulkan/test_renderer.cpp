@@ -9,6 +9,7 @@
 #include "../test_util.h"
 #include "capture.h"
 #include "mesh_renderer.h"
+#include "render_target.h"
 #include "vulkan_fixture.h"
 
 using namespace gregfold;

@@ -15,7 +15,8 @@
 
 #include <gregfold/vulkan/renderer.h>
 
-#include "headless.h"
+#include "camera.h"
+#include "device.h"
 
 namespace gregfold::test {
 
