@@ -7,6 +7,10 @@
 
 #include "vk_check.h"
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 namespace gregfold::headless {
 namespace {
 
@@ -221,11 +225,19 @@ Result<Device*> create_device(const DeviceOptions& options) {
     if (made) made = pick_physical_device(*d, options.device_extensions);
     if (made) made = create_logical_device(*d, options.device_extensions);
     if (made) made = create_command_objects(*d);
+    if (made && d->is_cpu && options.keep_heap_on_cpu_device) keep_heap_for_cpu_rendering();
     if (!made) {
         destroy_device(d);
         return made.error();
     }
     return d;
+}
+
+void keep_heap_for_cpu_rendering() {
+#if defined(__GLIBC__)
+    mallopt(M_TRIM_THRESHOLD, 512 << 20); // keep up to 512 MiB free at the heap's top
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: blocks under 32 MiB come from the heap
+#endif
 }
 
 void destroy_device(Device* d) {

@@ -36,7 +36,19 @@ struct DeviceOptions {
     // Creates the surface the chosen queue family must present to, once the
     // instance exists; the Device owns it from then on. Unset: no surface.
     std::function<Status(VkInstance, VkSurfaceKHR&)> create_surface = {};
+    // On a CPU device (lavapipe), keep freed memory in the process instead of
+    // handing it back to the kernel (glibc's trim and mmap thresholds raised,
+    // see keep_heap_for_cpu_rendering()).
+    bool keep_heap_on_cpu_device = true;
 };
+
+// Lavapipe allocates and frees several MB of tessellation and raster
+// buffers every draw; glibc returns them to the kernel (heap trim, munmap of
+// large blocks) and the next frame faults every page in again, which
+// measured as most of the sample's frame time. Raising M_TRIM_THRESHOLD and
+// M_MMAP_THRESHOLD keeps those pages. An engine rendering on lavapipe may do
+// the same at start-up. Process-wide; a no-op off glibc.
+void keep_heap_for_cpu_rendering();
 
 struct Device {
     VkInstance instance = VK_NULL_HANDLE;

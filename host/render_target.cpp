@@ -126,11 +126,15 @@ Status render(Device& d, Target& t, const glm::vec4& clear, const std::function<
     return submitted;
 }
 
+void copy_pixels(const Target& t, Image& into) {
+    into.width = t.width;
+    into.height = t.height;
+    into.rgba.assign(t.pixels, t.pixels + std::size_t(t.width) * t.height * 4);
+}
+
 Image copy_pixels(const Target& t) {
     Image img;
-    img.width = t.width;
-    img.height = t.height;
-    img.rgba.assign(t.pixels, t.pixels + std::size_t(t.width) * t.height * 4);
+    copy_pixels(t, img);
     return img;
 }
 

@@ -45,8 +45,11 @@ Status render(Device& device, Target& target, const glm::vec4& clear_color,
 void begin_rendering(VkCommandBuffer cmd, VkImageView color, VkImageView depth, VkExtent2D extent,
                      const glm::vec4& clear_color);
 
-// The target's last frame (after render()), copied out of the read-back buffer.
+// The target's last frame (after render()), copied out of the read-back
+// buffer; the second form reuses `into`'s storage (a frame loop allocates
+// nothing once it has one image of the target's size).
 Image copy_pixels(const Target& target);
+void copy_pixels(const Target& target, Image& into);
 
 // A gregfold renderer for this device and an offscreen target's formats.
 Result<vulkan::Renderer*> create_renderer_for(const Device& device, const Target& target);

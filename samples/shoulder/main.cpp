@@ -8,7 +8,7 @@
 // the shoulder: the upper row lifts and overhangs, the row below tucks in
 // under it, deepest on the outer side of the arm (gregfold/sleeve.h).
 //
-//   shoulder [--out DIR] [--frames N] [--size WxH] [--dump-patches DIR] [--garment FILE]
+//   shoulder [--out DIR] [--frames N] [--size WxH] [--write-every N] [--dump-patches DIR] [--garment FILE]
 //   shoulder --window [--exit-after N] [--validate]      (see window.cpp)
 //
 // Writes DIR/frames/frame_NNN.png, DIR/contact_sheet.png (the fold forming
@@ -16,6 +16,7 @@
 // (the seed's two-patch seam without and with the correction, figs. 5.2 /
 // 5.3) and prints per frame: max G1 error (deg), area drift (%), CPU update
 // time (us), frame time (ms).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -58,11 +59,13 @@ struct Options {
     bool window = false;
     int exit_after = 0; // window mode: close after this many frames (0: when the user does)
     bool validate = false;
+    bool keep_heap = true; // --trim-heap: let glibc return lavapipe's buffers each frame (to measure what keeping saves)
     std::string keys; // window mode: keys to press, one a frame (tests)
     std::filesystem::path out = "out/shoulder";
     std::filesystem::path dump;
     std::filesystem::path garment; // --garment: a glTF garment instead of the built-in sleeve
     int frames = 24;
+    int write_every = 1; // --write-every: write every Nth frame's picture (and the last)
     std::uint32_t width = 640, height = 400;
 };
 
@@ -71,7 +74,7 @@ Error usage_error(const std::string& message) { return Error{ErrorCode::invalid_
 // One option that takes a value; `value` is null when the command line ended.
 Status set_option(Options& o, const std::string& name, const char* value) {
     const bool known = name == "--keys" || name == "--exit-after" || name == "--out" || name == "--garment" ||
-                       name == "--dump-patches" || name == "--frames" || name == "--size";
+                       name == "--dump-patches" || name == "--frames" || name == "--size" || name == "--write-every";
     if (!known) return usage_error("unknown option " + name);
     if (!value) return usage_error(name + " needs a value");
     if (name == "--keys") o.keys = value;
@@ -80,6 +83,8 @@ Status set_option(Options& o, const std::string& name, const char* value) {
     else if (name == "--dump-patches") o.dump = value;
     else if (name == "--exit-after") {
         if ((o.exit_after = std::atoi(value)) < 1) return usage_error("--exit-after needs N >= 1");
+    } else if (name == "--write-every") {
+        if ((o.write_every = std::atoi(value)) < 1) return usage_error("--write-every needs N >= 1");
     } else if (name == "--frames") {
         if ((o.frames = std::atoi(value)) < 2 || o.frames > 10000) return usage_error("--frames needs 2 <= N <= 10000");
     } else {
@@ -101,6 +106,8 @@ Result<Options> parse_args(int argc, char** argv) {
             o.window = true;
         } else if (a == "--validate") {
             o.validate = true;
+        } else if (a == "--trim-heap") {
+            o.keep_heap = false;
         } else {
             const char* value = i + 1 < argc ? argv[++i] : nullptr;
             HOST_TRY(set_option(o, a, value));
@@ -151,10 +158,15 @@ struct Gpu {
     headless::MeshRenderer host;
     headless::Mesh body;
     std::uint64_t frame_index = 0; // one a picture: the cages' frame slot
+    headless::Image picture;       // the motion's frames, read back into one image (no allocation a frame)
 };
 
-Status create_gpu(Gpu& g, std::uint32_t width, std::uint32_t height) {
-    Result<headless::Device*> device = headless::create_device({false});
+Status create_gpu(Gpu& g, const Options& opt) {
+    const std::uint32_t width = opt.width, height = opt.height;
+    headless::DeviceOptions options;
+    options.validation = false;
+    options.keep_heap_on_cpu_device = opt.keep_heap;
+    Result<headless::Device*> device = headless::create_device(options);
     if (!device) return device.error();
     g.device = device.value();
     headless::Device& d = *g.device;
@@ -215,7 +227,7 @@ Result<double> render_picture(Gpu& g, const PatchNetwork& net, double raise_deg,
     });
     ++g.frame_index;
     if (!ok) return Error{ok.error().code, "render failed: " + ok.error().message, ok.error().api_result};
-    out = headless::copy_pixels(t);
+    headless::copy_pixels(t, out);
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
@@ -254,7 +266,7 @@ Result<ImportedGarment> import_garment(const std::filesystem::path& path) {
 }
 
 // The garment the arm wears: the built-in sleeve, or one imported from glTF.
-struct Garment {
+struct WornGarment {
     Sleeve sleeve;
     ImportedGarment imported;
     bool use_import = false;
@@ -263,7 +275,7 @@ struct Garment {
     PatchNetwork& network() { return use_import ? imported.network : sleeve.network; }
 };
 
-Status set_up_garment(const Options& opt, Garment& g) {
+Status set_up_garment(const Options& opt, WornGarment& g) {
     Result<Sleeve> made = make_sleeve(sleeve_desc());
     if (!made) return made.error();
     g.sleeve = std::move(made.value());
@@ -278,7 +290,7 @@ Status set_up_garment(const Options& opt, Garment& g) {
 }
 
 // One step of the CPU module for the arm at `raise` degrees, timed.
-Result<SleeveUpdate> update_garment(Garment& g, double raise, double& update_us) {
+Result<SleeveUpdate> update_garment(WornGarment& g, double raise, double& update_us) {
     const Clock::time_point u0 = Clock::now();
     if (g.use_import) {
         const Status ok = update_imported(g.imported, raise);
@@ -310,13 +322,21 @@ Status write_patch_dump(const std::filesystem::path& path, const PatchNetwork& n
     return {};
 }
 
-// The worst figures over the motion.
+// The worst figures over the motion, and its times a frame.
 struct Motion {
     double worst_g1 = 0.0, worst_drift = 0.0;
+    std::vector<double> render_ms, loop_ms; // render: upload, draw, read back; loop: the whole frame
 };
 
+double median(std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+    return v[v.size() / 2];
+}
+
 // One frame of the motion: update, measure, render, write, print its row.
-Status play_frame(Gpu& gpu, Garment& g, const Options& opt, int f, Motion& m) {
+Status play_frame(Gpu& gpu, WornGarment& g, const Options& opt, int f, Motion& m) {
+    const Clock::time_point start = Clock::now();
     // Up and down again: 0 -> 180 -> 0 degrees.
     const double raise = 90.0 * (1.0 - std::cos(2.0 * std::numbers::pi * f / (opt.frames - 1)));
     double update_us = 0.0;
@@ -328,37 +348,43 @@ Status play_frame(Gpu& gpu, Garment& g, const Options& opt, int f, Motion& m) {
     const double drift = 100.0 * (total_area(net) - g.rest_area) / g.rest_area;
     m.worst_g1 = std::max(m.worst_g1, g1.value());
     m.worst_drift = std::max(m.worst_drift, std::abs(drift));
-    headless::Image img;
-    Result<double> frame_ms = render_picture(gpu, net, raise, kFrontView, img);
+    Result<double> frame_ms = render_picture(gpu, net, raise, kFrontView, gpu.picture);
     if (!frame_ms) return frame_ms.error();
     char name[64];
-    std::snprintf(name, sizeof(name), "frame_%03d.png", f);
-    HOST_TRY(headless::write_png(opt.out / "frames" / name, img));
+    if (f % opt.write_every == 0 || f == opt.frames - 1) {
+        std::snprintf(name, sizeof(name), "frame_%03d.png", f);
+        HOST_TRY(headless::write_png(opt.out / "frames" / name, gpu.picture));
+    }
     if (!opt.dump.empty()) {
         std::snprintf(name, sizeof(name), "frame_%03d.json", f);
         HOST_TRY(write_patch_dump(opt.dump / name, net, raise, u.value().fold_amount));
     }
-    std::printf("%6d %7.1f° %8.3f %14.6f %11.3f%% %16.1f %14.2f\n", f, raise, u.value().fold_amount, g1.value(), drift,
-                update_us, frame_ms.value());
+    const double loop_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    m.render_ms.push_back(frame_ms.value());
+    m.loop_ms.push_back(loop_ms);
+    std::printf("%6d %7.1f° %8.3f %14.6f %11.3f%% %16.1f %12.2f %10.2f\n", f, raise, u.value().fold_amount, g1.value(),
+                drift, update_us, frame_ms.value(), loop_ms);
     return {};
 }
 
 // The frames of the motion, with the figures of each.
-Result<Motion> play_motion(Gpu& gpu, Garment& g, const Options& opt) {
+Result<Motion> play_motion(Gpu& gpu, WornGarment& g, const Options& opt) {
     std::error_code ec;
     std::filesystem::create_directories(opt.out / "frames", ec);
     if (!opt.dump.empty()) std::filesystem::create_directories(opt.dump, ec);
     std::printf("shoulder: %s, %ux%u, %d frames, writing to %s\n", gpu.device->name.c_str(), opt.width, opt.height,
                 opt.frames, opt.out.string().c_str());
-    std::printf("%6s %8s %8s %14s %12s %16s %14s\n", "frame", "raise", "fold", "max G1 (deg)", "area drift",
-                "CPU update (us)", "frame (ms)");
+    std::printf("%6s %8s %8s %14s %12s %16s %12s %10s\n", "frame", "raise", "fold", "max G1 (deg)", "area drift",
+                "CPU update (us)", "render (ms)", "loop (ms)");
     Motion m;
+    m.render_ms.reserve(std::size_t(opt.frames));
+    m.loop_ms.reserve(std::size_t(opt.frames));
     for (int f = 0; f < opt.frames; ++f) HOST_TRY(play_frame(gpu, g, opt, f, m));
     return m;
 }
 
 // The fold forming over the motion (fig. 5.1): the shoulder close up.
-Status write_contact_sheet(Gpu& gpu, Garment& g, const Options& opt) {
+Status write_contact_sheet(Gpu& gpu, WornGarment& g, const Options& opt) {
     std::vector<headless::Image> tiles;
     for (int i = 0; i < 8; ++i) {
         const double raise = 180.0 * i / 7.0;
@@ -404,6 +430,13 @@ Status print_summary(const Motion& m, const TwoPatchFold& rest, const Options& o
     if (!crease_g1) return crease_g1.error();
     const std::string out = opt.out.string();
     std::printf("over the motion: max G1 error %.6f deg, max |area drift| %.3f%%\n", m.worst_g1, m.worst_drift);
+    double total_ms = 0.0;
+    for (double ms : m.loop_ms) total_ms += ms;
+    const double mean_loop = m.loop_ms.empty() ? 0.0 : total_ms / double(m.loop_ms.size());
+    std::printf("render frame %.2f ms (median); loop %.2f ms (median), %.2f ms (mean: %.1f frames/s), a picture "
+                "written every %d frames\n",
+                median(m.render_ms), median(m.loop_ms), mean_loop, mean_loop > 0.0 ? 1000.0 / mean_loop : 0.0,
+                opt.write_every);
     std::printf("seam at t = %.1f without the correction: G1 error %.2f deg\n", kLargestFold, crease_g1.value());
     std::printf("wrote %s/frames/frame_*.png, %s/contact_sheet.png, %s/seam_correction.png\n", out.c_str(), out.c_str(),
                 out.c_str());
@@ -413,9 +446,9 @@ Status print_summary(const Motion& m, const TwoPatchFold& rest, const Options& o
 // The headless run: the motion's frames, the contact sheet, the seam
 // comparison, the summary.
 Status run_headless(Gpu& gpu, const Options& opt) {
-    HOST_TRY(create_gpu(gpu, opt.width, opt.height));
+    HOST_TRY(create_gpu(gpu, opt));
     const TwoPatchFold rest = seed_rest_pair(3.0f, 3.0f);
-    Garment garment;
+    WornGarment garment;
     HOST_TRY(set_up_garment(opt, garment));
     Result<Motion> motion = play_motion(gpu, garment, opt);
     if (!motion) return motion.error();
@@ -430,7 +463,8 @@ int main(int argc, char** argv) {
     Result<Options> opt = parse_args(argc, argv);
     if (!opt) {
         std::fprintf(stderr, "shoulder: %s\n", opt.error().message.c_str());
-        std::fprintf(stderr, "usage: %s [--out DIR] [--frames N>=2] [--size WxH] [--dump-patches DIR] [--garment FILE.gltf|.glb]\n"
+        std::fprintf(stderr, "usage: %s [--out DIR] [--frames N>=2] [--size WxH] [--write-every N] [--dump-patches DIR]\n"
+                             "          [--garment FILE.gltf|.glb] [--trim-heap]\n"
                              "       %s --window [--exit-after N] [--validate] [--keys KEYS]\n", argv[0], argv[0]);
         return 2;
     }
