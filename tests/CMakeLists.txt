@@ -143,7 +143,7 @@ gtest_discover_tests(gregfold_allocation_tests DISCOVERY_TIMEOUT 60)
 
 # glTF import: its own binary, so CI can also run it under the sanitizers.
 if(TARGET gregfold_gltf)
-  add_executable(gregfold_gltf_tests test_gltf.cpp)
+  add_executable(gregfold_gltf_tests test_gltf.cpp gltf/test_gltf_hostile.cpp)
   target_link_libraries(gregfold_gltf_tests PRIVATE gregfold::gltf gregfold_warnings GTest::gtest_main)
   gtest_discover_tests(gregfold_gltf_tests DISCOVERY_TIMEOUT 60)
 endif()

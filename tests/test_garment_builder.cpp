@@ -213,3 +213,46 @@ TEST(GarmentBuilder, SkinReachesEveryControlPointAndFollowsTheJoints) {
     const std::vector<glm::mat4> too_few{identity};
     EXPECT_FALSE(skin_points(g.network.patches, g.skin, too_few, out));
 }
+
+TEST(GarmentBuilder, DuplicateAndTwoSidedTrianglesAreDroppedWithAWarning) {
+    // A repeated triangle and the back of another (a two-sided copy) made
+    // their edges non-manifold and folded patches back 180 degrees while the
+    // build still succeeded; now they are dropped and named in the report.
+    const TriangleMesh clean = curved_grid(4, 3, true);
+    TriangleMesh mesh = clean;
+    const auto tri = [&](std::size_t t, int k) { return mesh.indices[3 * t + std::size_t(k)]; };
+    const std::uint32_t dup[3] = {tri(5, 0), tri(5, 1), tri(5, 2)}, back[3] = {tri(9, 0), tri(9, 2), tri(9, 1)};
+    mesh.indices.insert(mesh.indices.end(), {dup[0], dup[1], dup[2], back[0], back[1], back[2]});
+    // A copy of a triangle on welded duplicates of its positions is the same triangle.
+    const std::uint32_t copy = std::uint32_t(mesh.positions.size());
+    for (int k = 0; k < 3; ++k) {
+        mesh.positions.push_back(mesh.positions[tri(2, k)]);
+        mesh.normals.push_back(mesh.normals[tri(2, k)]);
+    }
+    mesh.indices.insert(mesh.indices.end(), {copy + 1, copy + 2, copy});
+    Result<GarmentBuild> b = build_garment(mesh), c = build_garment(clean);
+    ASSERT_TRUE(b) << b.error().message;
+    ASSERT_TRUE(c) << c.error().message;
+    const GarmentBuildReport& r = b.value().report;
+    EXPECT_EQ(r.triangles, clean.indices.size() / 3 + 3);
+    EXPECT_EQ(r.duplicate_triangles, 3u);
+    ASSERT_EQ(r.warnings.size(), 3u);
+    EXPECT_NE(r.warnings[0].find("triangle 24 (indices " + std::to_string(dup[0]) + ", " + std::to_string(dup[1]) + ", " +
+                                 std::to_string(dup[2]) + ") repeats triangle 5"),
+              std::string::npos)
+        << r.warnings[0];
+    EXPECT_NE(r.warnings[1].find("triangle 25"), std::string::npos) << r.warnings[1];
+    EXPECT_NE(r.warnings[1].find("opposite side of triangle 9 (indices"), std::string::npos) << r.warnings[1];
+    EXPECT_NE(r.warnings[1].find("two-sided"), std::string::npos) << r.warnings[1];
+    EXPECT_NE(r.warnings[2].find("triangle 26"), std::string::npos) << r.warnings[2];
+    EXPECT_NE(r.warnings[2].find("repeats triangle 2"), std::string::npos) << r.warnings[2];
+    // The network is the clean mesh's, point for point, and G1.
+    EXPECT_EQ(r.non_manifold_edges, 0u);
+    EXPECT_EQ(r.patches, c.value().report.patches);
+    EXPECT_LT(r.max_g1_error_degrees, 0.01);
+    ASSERT_EQ(b.value().network.patches.size(), c.value().network.patches.size());
+    for (std::size_t p = 0; p < b.value().network.patches.size(); ++p) {
+        EXPECT_EQ(b.value().network.patches[p].points, c.value().network.patches[p].points) << "patch " << p;
+    }
+    EXPECT_TRUE(c.value().report.warnings.empty());
+}

@@ -165,6 +165,11 @@ Result<Weld> weld_positions(const TriangleMesh& mesh, bool skinned) {
     return w;
 }
 
+std::string triangle_name(const TriangleMesh& mesh, std::size_t t) {
+    return "triangle " + std::to_string(t) + " (indices " + std::to_string(mesh.indices[3 * t]) + ", " + std::to_string(mesh.indices[3 * t + 1]) +
+           ", " + std::to_string(mesh.indices[3 * t + 2]) + ")";
+}
+
 // The triangles on the welded vertices; degenerate ones are errors.
 Result<std::vector<Face>> welded_triangles(const TriangleMesh& mesh, const Weld& weld) {
     const std::vector<glm::vec3>& pos = weld.verts.pos;
@@ -184,13 +189,59 @@ Result<std::vector<Face>> welded_triangles(const TriangleMesh& mesh, const Weld&
         const float area2 = glm::length(glm::cross(e1, e2));
         if (f.v[0] == f.v[1] || f.v[1] == f.v[2] || f.v[0] == f.v[2] ||
             !(area2 > 1e-12f * std::max(glm::dot(e1, e1), glm::dot(e2, e2)))) {
-            return Error{ErrorCode::degenerate, "build_garment: triangle " + std::to_string(t) + " (indices " +
-                                                    std::to_string(mesh.indices[3 * t]) + ", " +
-                                                    std::to_string(mesh.indices[3 * t + 1]) + ", " +
-                                                    std::to_string(mesh.indices[3 * t + 2]) + ") is degenerate"};
+            return Error{ErrorCode::degenerate, "build_garment: " + triangle_name(mesh, t) + " is degenerate"};
         }
     }
     return tris;
+}
+
+// The triangles kept after dropping repeats, and the input triangle each one is.
+struct KeptTriangles {
+    std::vector<Face> tris;
+    std::vector<std::size_t> source;
+};
+
+// A triangle's welded vertices from the smallest on, keeping the winding:
+// two triangles on the same vertices have the same key in the same winding.
+std::array<std::uint32_t, 3> rotated(const Face& f) {
+    const std::size_t k = std::size_t(std::min_element(f.v.begin(), f.v.end()) - f.v.begin());
+    return {f.v[k], f.v[(k + 1) % 3], f.v[(k + 2) % 3]};
+}
+
+struct TripleHash {
+    std::size_t operator()(const std::array<std::uint32_t, 3>& v) const {
+        return std::size_t((std::uint64_t(v[0]) * 73856093u) ^ (std::uint64_t(v[1]) * 19349663u) ^ (std::uint64_t(v[2]) * 83492791u));
+    }
+};
+
+// 1b. A triangle on the same three welded vertices as an earlier one (in
+// the same winding a duplicate, in the opposite the back of a two-sided
+// copy) would make all three edges non-manifold and fold its patches back
+// 180 degrees onto the first: it is dropped, with a warning in the report.
+KeptTriangles drop_repeated_triangles(std::vector<Face> tris, const TriangleMesh& mesh, GarmentBuildReport& rep) {
+    constexpr std::size_t kListed = 20; // warnings named one by one; the rest are counted
+    KeptTriangles out;
+    std::unordered_map<std::array<std::uint32_t, 3>, std::size_t, TripleHash> first; // sorted vertices -> kept triangle
+    for (std::size_t t = 0; t < tris.size(); ++t) {
+        const std::array<std::uint32_t, 3> key = rotated(tris[t]);
+        std::array<std::uint32_t, 3> sorted = key;
+        std::sort(sorted.begin(), sorted.end());
+        const auto [it, inserted] = first.emplace(sorted, out.tris.size());
+        if (inserted) {
+            out.tris.push_back(std::move(tris[t]));
+            out.source.push_back(t);
+            continue;
+        }
+        const bool same_winding = rotated(out.tris[it->second]) == key;
+        if (++rep.duplicate_triangles <= kListed) {
+            rep.warnings.push_back("build_garment: " + triangle_name(mesh, t) + (same_winding ? " repeats " : " is the opposite side of ") +
+                                   triangle_name(mesh, out.source[it->second]) + (same_winding ? "" : " (a two-sided copy)") + "; dropped");
+        }
+    }
+    if (rep.duplicate_triangles > kListed) {
+        rep.warnings.push_back("build_garment: " + std::to_string(rep.duplicate_triangles - kListed) + " more repeated triangles dropped");
+    }
+    return out;
 }
 
 // Without NORMAL, the area-weighted vertex normals (no split normals, no creases).
@@ -205,7 +256,8 @@ std::vector<glm::vec3> area_normals(const std::vector<Face>& tris, const std::ve
 }
 
 // A given normal that cannot be normalised falls back to the face's normal.
-void add_corner_normals(std::vector<Face>& tris, const TriangleMesh& mesh, const std::vector<glm::vec3>& pos) {
+void add_corner_normals(std::vector<Face>& tris, const std::vector<std::size_t>& source, const TriangleMesh& mesh,
+                        const std::vector<glm::vec3>& pos) {
     const bool has_normals = !mesh.normals.empty();
     const std::vector<glm::vec3> area_normal = has_normals ? std::vector<glm::vec3>() : area_normals(tris, pos);
     for (std::size_t t = 0; t < tris.size(); ++t) {
@@ -214,7 +266,7 @@ void add_corner_normals(std::vector<Face>& tris, const TriangleMesh& mesh, const
         for (int k = 0; k < 3; ++k) {
             glm::vec3 n = has_normals ? fn : area_normal[f.v[std::size_t(k)]];
             if (has_normals) {
-                const glm::vec3 given = mesh.normals[mesh.indices[3 * t + std::size_t(k)]];
+                const glm::vec3 given = mesh.normals[mesh.indices[3 * source[t] + std::size_t(k)]];
                 const float l = glm::length(given);
                 if (std::isfinite(l) && l > 0.0f) n = given / l;
             }
@@ -623,15 +675,16 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
     rep.triangles = mesh.indices.size() / 3;
     const bool skinned = has_skin(mesh);
 
-    Result<Weld> welded = weld_positions(mesh, skinned);
+    Result<Weld> welding = weld_positions(mesh, skinned);
+    if (!welding) return welding.error();
+    Weld& weld = welding.value();
+    Result<std::vector<Face>> welded = welded_triangles(mesh, weld);
     if (!welded) return welded.error();
-    Weld& weld = welded.value();
-    Result<std::vector<Face>> tris = welded_triangles(mesh, weld);
-    if (!tris) return tris.error();
-    add_corner_normals(tris.value(), mesh, weld.verts.pos);
+    KeptTriangles kept = drop_repeated_triangles(std::move(welded.value()), mesh, rep);
+    add_corner_normals(kept.tris, kept.source, mesh, weld.verts.pos);
 
     Vertices& verts = weld.verts;
-    const std::vector<Face> faces = all_quads(tris.value(), verts, rep);
+    const std::vector<Face> faces = all_quads(kept.tris, verts, rep);
     rep.patches = faces.size();
     const EdgeMap edges = classify_edges(faces);
     count_edges(edges, rep);

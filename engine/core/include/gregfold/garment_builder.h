@@ -1,7 +1,9 @@
 // gregfold/garment_builder.h: a garment's triangle mesh becomes a
 // watertight, G1 network of Gregory patches.
 //
-// 1. Positions are welded (bitwise-equal positions are one vertex).
+// 1. Positions are welded (bitwise-equal positions are one vertex). A
+//    triangle on the same three vertices as an earlier one (a duplicate, or
+//    the back of a two-sided copy) is dropped with a warning in the report.
 // 2. Triangle pairs are recombined into quads by a best-first matching on
 //    quality (planarity and how close the quad's angles are to 90 degrees;
 //    only convex quads). If every triangle pairs up the quads are kept as
@@ -22,6 +24,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "gregfold/mesh.h"
 #include "gregfold/network.h"
@@ -32,7 +35,11 @@
 namespace gregfold {
 
 struct GarmentBuildReport {
-    std::size_t triangles = 0;
+    std::size_t triangles = 0;          // in the mesh, repeated ones included
+    // Triangles on the same three (welded) vertices as an earlier one, in
+    // the same winding (a duplicate) or the opposite (the back of a
+    // two-sided copy): dropped, each named in `warnings`.
+    std::size_t duplicate_triangles = 0;
     std::size_t quads_paired = 0;      // quads made from two triangles
     std::size_t triangles_split = 0;   // leftover triangles split into 3 quads each
     std::size_t quads_subdivided = 0;  // quads split into 4 because some triangle was left over
@@ -41,6 +48,7 @@ struct GarmentBuildReport {
     std::size_t non_manifold_edges = 0; // edges of three or more triangles: left unjoined
     std::size_t crease_edges = 0;      // split-normal edges kept as creases
     double max_g1_error_degrees = 0.0; // over the joined interior edges (when measured)
+    std::vector<std::string> warnings; // what was dropped and why (the first 20 repeated triangles by name)
 };
 
 struct GarmentBuildOptions {
@@ -64,6 +72,8 @@ struct GarmentBuild {
 
 // Errors name the triangle or vertex at fault: out-of-range indices,
 // non-finite positions, degenerate triangles (a repeated vertex or zero area).
+// Repeated triangles (duplicates, two-sided copies) are not errors: they are
+// dropped and reported (GarmentBuildReport::duplicate_triangles, warnings).
 Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildOptions& options = {});
 
 } // namespace gregfold

@@ -23,6 +23,16 @@ struct GltfOptions {
     std::string mesh;                                    // only the mesh of this name; empty: every mesh in the default scene
     std::uint64_t max_file_bytes = std::uint64_t(1) << 30; // the file and each external buffer
     std::size_t max_elements = 20'000'000;                 // per accessor: larger counts are refused before allocating
+    // The memory one import may allocate, in bytes (default 1 GiB). Every
+    // large allocation is charged before it is made, and the import fails
+    // with an error naming what went over instead: the file's bytes and the
+    // copy handed to tinygltf; each buffer's byteLength (plus its data URI,
+    // which is copied while decoding); the output mesh, 68 bytes a vertex
+    // and 4 an index over every primitive of every node that uses a mesh;
+    // and each accessor every time a primitive or skin reads it, 32 bytes an
+    // element (128 for a MAT4). The sum is an upper bound on the import's
+    // large allocations, not its peak (accessors are freed once copied).
+    std::uint64_t max_memory_bytes = std::uint64_t(1) << 30;
 };
 
 struct GltfSkinInfo {
@@ -38,16 +48,32 @@ struct GltfMesh {
 };
 
 // Loads the triangles of every mesh primitive reachable from the default
-// scene (or of the named mesh), with node transforms applied. POSITION is
-// required; NORMAL, TEXCOORD_0, JOINTS_0 and WEIGHTS_0 are used when present
-// on every primitive.
+// scene (or of the named mesh), with node transforms applied. Without
+// scenes: every node that has no parent, and if no node has a mesh, every
+// mesh once. POSITION is required; NORMAL, TEXCOORD_0, JOINTS_0 and
+// WEIGHTS_0 are used when present on every primitive.
 //
-// Marking folds: a custom vertex attribute `_FOLD` (SCALAR, float or
-// normalized integer) paints a fold weight 0..1 per vertex (0 where a
-// primitive has none); the edges between two painted vertices form the fold
-// seam (GarmentBuild::fold), each vertex's weight its share of the fold. Indices of any component type, or none; byte strides;
-// sparse accessors. Primitive modes other than triangles are errors.
-// External URIs must stay inside the file's folder.
+// What is refused (docs/gltf.md#limits and docs/gltf.md#errors): nodes
+// that do not form strict trees (a node with two parents, a child listed
+// twice, a scene root listed twice or that is another node's child, a
+// cycle); component types the glTF specification does not allow for the
+// use (POSITION and NORMAL float VEC3; TEXCOORD_0 float or normalized
+// unsigned byte/short; JOINTS_0 unsigned byte/short; WEIGHTS_0 float or
+// normalized unsigned byte/short; indices and sparse indices unsigned
+// byte/short/int; inverseBindMatrices float MAT4; KHR_mesh_quantization
+// widens POSITION, NORMAL and TEXCOORD_0 as that extension says);
+// coordinates beyond 1e8 after node transforms; an import over
+// max_memory_bytes.
+//
+// Marking folds: a custom vertex attribute `_FOLD` (SCALAR: float, or a
+// byte or short, normalized or not, clamped to [0, 1]) paints a fold
+// weight 0..1 per vertex (0 where a primitive has none); the edges between
+// two painted vertices form the fold seam (GarmentBuild::fold), each
+// vertex's weight its share of the fold.
+// Unsigned indices of any width, or none; byte strides; sparse accessors;
+// accessors without a bufferView (zeros). Primitive modes other than
+// triangles are errors. External URIs must stay inside the file's folder;
+// images are never read.
 Result<GltfMesh> load_gltf(const std::filesystem::path& path, const GltfOptions& options = {});
 
 } // namespace gregfold

@@ -1,0 +1,314 @@
+#include "json_check.h"
+
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+namespace gregfold::gltf_detail {
+namespace {
+
+using json = nlohmann::json;
+
+constexpr std::uint64_t kMaxIndex = std::uint64_t(std::numeric_limits<int>::max()); // tinygltf stores indices as int
+constexpr std::uint64_t kAny = std::numeric_limits<std::uint64_t>::max();
+
+// A value for a message: short, whatever the file holds.
+std::string shown(const json& v) {
+    std::string s = v.dump();
+    return s.size() > 40 ? s.substr(0, 37) + "..." : s;
+}
+
+const json* member(const json& o, const char* key) {
+    const auto it = o.find(key);
+    return it == o.end() ? nullptr : &*it;
+}
+
+// 1.0 for 1 is legal glTF (and what some writers emit), but tinygltf only
+// takes JSON integers. -0.0 stays a float, so no sign is lost.
+void make_integral(json& v) {
+    const double x = v.get<double>();
+    if (!std::isfinite(x) || x != std::floor(x) || std::abs(x) > 9007199254740992.0 || (x == 0.0 && std::signbit(x))) return;
+    if (x >= 0.0) {
+        v = std::uint64_t(x);
+    } else {
+        v = std::int64_t(x);
+    }
+}
+
+// Iteratively (a hostile file may nest deeply): the depth limit, and
+// integral floats made integers.
+Status normalize(const fs::path& file, json& root) {
+    std::vector<std::pair<json*, int>> stack{{&root, 1}};
+    while (!stack.empty()) {
+        auto [v, depth] = stack.back();
+        stack.pop_back();
+        if (v->is_number_float()) make_integral(*v);
+        if (!v->is_structured()) continue;
+        if (depth > kMaxJsonDepth) return fail(file, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+        for (json& child : *v) stack.emplace_back(&child, depth + 1);
+    }
+    return {};
+}
+
+Status index_value(const fs::path& file, const json& v, const std::string& what) {
+    if (v.is_number_unsigned() && v.get<std::uint64_t>() <= kMaxIndex) return {};
+    return fail(file, what + " is " + shown(v) + ", not an index (an integer from 0 to " + std::to_string(kMaxIndex) + ")");
+}
+
+Status optional_index(const fs::path& file, const json& o, const char* key, const std::string& what) {
+    const json* v = member(o, key);
+    return v ? index_value(file, *v, what + " " + key) : Status{};
+}
+
+Status required_index(const fs::path& file, const json& o, const char* key, const std::string& what) {
+    if (!member(o, key)) return fail(file, what + " has no " + key);
+    return optional_index(file, o, key, what);
+}
+
+Status index_array(const fs::path& file, const json& o, const char* key, const std::string& what) {
+    const json* a = member(o, key);
+    if (!a) return {};
+    if (!a->is_array()) return fail(file, what + " " + key + " is not an array");
+    for (std::size_t i = 0; i < a->size(); ++i) {
+        if (Status s = index_value(file, (*a)[i], what + " " + key + "[" + std::to_string(i) + "]"); !s) return s;
+    }
+    return {};
+}
+
+// A size or offset: a non-negative integer in [lo, hi]; `out` keeps its
+// value when the property is absent and not required.
+Status size_value(const fs::path& file, const json& o, const char* key, const std::string& what, bool required, std::uint64_t& out,
+                  std::uint64_t lo = 0, std::uint64_t hi = kAny) {
+    const json* v = member(o, key);
+    if (!v) return required ? fail(file, what + " has no " + key) : Status{};
+    if (!v->is_number_unsigned()) return fail(file, what + " " + key + " is " + shown(*v) + ", not a non-negative integer");
+    out = v->get<std::uint64_t>();
+    if (out < lo) return fail(file, what + " " + key + " " + std::to_string(out) + " is below its minimum of " + std::to_string(lo));
+    if (out > hi) {
+        return fail(file, what + " " + key + " " + std::to_string(out) + " is over " + std::to_string(hi) +
+                              (hi == kMaxIndex ? " (tinygltf reads it as a 32-bit int)" : ""));
+    }
+    return {};
+}
+
+// Each object of the top-level array `key`, as "<singular> <i>".
+template <class F>
+Status each(const fs::path& file, const json& root, const char* key, const char* singular, F&& f) {
+    const json* a = member(root, key);
+    if (!a) return {};
+    if (!a->is_array()) return fail(file, std::string(key) + " is not an array");
+    for (std::size_t i = 0; i < a->size(); ++i) {
+        const std::string what = std::string(singular) + " " + std::to_string(i);
+        if (!(*a)[i].is_object()) return fail(file, what + " is not a JSON object");
+        if (Status s = f((*a)[i], i, what); !s) return s;
+    }
+    return {};
+}
+
+std::size_t count_of(const json& root, const char* key) {
+    const json* a = member(root, key);
+    return a && a->is_array() ? a->size() : 0;
+}
+
+} // namespace
+
+namespace {
+
+// The buffers' declared lengths, which buffers have no data, and what
+// tinygltf will allocate for them.
+Status check_buffers(const fs::path& file, const json& root, bool has_bin_chunk, PreparedJson& out, std::vector<std::uint64_t>& lengths) {
+    return each(file, root, "buffers", "buffer", [&](const json& o, std::size_t i, const std::string& what) -> Status {
+        std::uint64_t length = 0;
+        // byteLength 0 is invalid glTF, and makes tinygltf 2.7.0 throw on a GLB.
+        if (Status s = size_value(file, o, "byteLength", what, true, length, 1); !s) return s;
+        const json* uri = member(o, "uri");
+        if (uri && !uri->is_string()) return fail(file, what + " uri is not a string");
+        const bool has_uri = uri && !uri->get_ref<const std::string&>().empty();
+        const bool missing = !has_uri && !(has_bin_chunk && i == 0);
+        lengths.push_back(length);
+        out.buffer_missing.push_back(missing);
+        // A data URI is copied while it is decoded; a missing buffer gets a 1-byte stand-in.
+        const std::uint64_t bytes = missing ? 1 : length;
+        out.buffer_bytes = checked_add(out.buffer_bytes, checked_add(bytes, has_uri ? uri->get_ref<const std::string&>().size() : 0));
+        if (!missing) out.largest_buffer = std::max(out.largest_buffer, length);
+        return {};
+    });
+}
+
+Status check_buffer_views(const fs::path& file, const json& root, const std::vector<std::uint64_t>& lengths) {
+    return each(file, root, "bufferViews", "bufferView", [&](const json& o, std::size_t, const std::string& what) -> Status {
+        if (Status s = required_index(file, o, "buffer", what); !s) return s;
+        const std::uint64_t b = o.at("buffer").get<std::uint64_t>();
+        if (b >= lengths.size()) return fail(file, what + " names buffer " + std::to_string(b) + ", which does not exist");
+        std::uint64_t offset = 0, length = 0, stride = 0;
+        if (Status s = size_value(file, o, "byteOffset", what, false, offset); !s) return s;
+        if (Status s = size_value(file, o, "byteLength", what, true, length, 1); !s) return s;
+        if (Status s = size_value(file, o, "byteStride", what, false, stride); !s) return s;
+        const std::optional<std::uint64_t> end = checked_add(offset, length);
+        if (!end || *end > lengths[b]) {
+            return fail(file, what + " (byteOffset " + std::to_string(offset) + ", byteLength " + std::to_string(length) +
+                                  ") runs past its buffer " + std::to_string(b) + ", which has " + std::to_string(lengths[b]) + " bytes");
+        }
+        return {};
+    });
+}
+
+// tinygltf reads the sparse count and both byteOffsets as int.
+Status check_sparse(const fs::path& file, const json& accessor, std::uint64_t count, const std::string& what) {
+    const json* sparse = member(accessor, "sparse");
+    if (!sparse) return {};
+    if (!sparse->is_object()) return fail(file, what + " sparse is not a JSON object");
+    std::uint64_t n = 0;
+    if (Status s = size_value(file, *sparse, "count", what + " sparse", true, n, 1); !s) return s;
+    if (n > count) return fail(file, what + ": sparse count " + std::to_string(n) + " exceeds its count (" + std::to_string(count) + ")");
+    if (n > kMaxIndex) return fail(file, what + ": sparse count " + std::to_string(n) + " is over " + std::to_string(kMaxIndex));
+    for (const char* part : {"indices", "values"}) {
+        const std::string where = what + " sparse " + part;
+        const json* p = member(*sparse, part);
+        if (!p || !p->is_object()) return fail(file, where + " is missing or not a JSON object");
+        std::uint64_t offset = 0, type = 0;
+        if (Status s = required_index(file, *p, "bufferView", where); !s) return s;
+        if (Status s = size_value(file, *p, "byteOffset", where, false, offset, 0, kMaxIndex); !s) return s;
+        if (part[0] == 'i') {
+            if (Status s = size_value(file, *p, "componentType", where, true, type, 0, kMaxIndex); !s) return s;
+        }
+    }
+    return {};
+}
+
+Status check_accessors(const fs::path& file, const json& root) {
+    return each(file, root, "accessors", "accessor", [&](const json& o, std::size_t, const std::string& what) -> Status {
+        std::uint64_t offset = 0, count = 0, type = 0;
+        if (Status s = optional_index(file, o, "bufferView", what); !s) return s;
+        if (Status s = size_value(file, o, "byteOffset", what, false, offset); !s) return s;
+        if (Status s = size_value(file, o, "count", what, true, count); !s) return s;
+        if (Status s = size_value(file, o, "componentType", what, true, type); !s) return s;
+        return check_sparse(file, o, count, what);
+    });
+}
+
+// Attribute and morph-target maps: every value an accessor index.
+Status index_map(const fs::path& file, const json& m, const std::string& what) {
+    if (!m.is_object()) return fail(file, what + " is not a JSON object");
+    for (auto it = m.begin(); it != m.end(); ++it) {
+        if (Status s = index_value(file, it.value(), what + " " + it.key()); !s) return s;
+    }
+    return {};
+}
+
+Status check_primitive(const fs::path& file, const json& p, const std::string& what) {
+    if (!p.is_object()) return fail(file, what + " is not a JSON object");
+    for (const char* key : {"indices", "mode", "material"}) {
+        if (Status s = optional_index(file, p, key, what); !s) return s;
+    }
+    // Required: tinygltf silently drops a primitive without it, which would
+    // shift the later primitives' numbers.
+    const json* attributes = member(p, "attributes");
+    if (!attributes) return fail(file, what + " has no attributes");
+    if (Status s = index_map(file, *attributes, what + " attributes"); !s) return s;
+    const json* targets = member(p, "targets");
+    if (!targets) return {};
+    if (!targets->is_array()) return fail(file, what + " targets is not an array");
+    for (std::size_t t = 0; t < targets->size(); ++t) {
+        if (Status s = index_map(file, (*targets)[t], what + " targets[" + std::to_string(t) + "]"); !s) return s;
+    }
+    return {};
+}
+
+Status check_meshes(const fs::path& file, const json& root) {
+    return each(file, root, "meshes", "mesh", [&](const json& o, std::size_t, const std::string& what) -> Status {
+        const json* prims = member(o, "primitives");
+        if (!prims || !prims->is_array()) return fail(file, what + " primitives is missing or not an array");
+        for (std::size_t p = 0; p < prims->size(); ++p) {
+            if (Status s = check_primitive(file, (*prims)[p], what + " primitive " + std::to_string(p)); !s) return s;
+        }
+        return {};
+    });
+}
+
+Status check_nodes_scenes_skins(const fs::path& file, const json& root) {
+    Status s = each(file, root, "nodes", "node", [&](const json& o, std::size_t, const std::string& what) -> Status {
+        for (const char* key : {"mesh", "skin", "camera"}) {
+            if (Status e = optional_index(file, o, key, what); !e) return e;
+        }
+        return index_array(file, o, "children", what);
+    });
+    if (!s) return s;
+    s = each(file, root, "scenes", "scene", [&](const json& o, std::size_t, const std::string& what) {
+        return index_array(file, o, "nodes", what);
+    });
+    if (!s) return s;
+    s = each(file, root, "skins", "skin", [&](const json& o, std::size_t, const std::string& what) -> Status {
+        if (Status e = optional_index(file, o, "inverseBindMatrices", what); !e) return e;
+        if (Status e = optional_index(file, o, "skeleton", what); !e) return e;
+        return index_array(file, o, "joints", what);
+    });
+    if (!s) return s;
+    if (Status e = optional_index(file, root, "scene", "the default"); !e) return e;
+    if (const json* scene = member(root, "scene"); scene && scene->get<std::uint64_t>() >= count_of(root, "scenes")) {
+        return fail(file, "the default scene " + shown(*scene) + " does not exist (the file has " +
+                              std::to_string(count_of(root, "scenes")) + " scenes)");
+    }
+    return {};
+}
+
+// Indices accessors without a bufferView, taken out of their primitives.
+void hide_indices_without_view(json& root, PreparedJson& prepared) {
+    const json* accessors = member(root, "accessors");
+    json* meshes = root.contains("meshes") ? &root["meshes"] : nullptr;
+    if (!accessors || !meshes) return;
+    for (std::size_t m = 0; m < meshes->size(); ++m) {
+        json& prims = (*meshes)[m]["primitives"];
+        for (std::size_t p = 0; p < prims.size(); ++p) {
+            const json* indices = member(prims[p], "indices");
+            if (!indices) continue;
+            const std::uint64_t a = indices->get<std::uint64_t>();
+            if (a >= accessors->size() || !(*accessors)[a].is_object() || member((*accessors)[a], "bufferView")) continue;
+            prepared.hidden_indices.push_back({int(m), int(p), int(a)});
+            prims[p].erase("indices");
+        }
+    }
+}
+
+// What tinygltf gets: no images, and a 1-byte stand-in for each buffer with
+// no data (the importer refuses to read from those).
+std::string for_tinygltf(json& root, PreparedJson& prepared) {
+    root.erase("images");
+    if (json* buffers = root.contains("buffers") ? &root["buffers"] : nullptr) {
+        for (std::size_t i = 0; i < prepared.buffer_missing.size(); ++i) {
+            if (!prepared.buffer_missing[i]) continue;
+            (*buffers)[i]["uri"] = "data:application/octet-stream;base64,AA==";
+            (*buffers)[i]["byteLength"] = 1;
+        }
+    }
+    hide_indices_without_view(root, prepared);
+    return root.dump();
+}
+
+} // namespace
+
+Result<PreparedJson> prepare_json(const fs::path& file, std::string_view text, bool has_bin_chunk) {
+    if (text.empty()) return fail(file, "the file is empty");
+    if (text.substr(0, 3) == "\xEF\xBB\xBF") return fail(file, "the JSON starts with a byte order mark, which glTF forbids");
+    json root;
+    try {
+        root = json::parse(text.begin(), text.end());
+    } catch (const json::parse_error& e) {
+        return fail(file, std::string("not valid JSON: ") + e.what());
+    }
+    if (!root.is_object()) return fail(file, "not a glTF file: the JSON is not an object");
+    if (Status s = normalize(file, root); !s) return s.error();
+    PreparedJson out;
+    std::vector<std::uint64_t> lengths;
+    if (Status s = check_buffers(file, root, has_bin_chunk, out, lengths); !s) return s.error();
+    if (Status s = check_buffer_views(file, root, lengths); !s) return s.error();
+    if (Status s = check_accessors(file, root); !s) return s.error();
+    if (Status s = check_meshes(file, root); !s) return s.error();
+    if (Status s = check_nodes_scenes_skins(file, root); !s) return s.error();
+    out.text = for_tinygltf(root, out);
+    return out;
+}
+
+} // namespace gregfold::gltf_detail
