@@ -2,9 +2,11 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(gregfold_core_tests
+  test_body.cpp
   test_connect.cpp
   test_evaluate.cpp
   test_fold.cpp
+  test_garment.cpp
   test_garment_builder.cpp
   test_measure.cpp
   test_network.cpp

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <new>
 
+#include <gregfold/garment.h>
 #include <gregfold/sleeve.h>
 
 namespace {
@@ -39,4 +40,30 @@ TEST(Allocations, SleeveUpdateAllocatesNothingPerFrame) {
     auto* probe = new int(7);
     EXPECT_EQ(g_allocations.load(), mark + 1);
     delete probe;
+}
+
+TEST(Allocations, GarmentUpdateAllocatesNothingPerFrame) {
+    // The sample's sleeve as a garment on an arm capsule and a shoulder
+    // sphere, through frames where the body pushes the cloth and the surface
+    // check re-runs the constraint, with either skin.
+    for (SkinMethod method : {SkinMethod::dual_quaternion, SkinMethod::linear_blend}) {
+        BodyConstraintDesc body;
+        body.capsules.push_back({1, {0.0f, 0.0f, 0.0f}, {0.0f, -4.4f, 0.0f}, 0.72f});
+        body.capsules.push_back({0, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, 0.8f});
+        Garment g = garment_from_sleeve(make_sleeve(SleeveDesc{}).value(), body, method).value();
+        ArmPose pose;
+        pose.angle = 0.3f;
+        ASSERT_TRUE(update_garment(g, sleeve_joint_matrices(pose))); // not counted
+        const std::size_t before = g_allocations.load();
+        int re_runs = 0;
+        for (int f = 0; f < 50; ++f) {
+            pose.angle = 3.14159265f * float(f) / 49.0f;
+            const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(pose);
+            Result<GarmentFrame> u = update_garment(g, joints);
+            ASSERT_TRUE(u.ok());
+            re_runs += u.value().surface_iterations;
+        }
+        EXPECT_EQ(g_allocations.load() - before, 0u) << "heap allocations in 50 frames";
+        EXPECT_GT(re_runs, 0) << "the surface check's re-runs were exercised";
+    }
 }

@@ -4,10 +4,16 @@ find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 
 add_library(gregfold_core
+  src/body.cpp
   src/connect.cpp
+  src/dual_quaternion_skinning.cpp
   src/evaluate.cpp
   src/fold.cpp
+  src/fold_driver.cpp
+  src/garment.cpp
+  src/garment_area.cpp
   src/garment_builder.cpp
+  src/garment_update.cpp
   src/measure.cpp
   src/network.cpp
   src/network_fold.cpp

@@ -2,11 +2,16 @@
 // reconnect (every edge G1), hold the area, and pack the control points into
 // the upload buffer, for the sample's sleeve (8 x 3 patches) and a synthetic
 // sleeve of 10,000 patches (100 x 100), beside a plain memcpy of the same
-// bytes in the same run. One thread.
+// bytes in the same run. One thread. The sample's sleeve also runs as a
+// Garment (gregfold/garment.h: joint matrices in, dual-quaternion skin, fold
+// driver, body constraint on an arm capsule and a shoulder sphere with its
+// surface check, area step, reconnection, the frame's figures), timed as
+// process CPU time.
 //
 //   gregfold_bench_sleeve [google-benchmark flags]
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -14,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include <gregfold/garment.h>
 #include <gregfold/sleeve.h>
 
 using namespace gregfold;
@@ -59,21 +65,60 @@ void memcpy_path(benchmark::State& state, int patches) {
         benchmark::Counter(double(state.iterations()) * double(patches), benchmark::Counter::kIsRate);
 }
 
+// The sample's sleeve through update_garment, on the sample's arm (a capsule
+// of radius 0.72 from the shoulder joint) and shoulder ball (a sphere of 0.8).
+// report_g1: the frame's G1 figure (3 points an edge, the default) measured too.
+void garment_path(benchmark::State& state, bool report_g1) {
+    BodyConstraintDesc body;
+    body.capsules.push_back({1, {0.0f, 0.0f, 0.0f}, {0.0f, -4.4f, 0.0f}, 0.72f});
+    body.capsules.push_back({0, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, 0.8f});
+    Result<Garment> made = garment_from_sleeve(make_sleeve(desc(8, 3)).value(), body);
+    if (!made) {
+        state.SkipWithError(made.error().message.c_str());
+        return;
+    }
+    Garment& g = made.value();
+    std::vector<Patch> upload(g.network.patches.size());
+    GarmentUpdateOptions options;
+    options.g1_samples = report_g1 ? GarmentUpdateOptions{}.g1_samples : 0;
+    ArmPose pose;
+    int f = 0;
+    for (auto _ : state) {
+        const double raise = 90.0 * (1.0 - std::cos(0.1 * double(f++)));
+        pose.angle = float(raise * 3.14159265358979 / 180.0);
+        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(pose);
+        Result<GarmentFrame> u = update_garment(g, joints, options);
+        if (!u) state.SkipWithError(u.error().message.c_str());
+        std::memcpy(upload.data(), g.network.patches.data(), upload.size() * sizeof(Patch));
+        benchmark::DoNotOptimize(upload.data());
+        benchmark::ClobberMemory();
+    }
+    state.counters["patches_per_s"] =
+        benchmark::Counter(double(state.iterations()) * double(upload.size()), benchmark::Counter::kIsRate);
+    state.counters["bytes"] = double(upload.size() * sizeof(Patch));
+}
+
 void BM_SampleSleeve_FramePath(benchmark::State& s) { frame_path(s, 8, 3); }
+void BM_SampleSleeve_GarmentPath(benchmark::State& s) { garment_path(s, true); }
+void BM_SampleSleeve_GarmentPathWithoutG1Figure(benchmark::State& s) { garment_path(s, false); }
 void BM_SampleSleeve_Memcpy(benchmark::State& s) { memcpy_path(s, 24); }
 void BM_Sleeve10k_FramePath(benchmark::State& s) { frame_path(s, 100, 100); }
 void BM_Sleeve10k_Memcpy(benchmark::State& s) { memcpy_path(s, 10000); }
 BENCHMARK(BM_SampleSleeve_FramePath)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SampleSleeve_GarmentPath)->Unit(benchmark::kMicrosecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_SampleSleeve_GarmentPathWithoutG1Figure)->Unit(benchmark::kMicrosecond)->MeasureProcessCPUTime();
 BENCHMARK(BM_SampleSleeve_Memcpy)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Sleeve10k_FramePath)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Sleeve10k_Memcpy)->Unit(benchmark::kMicrosecond);
 
 class TimeReporter : public benchmark::ConsoleReporter {
 public:
-    std::map<std::string, double> us;
+    std::map<std::string, double> us, cpu_us;
     void ReportRuns(const std::vector<Run>& runs) override {
         for (const Run& r : runs) {
-            if (r.run_type == Run::RT_Iteration) us[r.benchmark_name()] = r.GetAdjustedRealTime();
+            if (r.run_type != Run::RT_Iteration) continue;
+            us[r.benchmark_name()] = r.GetAdjustedRealTime();
+            cpu_us[r.run_name.function_name] = r.GetAdjustedCPUTime(); // without the /process_time suffix
         }
         ConsoleReporter::ReportRuns(runs);
     }
@@ -93,5 +138,14 @@ int main(int argc, char** argv) {
         std::printf("  %-13s frame path %10.1f us, memcpy of the same bytes %8.2f us, ratio %.0fx\n", g, path, copy,
                     copy > 0 ? path / copy : 0.0);
     }
+    // CPU time (the garment cases measure the process's; the others their
+    // thread's, the same for this one-thread run).
+    const double garment = reporter.cpu_us["BM_SampleSleeve_GarmentPath"];
+    const double bare = reporter.cpu_us["BM_SampleSleeve_GarmentPathWithoutG1Figure"];
+    const double sleeve = reporter.cpu_us["BM_SampleSleeve_FramePath"];
+    const double copy = reporter.cpu_us["BM_SampleSleeve_Memcpy"];
+    std::printf("  SampleSleeve  garment path (body, figures) %8.1f us CPU (%.1f without the G1 figure), update_sleeve path "
+                "%.1f us CPU (garment/sleeve %.2fx), memcpy %.2f us CPU (ratio %.0fx)\n",
+                garment, bare, sleeve, sleeve > 0 ? garment / sleeve : 0.0, copy, copy > 0 ? garment / copy : 0.0);
     return 0;
 }

@@ -1,0 +1,200 @@
+// gregfold/garment.h: the garment runtime. One Garment owns everything a
+// frame needs, and update_garment() turns joint matrices into a connected,
+// folded, body-clear patch network (docs/fold.md#garment-runtime):
+//
+//   1. skin: the rest cage follows the joints (linear blend, skinning.h, or
+//      blended rigid motions, dual_quaternion_skinning.h), and is pushed out
+//      of the body so that the fold is made on cloth lying on it;
+//   2. fold: each fold seam (network_fold.h) at the drive its driver reads
+//      from the pose (fold_driver.h), or an explicit override;
+//   3. body: every boundary control point outside the collision proxy
+//      (body.h) by a clearance, copies of a shared point moved alike, each
+//      seam vertex with its two crossing points as one piece (the fold's
+//      layers keep their order);
+//   4. area: the cloth beyond the seams slides towards them by the amount
+//      that returns the area around the seams to rest (secant), steps 3 and
+//      5 re-run at each trial;
+//   5. connect_all (a plan made once) makes every shared edge G1;
+//   then the tessellated surface is checked against the proxy, and where a
+//   sample is nearer than the clearance the points around it are held
+//   further out and steps 3-5 run again.
+//
+// After make_garment, update_garment allocates nothing.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "gregfold/body.h"
+#include "gregfold/dual_quaternion_skinning.h"
+#include "gregfold/fold_driver.h"
+#include "gregfold/garment_builder.h"
+#include "gregfold/network.h"
+#include "gregfold/network_fold.h"
+#include "gregfold/result.h"
+#include "gregfold/skinning.h"
+#include "gregfold/sleeve.h"
+
+namespace gregfold {
+
+enum class SkinMethod : std::uint8_t {
+    linear_blend,    // skin_points: the glTF convention; joints that turn far apart shrink the points they share
+    dual_quaternion, // skin_points_dual_quaternion: rigid per point; joint matrices must be rigid
+};
+
+struct BodyConstraintDesc {
+    std::vector<Capsule> capsules; // empty: no body
+    float clearance = 0.02f;       // the cloth's thickness: boundary points and surface held this far outside (> 0)
+    int surface_samples = 6;       // per patch side, for the check against the tessellated surface (2..64)
+    int surface_iterations = 6;    // re-runs of steps 3-5 at most when the surface is too near (0..32)
+};
+
+struct GarmentSeamDesc {
+    NetworkFoldDesc fold;
+    JointAngleDriver driver;
+};
+
+struct GarmentDesc {
+    std::vector<GarmentSeamDesc> seams;
+    BodyConstraintDesc body;
+    SkinMethod skin_method = SkinMethod::linear_blend;
+    bool hold_area = true;
+};
+
+struct GarmentSeam {
+    NetworkFold fold;
+    JointAngleDriver driver;
+};
+
+// Every copy of each shared boundary point, found at creation by bitwise
+// position at rest: group g is refs[start[g] .. start[g + 1]).
+struct PointGroups {
+    std::vector<std::uint32_t> start;
+    std::vector<PointRef> refs;
+    std::vector<std::uint32_t> slot_group; // patch * 16 + grid slot (i + 4 j) -> group; kNoGroup for interior slots
+    static constexpr std::uint32_t kNoGroup = 0xffffffffu;
+
+    std::size_t size() const { return start.empty() ? 0 : start.size() - 1; }
+};
+
+// The area step's plan (docs/fold.md#area-hold), made once.
+struct AreaHoldPlan {
+    std::vector<std::uint32_t> slide_groups; // groups three or more control-point steps from a seam
+    std::vector<glm::vec3> slide_rest;       // per slide group: unit direction towards the seam, at rest
+    std::vector<std::uint32_t> held_patches; // patches with a point within three steps of a seam: their area is held
+    std::vector<std::uint32_t> free_patches; // the others
+    double rest_area = 0.0;                  // of held_patches, the 4 x 4 on 2 x 2 rule
+    double seam_length = 0.0;                // all seams, rest
+    double max_slide = 0.0;                  // half a patch across the seam
+};
+
+// How the body constraint moves the points around each fold seam, made once
+// (docs/fold.md#body-constraint): at each seam vertex V its crossing points
+// A and B move with it as one piece, so the fold's layers keep their order
+// when the body pushes the fold out; the seam's edge points between two
+// vertices follow them; every other group is pushed on its own.
+struct BodyConstraintPlan {
+    struct Cluster {
+        std::array<std::uint32_t, 3> groups; // V, A, B
+    };
+    struct Follower {
+        std::uint32_t group;
+        std::uint32_t from, to; // clusters at the seam edge's two ends
+        float t;                // share of `to`'s move: 1/3 or 2/3
+    };
+    std::vector<Cluster> clusters;
+    std::vector<Follower> followers;
+    std::vector<std::uint8_t> moved_with_fold; // per group: 1 when a cluster or a follower moves it
+};
+
+struct Garment {
+    PatchNetwork rest;    // bind pose, connected
+    PatchNetwork network; // this frame's result
+    ConnectPlan plan;
+    std::vector<PointSkin> skin; // 20 a patch, canonical order
+    SkinMethod skin_method = SkinMethod::linear_blend;
+    std::vector<GarmentSeam> seams;
+    BodyConstraintDesc body;
+    bool hold_area = true;
+    std::size_t joint_count = 0; // joint_matrices must hold at least this many (the skin, drivers and capsules name them)
+    PointGroups groups;
+    AreaHoldPlan area;
+    BodyConstraintPlan constraint;
+    double rest_total_area = 0.0;
+
+    // Per-frame buffers, sized by make_garment.
+    PatchNetwork folded;                      // skinned, pushed out, folded: where each area trial starts (patches only)
+    std::vector<DualQuaternion> joint_motions; // this frame's; their signs follow the last frame's (docs/fold.md#skinning-the-cage)
+    std::vector<PosedCapsule> posed_body;
+    std::vector<float> margins;               // group * capsules + capsule: held this much further out than the clearance
+    std::vector<glm::vec3> cluster_move;      // per cluster, this trial
+    double held_area = 0.0;                   // of area.held_patches, this trial
+    std::vector<glm::vec3> slide_direction;   // per slide group, this frame
+    SurfaceSampler sampler;                   // one patch at a time
+    std::vector<double> drives, fold_amounts; // per seam, this frame
+};
+
+// Errors name the problem: a network make_connect_plan rejects, a skin of
+// the wrong size or with non-finite or negative weights, a bad capsule or
+// clearance, a seam make_network_fold rejects, a bad driver.
+Result<Garment> make_garment(const PatchNetwork& rest, std::span<const PointSkin> skin, const GarmentDesc& desc);
+
+// The procedural sleeve as a garment: its network, its ring seam as a
+// NetworkFold (fold weights, max_fold and lift_ratio from the sleeve), a
+// two-joint skin (joint 0 the torso, joint 1 the arm; each ring's weight on
+// the arm is the sleeve's ring weight) and a driver on the arm's raise
+// (linear, 0 at 0 and 1 at 180 degrees, as the shoulder sample drives it).
+Result<Garment> garment_from_sleeve(const Sleeve& sleeve, const BodyConstraintDesc& body,
+                                    SkinMethod skin_method = SkinMethod::dual_quaternion);
+
+// The joint matrices garment_from_sleeve's skin expects for an ArmPose:
+// the torso still, the arm turned about the shoulder joint.
+std::array<glm::mat4, 2> sleeve_joint_matrices(const ArmPose& pose);
+
+struct GarmentFromBuildDesc {
+    glm::vec3 lift_side{0.0f, 1.0f, 0.0f}; // of each seam edge's patches, the one further this way lifts
+    JointAngleDriver driver;
+    BodyConstraintDesc body;
+    SkinMethod skin_method = SkinMethod::linear_blend;
+};
+
+// A built garment (garment_builder.h) with its skin and, when the mesh
+// painted one, its fold seam. Errors when the build has no skin.
+Result<Garment> garment_from_build(const GarmentBuild& build, const GarmentFromBuildDesc& desc);
+
+struct GarmentUpdateOptions {
+    std::span<const double> drive_override; // empty: the drivers; else one drive a seam (tests, tools)
+    int g1_samples = 3;                      // points an edge (ends and middle) for the G1 figure (0: not measured)
+};
+
+struct GarmentFrame {
+    double max_g1_error_degrees = 0.0;  // over every shared edge, g1_samples points each
+    double area_drift_percent = 0.0;    // whole garment, (area - rest) / rest
+    double held_area_drift_percent = 0.0; // the area step's patches, what it solves for
+    // Smallest signed distances to the proxy's surface (negative: inside), of
+    // any control point and of any surface sample the check took (patches
+    // whose control hull is clear by the clearance are not sampled).
+    double min_point_clearance = std::numeric_limits<double>::infinity();
+    double min_surface_clearance = std::numeric_limits<double>::infinity();
+    double slide = 0.0;                 // the area step's solution
+    int area_evaluations = 0;
+    int surface_iterations = 0;         // re-runs of steps 3-5
+    std::span<const double> drives;       // per seam, 0..1 (into the garment; valid until the next update)
+    std::span<const double> fold_amounts; // per seam, max_fold * drive
+};
+
+// One frame. joint_matrices: joint_count or more skinning matrices (pose x
+// inverse bind). The result is in garment.network. Errors (joint index out
+// of range, non-finite or, for dual_quaternion, non-rigid matrices, an
+// override of the wrong size) leave the network as it was.
+Result<GarmentFrame> update_garment(Garment& garment, std::span<const glm::mat4> joint_matrices,
+                                    const GarmentUpdateOptions& options = {});
+
+} // namespace gregfold

@@ -1,0 +1,361 @@
+// make_garment and the two ways to a Garment: everything found once, so
+// that update_garment (garment_update.cpp) allocates nothing.
+#include "gregfold/garment.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <limits>
+#include <map>
+#include <string>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "gregfold/measure.h"
+
+#include "garment_area.h"
+
+namespace gregfold {
+namespace {
+
+constexpr std::uint32_t kFar = std::numeric_limits<std::uint32_t>::max();
+// Control-point steps from a seam where the slide starts: the seam patches'
+// far boundaries (docs/fold.md#area-hold).
+constexpr std::uint32_t kSlideSteps = 3;
+
+bool is_boundary_slot(int slot) { return slot % 4 == 0 || slot % 4 == 3 || slot < 4 || slot >= 12; }
+
+using Key = std::array<std::uint32_t, 3>;
+Key key_of(const glm::vec3& p) {
+    Key k;
+    std::memcpy(k.data(), &p, sizeof(k));
+    return k;
+}
+
+Error bad(ErrorCode code, const std::string& what) { return Error{code, "make_garment: " + what}; }
+
+// Copies of every boundary point by bitwise position at rest (the network
+// is watertight, so shared points are bitwise equal: network_fold.cpp finds
+// its copies the same way).
+PointGroups find_point_groups(const PatchNetwork& net) {
+    PointGroups g;
+    std::map<Key, std::vector<PointRef>> copies;
+    for (std::uint32_t p = 0; p < net.patches.size(); ++p) {
+        for (int slot = 0; slot < 16; ++slot) {
+            if (is_boundary_slot(slot)) copies[key_of(net.patches[p].points[std::size_t(slot)])].push_back({p, std::uint8_t(slot)});
+        }
+    }
+    g.slot_group.assign(net.patches.size() * 16, PointGroups::kNoGroup);
+    g.start.push_back(0);
+    for (const auto& [key, refs] : copies) {
+        for (const PointRef& r : refs) {
+            g.slot_group[std::size_t(r.patch) * 16 + r.point] = std::uint32_t(g.start.size() - 1);
+            g.refs.push_back(r);
+        }
+        g.start.push_back(std::uint32_t(g.refs.size()));
+    }
+    return g;
+}
+
+// The control-point graph: groups first, then each patch's four interior
+// grid slots; neighbours along the 4 x 4 grid.
+struct PointGraph {
+    std::vector<std::vector<std::uint32_t>> next;
+    std::vector<glm::vec3> position;
+};
+
+std::uint32_t node_of(const PointGroups& g, std::uint32_t patch, int slot) {
+    const std::uint32_t group = g.slot_group[std::size_t(patch) * 16 + std::size_t(slot)];
+    if (group != PointGroups::kNoGroup) return group;
+    const int interior = (slot / 4 - 1) * 2 + (slot % 4 - 1); // slots 5, 6, 9, 10
+    return std::uint32_t(g.size() + std::size_t(patch) * 4 + std::size_t(interior));
+}
+
+PointGraph point_graph(const PatchNetwork& net, const PointGroups& g) {
+    PointGraph graph;
+    graph.next.resize(g.size() + net.patches.size() * 4);
+    graph.position.resize(graph.next.size());
+    for (std::uint32_t p = 0; p < net.patches.size(); ++p) {
+        for (int slot = 0; slot < 16; ++slot) {
+            const std::uint32_t n = node_of(g, p, slot);
+            graph.position[n] = net.patches[p].points[std::size_t(slot)];
+            if (slot % 4 < 3) {
+                const std::uint32_t m = node_of(g, p, slot + 1);
+                graph.next[n].push_back(m);
+                graph.next[m].push_back(n);
+            }
+            if (slot < 12) {
+                const std::uint32_t m = node_of(g, p, slot + 4);
+                graph.next[n].push_back(m);
+                graph.next[m].push_back(n);
+            }
+        }
+    }
+    return graph;
+}
+
+// Breadth-first steps from the seams' boundary points.
+std::vector<std::uint32_t> steps_from_seams(const PatchNetwork& net, const PointGroups& g, const PointGraph& graph,
+                                            std::span<const GarmentSeamDesc> seams) {
+    std::vector<std::uint32_t> steps(graph.next.size(), kFar);
+    std::deque<std::uint32_t> queue;
+    for (const GarmentSeamDesc& s : seams) {
+        for (std::uint32_t e : s.fold.seam) {
+            const SharedEdge& edge = net.edges[e];
+            for (int i : edge_indices(edge.ea).boundary) {
+                const std::uint32_t n = node_of(g, edge.a, i);
+                if (steps[n] == kFar) queue.push_back(n);
+                steps[n] = 0;
+            }
+        }
+    }
+    while (!queue.empty()) {
+        const std::uint32_t n = queue.front();
+        queue.pop_front();
+        for (std::uint32_t m : graph.next[n]) {
+            if (steps[m] != kFar) continue;
+            steps[m] = steps[n] + 1;
+            queue.push_back(m);
+        }
+    }
+    return steps;
+}
+
+// The area step's plan: which groups slide, towards where, and which
+// patches' area it holds (docs/fold.md#area-hold).
+AreaHoldPlan area_hold_plan(const PatchNetwork& net, const PointGroups& g, std::span<const GarmentSeamDesc> seams,
+                            std::span<const GarmentSeam> folds) {
+    AreaHoldPlan plan;
+    if (seams.empty()) {
+        for (std::uint32_t p = 0; p < net.patches.size(); ++p) plan.free_patches.push_back(p);
+        return plan;
+    }
+    const PointGraph graph = point_graph(net, g);
+    const std::vector<std::uint32_t> steps = steps_from_seams(net, g, graph, seams);
+    for (std::uint32_t group = 0; group < g.size(); ++group) {
+        if (steps[group] == kFar || steps[group] < kSlideSteps) continue;
+        glm::vec3 towards(0.0f);
+        for (std::uint32_t m : graph.next[group]) {
+            const glm::vec3 d = graph.position[m] - graph.position[group];
+            if (steps[m] + 1 == steps[group] && glm::length(d) > 0.0f) towards += glm::normalize(d);
+        }
+        if (!(glm::length(towards) > 0.0f)) continue;
+        plan.slide_groups.push_back(group);
+        plan.slide_rest.push_back(glm::normalize(towards));
+    }
+    const detail::PackedAreaRule& rule = detail::packed_area_rule();
+    for (std::uint32_t p = 0; p < net.patches.size(); ++p) {
+        std::uint32_t nearest = kFar;
+        for (int slot = 0; slot < 16; ++slot) nearest = std::min(nearest, steps[node_of(g, p, slot)]);
+        if (nearest > kSlideSteps) {
+            plan.free_patches.push_back(p);
+            continue;
+        }
+        plan.held_patches.push_back(p);
+        plan.rest_area += detail::packed_patch_area(net.patches[p], rule);
+    }
+    double across = 0.0;
+    std::size_t vertices = 0;
+    for (const GarmentSeam& s : folds) {
+        for (const NetworkFold::Vertex& v : s.fold.vertices) {
+            const PointRef a = v.a.front();
+            across += 3.0 * double(glm::length(net.patches[a.patch].points[a.point] - net.patches[v.v.patch].points[v.v.point]));
+            ++vertices;
+        }
+    }
+    for (const GarmentSeamDesc& s : seams) {
+        for (std::uint32_t e : s.fold.seam) {
+            plan.seam_length += polyline_length(boundary_curve(net.patches[net.edges[e].a], net.edges[e].ea), 8);
+        }
+    }
+    plan.max_slide = vertices ? 0.5 * across / double(vertices) : 0.0;
+    return plan;
+}
+
+// Each seam vertex's V, A and B as one cluster, and the seam edges' inner
+// points as followers of the clusters at their ends.
+BodyConstraintPlan constraint_plan(const PatchNetwork& net, const PointGroups& g, std::span<const GarmentSeamDesc> seams,
+                                   std::span<const GarmentSeam> folds) {
+    BodyConstraintPlan plan;
+    plan.moved_with_fold.assign(g.size(), 0);
+    std::vector<std::uint32_t> cluster_of(g.size(), kFar);
+    auto group = [&](const PointRef& r) { return g.slot_group[std::size_t(r.patch) * 16 + r.point]; };
+    for (const GarmentSeam& s : folds) {
+        for (const NetworkFold::Vertex& v : s.fold.vertices) {
+            const BodyConstraintPlan::Cluster c{{group(v.v), group(v.a.front()), group(v.b.front())}};
+            if (cluster_of[c.groups[0]] != kFar) continue;
+            cluster_of[c.groups[0]] = std::uint32_t(plan.clusters.size());
+            for (std::uint32_t m : c.groups) plan.moved_with_fold[m] = 1;
+            plan.clusters.push_back(c);
+        }
+    }
+    for (const GarmentSeamDesc& s : seams) {
+        for (std::uint32_t e : s.fold.seam) {
+            const SharedEdge& edge = net.edges[e];
+            const std::array<int, 4> b = edge_indices(edge.ea).boundary;
+            const std::uint32_t from = cluster_of[g.slot_group[std::size_t(edge.a) * 16 + std::size_t(b[0])]];
+            const std::uint32_t to = cluster_of[g.slot_group[std::size_t(edge.a) * 16 + std::size_t(b[3])]];
+            if (from == kFar || to == kFar) continue;
+            for (int i : {1, 2}) {
+                const std::uint32_t m = g.slot_group[std::size_t(edge.a) * 16 + std::size_t(b[std::size_t(i)])];
+                if (plan.moved_with_fold[m]) continue;
+                plan.moved_with_fold[m] = 1;
+                plan.followers.push_back({m, from, to, float(i) / 3.0f});
+            }
+        }
+    }
+    return plan;
+}
+
+Status check_skin(std::span<const PointSkin> skin, std::size_t patches, std::size_t& joint_count) {
+    if (skin.size() != patches * kPatchPoints) {
+        return bad(ErrorCode::invalid_argument, std::to_string(skin.size()) + " point skins for " + std::to_string(patches) +
+                                                    " patches (20 a patch needed)");
+    }
+    for (std::size_t i = 0; i < skin.size(); ++i) {
+        for (int k = 0; k < 4; ++k) {
+            const float w = skin[i].weights[k];
+            if (!std::isfinite(w) || w < 0.0f) {
+                return bad(ErrorCode::invalid_argument, "control point " + std::to_string(i % kPatchPoints) + " of patch " +
+                                                            std::to_string(i / kPatchPoints) + " has weight " + std::to_string(w));
+            }
+            if (w != 0.0f) joint_count = std::max(joint_count, std::size_t(skin[i].joints[k]) + 1);
+        }
+    }
+    return {};
+}
+
+Status check_body(const BodyConstraintDesc& b, std::size_t& joint_count) {
+    if (Status s = validate_capsules(b.capsules); !s) return bad(s.error().code, "body " + s.error().message);
+    if (!std::isfinite(b.clearance) || !(b.clearance > 0.0f)) {
+        return bad(ErrorCode::invalid_argument, "body clearance " + std::to_string(b.clearance) + " must be positive (a cloth thickness)");
+    }
+    if (b.surface_samples < 2 || b.surface_samples > 64) return bad(ErrorCode::invalid_argument, "body surface_samples must be in [2, 64]");
+    if (b.surface_iterations < 0 || b.surface_iterations > 32) {
+        return bad(ErrorCode::invalid_argument, "body surface_iterations must be in [0, 32]");
+    }
+    for (const Capsule& c : b.capsules) joint_count = std::max(joint_count, std::size_t(c.joint) + 1);
+    return {};
+}
+
+Result<std::vector<GarmentSeam>> make_seams(const PatchNetwork& rest, std::span<const GarmentSeamDesc> seams, std::size_t& joint_count) {
+    std::vector<GarmentSeam> out;
+    for (std::size_t i = 0; i < seams.size(); ++i) {
+        const std::string name = "seam " + std::to_string(i) + ": ";
+        if (Status s = validate_driver(seams[i].driver); !s) return bad(s.error().code, name + s.error().message);
+        Result<NetworkFold> fold = make_network_fold(rest, seams[i].fold);
+        if (!fold) return bad(fold.error().code, name + fold.error().message);
+        out.push_back({std::move(fold.value()), seams[i].driver});
+        joint_count = std::max({joint_count, std::size_t(seams[i].driver.joint) + 1, std::size_t(seams[i].driver.reference_joint) + 1});
+    }
+    return out;
+}
+
+// The per-frame buffers, sized once.
+Status size_buffers(Garment& g) {
+    g.network = g.rest;
+    g.folded.patches = g.rest.patches;
+    g.joint_motions.resize(g.joint_count);
+    g.posed_body.resize(g.body.capsules.size());
+    g.margins.assign(g.groups.size() * g.body.capsules.size(), 0.0f);
+    g.cluster_move.resize(g.constraint.clusters.size());
+    g.slide_direction.resize(g.area.slide_groups.size());
+    g.drives.assign(g.seams.size(), 0.0);
+    g.fold_amounts.assign(g.seams.size(), 0.0);
+    Result<SurfaceSampler> sampler = make_surface_sampler(1, g.body.surface_samples);
+    if (!sampler) return sampler.error();
+    g.sampler = std::move(sampler.value());
+    return {};
+}
+
+} // namespace
+
+Result<Garment> make_garment(const PatchNetwork& rest, std::span<const PointSkin> skin, const GarmentDesc& desc) {
+    Garment g;
+    if (desc.skin_method != SkinMethod::linear_blend && desc.skin_method != SkinMethod::dual_quaternion) {
+        return bad(ErrorCode::invalid_argument, "unknown skin_method");
+    }
+    Result<ConnectPlan> plan = make_connect_plan(rest);
+    if (!plan) return bad(plan.error().code, plan.error().message);
+    g.plan = std::move(plan.value());
+    g.rest = rest;
+    if (Result<ConnectReport> r = connect_all(g.rest, g.plan); !r) return bad(r.error().code, "rest: " + r.error().message);
+    if (Status s = check_skin(skin, rest.patches.size(), g.joint_count); !s) return s.error();
+    if (Status s = check_body(desc.body, g.joint_count); !s) return s.error();
+    Result<std::vector<GarmentSeam>> seams = make_seams(g.rest, desc.seams, g.joint_count);
+    if (!seams) return seams.error();
+    g.seams = std::move(seams.value());
+    g.skin.assign(skin.begin(), skin.end());
+    g.skin_method = desc.skin_method;
+    g.body = desc.body;
+    g.hold_area = desc.hold_area;
+    g.groups = find_point_groups(g.rest);
+    g.area = area_hold_plan(g.rest, g.groups, desc.seams, g.seams);
+    g.constraint = constraint_plan(g.rest, g.groups, desc.seams, g.seams);
+    const detail::PackedAreaRule& rule = detail::packed_area_rule();
+    for (const Patch& p : g.rest.patches) g.rest_total_area += detail::packed_patch_area(p, rule);
+    if (Status s = size_buffers(g); !s) return bad(s.error().code, s.error().message);
+    return g;
+}
+
+std::array<glm::mat4, 2> sleeve_joint_matrices(const ArmPose& pose) {
+    const glm::vec3 axis = glm::length(pose.rotation_axis) > 0.0f ? glm::normalize(pose.rotation_axis) : glm::vec3(0, 0, 1);
+    const glm::mat4 arm = glm::translate(glm::mat4(1.0f), pose.joint) * glm::rotate(glm::mat4(1.0f), pose.angle, axis) *
+                          glm::translate(glm::mat4(1.0f), -pose.joint);
+    return {glm::mat4(1.0f), arm};
+}
+
+Result<Garment> garment_from_sleeve(const Sleeve& s, const BodyConstraintDesc& body, SkinMethod skin_method) {
+    const SleeveDesc& d = s.desc;
+    if (!d.seam_correction) return Error{ErrorCode::unsupported, "garment_from_sleeve: a fold seam always tucks (seam_correction off)"};
+    GarmentDesc desc;
+    desc.body = body;
+    desc.skin_method = skin_method;
+    GarmentSeamDesc seam;
+    // The ring seam: row fold_row - 1's v1 edges (tests/test_network_fold.cpp's ring_seam).
+    for (std::uint32_t i = 0; i < s.network.edges.size(); ++i) {
+        const SharedEdge& e = s.network.edges[i];
+        if (e.ea == Edge::v1 && int(e.a) / d.around == d.fold_row - 1) seam.fold.seam.push_back(i);
+    }
+    seam.fold.lift_side = -d.axis; // the row towards the shoulder lifts
+    const int ring = 3 * d.fold_row;
+    for (int v = 0; v < d.around; ++v) {
+        seam.fold.weights.push_back({s.rest[std::size_t(ring * s.columns + 3 * v)], s.fold_weight[std::size_t(v)]});
+    }
+    seam.fold.max_fold = d.max_fold;
+    seam.fold.lift_ratio = d.lift_ratio;
+    seam.driver.bone = d.axis;
+    seam.driver.reference = d.axis;
+    desc.seams.push_back(seam);
+    // Two joints: point (i, j) of row q lies on lattice ring 3q + j.
+    std::vector<PointSkin> skin(s.network.patches.size() * kPatchPoints);
+    for (std::size_t p = 0; p < s.network.patches.size(); ++p) {
+        const int row = int(p) / d.around;
+        for (int k = 0; k < kPatchPoints; ++k) {
+            const int j = k < 16 ? k / 4 : (k - 16) / 2 + 1;
+            const float w = s.ring_weight[std::size_t(3 * row + j)];
+            skin[p * kPatchPoints + std::size_t(k)] = PointSkin{glm::uvec4(0, 1, 0, 0), glm::vec4(1.0f - w, w, 0.0f, 0.0f)};
+        }
+    }
+    return make_garment(s.network, skin, desc);
+}
+
+Result<Garment> garment_from_build(const GarmentBuild& build, const GarmentFromBuildDesc& d) {
+    if (build.skin.empty()) {
+        return Error{ErrorCode::invalid_argument, "garment_from_build: the build has no skin (the mesh had no joints and weights)"};
+    }
+    GarmentDesc desc;
+    desc.body = d.body;
+    desc.skin_method = d.skin_method;
+    if (!build.fold.seam.empty()) {
+        GarmentSeamDesc seam{build.fold, d.driver};
+        seam.fold.lift_side = d.lift_side;
+        desc.seams.push_back(std::move(seam));
+    }
+    return make_garment(build.network, build.skin, desc);
+}
+
+} // namespace gregfold

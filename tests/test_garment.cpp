@@ -1,0 +1,413 @@
+// The garment runtime (docs/fold.md#garment-runtime): the shoulder sample's
+// sleeve worn on an arm capsule and a shoulder sphere, driven only by joint
+// matrices, over the whole motion; and a garment built from a mesh.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <gregfold/garment.h>
+#include <gregfold/measure.h>
+
+#include "geometry_util.h"
+
+using namespace gregfold;
+
+namespace {
+
+constexpr float kArmRadius = 0.72f; // the shoulder sample's arm (samples/shoulder/scene.h)
+
+// The sample's arm and shoulder about the sleeve's joint (the origin): the
+// upper arm a capsule on the arm joint, the shoulder ball a sphere on the torso.
+BodyConstraintDesc arm_and_shoulder() {
+    BodyConstraintDesc b;
+    b.capsules.push_back({1, {0.0f, 0.0f, 0.0f}, {0.0f, -4.4f, 0.0f}, kArmRadius});
+    b.capsules.push_back({0, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, 0.8f});
+    return b;
+}
+
+Garment sleeve_garment(const BodyConstraintDesc& body = arm_and_shoulder()) {
+    Result<Garment> g = garment_from_sleeve(make_sleeve(SleeveDesc{}).value(), body);
+    EXPECT_TRUE(g) << g.error().message;
+    return std::move(g.value());
+}
+
+ArmPose raised(double degrees) {
+    ArmPose p;
+    p.angle = float(degrees * std::numbers::pi / 180.0);
+    return p;
+}
+
+// Raise angles over the motion: up to 180 and back, 37 frames.
+std::vector<double> motion() {
+    std::vector<double> angles;
+    for (int f = 0; f <= 36; ++f) angles.push_back(90.0 * (1.0 - std::cos(2.0 * std::numbers::pi * f / 36.0)));
+    return angles;
+}
+
+double total_area(const PatchNetwork& net) {
+    double a = 0.0;
+    for (const Patch& p : net.patches) a += patch_area(p);
+    return a;
+}
+
+// The worst penetration over the motion, on every patch's 17 x 17 grid
+// (level 16); nearest: the smallest distance of a sample to the proxy.
+double worst_penetration_over_the_motion(Garment& g, double* worst_at = nullptr, double* nearest = nullptr) {
+    double worst = 0.0;
+    for (double deg : motion()) {
+        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(deg));
+        EXPECT_TRUE(update_garment(g, joints));
+        const Penetration pen = measure_penetration(g.network.patches, g.posed_body, 17).value();
+        if (pen.worst_percent > worst && worst_at) *worst_at = deg;
+        if (nearest) *nearest = std::min(*nearest, pen.min_clearance);
+        worst = std::max(worst, pen.worst_percent);
+    }
+    return worst;
+}
+
+// A tube like the sleeve as a triangle mesh (quads written as two
+// triangles), skinned to a torso and an arm joint, its fold ring painted.
+TriangleMesh tube_mesh(int around, int rings) {
+    TriangleMesh m;
+    for (int r = 0; r < rings; ++r) {
+        const float along = 4.2f * float(r) / float(rings - 1);
+        const float x = std::clamp(along / 2.8f, 0.0f, 1.0f);
+        const float w = 0.75f + 0.25f * x * x * (3.0f - 2.0f * x);
+        for (int k = 0; k < around; ++k) {
+            const float a = 2.0f * std::numbers::pi_v<float> * float(k) / float(around);
+            m.positions.push_back({1.05f * std::cos(a), -0.3f - along, 1.05f * std::sin(a)});
+            m.joints.push_back({0, 1, 0, 0});
+            m.weights.push_back({1.0f - w, w, 0.0f, 0.0f});
+            m.fold.push_back(r == rings / 3 ? std::max(0.05f, std::pow(0.5f * (1.0f + std::cos(a)), 2.0f)) : 0.0f);
+        }
+    }
+    for (int r = 0; r + 1 < rings; ++r) {
+        for (int k = 0; k < around; ++k) {
+            const auto at = [&](int rr, int kk) { return std::uint32_t(rr * around + (kk % around)); };
+            m.indices.insert(m.indices.end(), {at(r, k), at(r, k + 1), at(r + 1, k + 1), at(r, k), at(r + 1, k + 1), at(r + 1, k)});
+        }
+    }
+    return m;
+}
+
+} // namespace
+
+TEST(Garment, SleeveGarmentHasTheSleevesSeamSkinAndDriver) {
+    const Garment g = sleeve_garment();
+    ASSERT_EQ(g.seams.size(), 1u);
+    EXPECT_EQ(g.seams[0].fold.vertices.size(), 8u) << "the ring seam";
+    float heaviest = 0.0f, lightest = 1.0f;
+    for (const NetworkFold::Vertex& v : g.seams[0].fold.vertices) {
+        heaviest = std::max(heaviest, v.weight);
+        lightest = std::min(lightest, v.weight);
+    }
+    EXPECT_EQ(heaviest, 1.0f) << "the sleeve's fold weights: all on the lateral side";
+    EXPECT_LT(lightest, 1e-6f) << "none on the medial side";
+    EXPECT_EQ(g.joint_count, 2u) << "torso and arm";
+    EXPECT_EQ(g.network.patches.size(), 24u);
+    EXPECT_EQ(g.constraint.clusters.size(), 8u) << "one V, A, B cluster a seam vertex";
+    EXPECT_EQ(g.area.held_patches.size(), 24u) << "every row is within three steps of the seam";
+}
+
+TEST(Garment, AtRestItIsTheRestNetwork) {
+    Garment g = sleeve_garment();
+    Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(0)));
+    ASSERT_TRUE(f) << f.error().message;
+    EXPECT_EQ(f.value().drives[0], 0.0);
+    EXPECT_EQ(f.value().surface_iterations, 0);
+    float worst = 0.0f;
+    for (std::size_t p = 0; p < g.rest.patches.size(); ++p) {
+        for (int k = 0; k < kPatchPoints; ++k) {
+            worst = std::max(worst, glm::length(g.network.patches[p].points[std::size_t(k)] - g.rest.patches[p].points[std::size_t(k)]));
+        }
+    }
+    EXPECT_LT(worst, 1e-5f);
+}
+
+TEST(Garment, TessellatedClothStaysOutsideTheBodyOverTheMotion) {
+    Garment g = sleeve_garment();
+    double at = 0.0, nearest = 1e9;
+    const double worst = worst_penetration_over_the_motion(g, &at, &nearest);
+    EXPECT_LE(worst, 0.5) << "% of the arm's radius, at " << at << " degrees";
+    std::printf("  worst penetration over the motion (level 16): %.4f%% of the arm's radius; nearest sample %.4f outside "
+                "(clearance %.3f)\n",
+                worst, nearest, double(g.body.clearance));
+}
+
+TEST(Garment, ControlPointsAloneWouldLeaveTheSurfaceInTheArm) {
+    // The constraint on the control points only (no surface iterations): the
+    // surface between them sags into the arm where the cloth wraps it, as
+    // Body.ControlPointsOutsideDoNotKeepTheSurfaceOutside predicts.
+    BodyConstraintDesc points_only = arm_and_shoulder();
+    points_only.surface_iterations = 0;
+    Garment g = sleeve_garment(points_only);
+    const double worst = worst_penetration_over_the_motion(g);
+    EXPECT_GT(worst, 0.5);
+    // And with no body at all, the sleeve's lagging cloth lies deep in the arm.
+    Garment bare = sleeve_garment(BodyConstraintDesc{});
+    double deepest = 0.0;
+    std::vector<PosedCapsule> arm(2);
+    for (double deg : motion()) {
+        ASSERT_TRUE(update_garment(bare, sleeve_joint_matrices(raised(deg))));
+        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(deg));
+        ASSERT_TRUE(pose_capsules(arm_and_shoulder().capsules, joints, arm));
+        deepest = std::max(deepest, measure_penetration(bare.network.patches, arm, 17).value().worst_percent);
+    }
+    EXPECT_GT(deepest, 20.0);
+    std::printf("  worst penetration: control points only %.2f%%, no body %.1f%% of the arm's radius\n", worst, deepest);
+}
+
+TEST(Garment, EveryEdgeIsG1AtEveryFrame) {
+    Garment g = sleeve_garment();
+    double worst = 0.0;
+    for (double deg : motion()) {
+        ASSERT_TRUE(update_garment(g, sleeve_joint_matrices(raised(deg))));
+        worst = std::max(worst, max_g1_error_degrees(g.network).value());
+        EXPECT_TRUE(validate(g.network)) << "watertight at " << deg << " degrees";
+    }
+    EXPECT_LT(worst, 0.01);
+    std::printf("  max G1 error over the motion (%zu edges): %.2e degrees\n", g.network.edges.size(), worst);
+}
+
+TEST(Garment, AreaStaysWithinHalfAPercentOfRest) {
+    Garment g = sleeve_garment();
+    const double rest = total_area(g.rest);
+    double worst = 0.0;
+    for (double deg : motion()) {
+        Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(deg)));
+        ASSERT_TRUE(f);
+        const double drift = 100.0 * (total_area(g.network) - rest) / rest;
+        EXPECT_NEAR(f.value().area_drift_percent, drift, 0.05) << "the reported drift, at " << deg << " degrees";
+        worst = std::max(worst, std::abs(drift));
+    }
+    EXPECT_LT(worst, 0.5);
+    std::printf("  max area drift over the motion: %.3f%% of rest\n", worst);
+}
+
+TEST(Garment, TuckedClothNeverPokesThroughTheClothAbove) {
+    Garment g = sleeve_garment();
+    std::size_t worst = 0;
+    for (double deg : motion()) {
+        ASSERT_TRUE(update_garment(g, sleeve_joint_matrices(raised(deg))));
+        const std::size_t crossings = test::count_crossings(test::tessellate(g.network, 16), 1e-4f);
+        EXPECT_EQ(crossings, 0u) << "at " << deg << " degrees";
+        worst = std::max(worst, crossings);
+    }
+    std::printf("  crossing triangle pairs at worst (level 16): %zu\n", worst);
+}
+
+TEST(Garment, FoldStillTucksUnderOnTheBody) {
+    // The lateral cross-section at 180 degrees, as Sleeve.CrossSectionTucksUnderOnTheLateralSide,
+    // reached by raising the arm (at a half turn the skin's way round is the way it came).
+    Garment g = sleeve_garment();
+    for (double deg : motion()) {
+        ASSERT_TRUE(update_garment(g, sleeve_joint_matrices(raised(deg))));
+        if (deg == 180.0) break;
+    }
+    const glm::vec3 down_the_arm(0.0f, 1.0f, 0.0f);
+    const Patch& lifted = g.network.patches[0];
+    const Patch& tucked = g.network.patches[8];
+    float peak = -1e9f, trough = 1e9f;
+    for (int i = 0; i <= 200; ++i) {
+        const float t = float(i) / 200.0f;
+        peak = std::max(peak, glm::dot(evaluate(lifted, 0.0f, t).position, down_the_arm));
+        trough = std::min(trough, glm::dot(evaluate(tucked, 0.0f, t).position, down_the_arm));
+    }
+    const float row = 4.2f / 3.0f;
+    EXPECT_GT(peak - trough, 0.05f * row) << "backtrack over 5% of a row";
+    std::printf("  lateral cross-section at 180 deg on the body: backtrack %.3f (%.1f%% of a row)\n", peak - trough,
+                100.0f * (peak - trough) / row);
+}
+
+TEST(Garment, DriveReadFromJointMatricesIsTheCurveOfTheRaise) {
+    Garment g = sleeve_garment();
+    JointAngleDriver eased = g.seams[0].driver;
+    eased.curve = DriveCurve::smoothstep;
+    eased.angle_from = float(std::numbers::pi / 6.0);
+    eased.angle_to = float(5.0 * std::numbers::pi / 6.0);
+    // The whole body turned (the torso's reference turns with it): only the
+    // arm's raise relative to the torso counts.
+    const glm::mat4 turn = glm::rotate(glm::mat4(1.0f), 0.7f, glm::normalize(glm::vec3(0.3f, 1.0f, 0.2f)));
+    for (double deg = 0.0; deg <= 180.0; deg += 7.5) {
+        const std::array<glm::mat4, 2> still = sleeve_joint_matrices(raised(deg));
+        const std::array<glm::mat4, 2> turned{turn * still[0], turn * still[1]};
+        const double x = std::clamp((deg - 30.0) / 120.0, 0.0, 1.0);
+        EXPECT_NEAR(drive_from_pose(g.seams[0].driver, turned).value(), deg / 180.0, 1e-5) << deg;
+        EXPECT_NEAR(drive_from_pose(eased, turned).value(), x * x * (3.0 - 2.0 * x), 1e-5) << deg;
+        Result<GarmentFrame> f = update_garment(g, still);
+        ASSERT_TRUE(f);
+        EXPECT_NEAR(f.value().drives[0], deg / 180.0, 1e-5);
+        EXPECT_NEAR(f.value().fold_amounts[0], 2.0 * deg / 180.0, 2e-5) << "max_fold * drive";
+    }
+}
+
+TEST(Garment, DriveOverrideReplacesTheDriver) {
+    Garment g = sleeve_garment();
+    const double drive = 0.3;
+    GarmentUpdateOptions o;
+    o.drive_override = std::span(&drive, 1);
+    Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(150)), o);
+    ASSERT_TRUE(f);
+    EXPECT_EQ(f.value().drives[0], 0.3);
+}
+
+TEST(Garment, ReportsItsFiguresEachFrame) {
+    Garment g = sleeve_garment();
+    Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(160)));
+    ASSERT_TRUE(f);
+    const GarmentFrame& r = f.value();
+    EXPECT_GT(r.max_g1_error_degrees, 0.0);
+    EXPECT_LE(r.max_g1_error_degrees, max_g1_error_degrees(g.network).value() + 1e-9) << "fewer points an edge";
+    EXPECT_LT(std::abs(r.held_area_drift_percent), 0.01);
+    EXPECT_GE(r.min_surface_clearance, 0.5 * double(g.body.clearance));
+    EXPECT_GT(r.slide, 0.0) << "the fold takes cloth: the rest slides towards the seam";
+    EXPECT_LT(r.min_point_clearance, r.min_surface_clearance) << "twins fall inside where the cloth wraps the arm";
+    std::printf("  at 160 deg: G1 %.1e deg, area %.3f%%, held %.4f%%, clearance points %.3f surface %.4f, %d area trials, "
+                "%d surface re-runs\n",
+                r.max_g1_error_degrees, r.area_drift_percent, r.held_area_drift_percent, r.min_point_clearance,
+                r.min_surface_clearance, r.area_evaluations, r.surface_iterations);
+}
+
+TEST(Garment, JointIndexPastTheMatricesIsAnErrorNamingIt) {
+    Garment g = sleeve_garment();
+    const std::vector<glm::mat4> one(1, glm::mat4(1.0f));
+    Result<GarmentFrame> f = update_garment(g, one);
+    ASSERT_FALSE(f);
+    EXPECT_NE(f.error().message.find("capsule 0 names joint 1"), std::string::npos) << f.error().message;
+    EXPECT_NE(f.error().message.find("1 joint matrices"), std::string::npos) << f.error().message;
+}
+
+TEST(Garment, NonFiniteJointMatrixIsAnErrorNamingIt) {
+    Garment g = sleeve_garment();
+    std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(40));
+    joints[1][3][1] = std::nanf("");
+    const PatchNetwork before = g.network;
+    Result<GarmentFrame> f = update_garment(g, joints);
+    ASSERT_FALSE(f);
+    EXPECT_EQ(f.error().code, ErrorCode::non_finite);
+    EXPECT_NE(f.error().message.find("joint_matrices[1]"), std::string::npos) << f.error().message;
+    EXPECT_EQ(std::memcmp(before.patches.data(), g.network.patches.data(), before.patches.size() * sizeof(Patch)), 0)
+        << "the network is as it was";
+}
+
+TEST(Garment, ScaledJointMatrixIsAnErrorForDualQuaternionSkinning) {
+    Garment g = sleeve_garment();
+    std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(40));
+    joints[1] = glm::scale(joints[1], glm::vec3(1.5f));
+    Result<GarmentFrame> f = update_garment(g, joints);
+    ASSERT_FALSE(f);
+    EXPECT_NE(f.error().message.find("joint_matrices[1] has a scaled column"), std::string::npos) << f.error().message;
+}
+
+TEST(Garment, BadCapsuleIsAnErrorNamingIt) {
+    BodyConstraintDesc body = arm_and_shoulder();
+    body.capsules[1].radius = -0.8f;
+    Result<Garment> g = garment_from_sleeve(make_sleeve(SleeveDesc{}).value(), body);
+    ASSERT_FALSE(g);
+    EXPECT_NE(g.error().message.find("capsule 1"), std::string::npos) << g.error().message;
+    body = arm_and_shoulder();
+    body.capsules[0].b.y = std::numeric_limits<float>::infinity();
+    g = garment_from_sleeve(make_sleeve(SleeveDesc{}).value(), body);
+    ASSERT_FALSE(g);
+    EXPECT_NE(g.error().message.find("capsule 0: an end point is not finite"), std::string::npos) << g.error().message;
+    body = arm_and_shoulder();
+    body.clearance = 0.0f;
+    g = garment_from_sleeve(make_sleeve(SleeveDesc{}).value(), body);
+    ASSERT_FALSE(g);
+    EXPECT_NE(g.error().message.find("clearance"), std::string::npos) << g.error().message;
+}
+
+TEST(Garment, DriveOverrideOfTheWrongSizeIsAnError) {
+    Garment g = sleeve_garment();
+    const std::array<double, 2> drives{0.1, 0.2};
+    GarmentUpdateOptions o;
+    o.drive_override = drives;
+    Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(10)), o);
+    ASSERT_FALSE(f);
+    EXPECT_NE(f.error().message.find("2 drive overrides for 1 seams"), std::string::npos) << f.error().message;
+}
+
+TEST(Garment, BuiltGarmentFollowsItsSkinFoldsAndStaysOutOfTheBody) {
+    Result<GarmentBuild> built = build_garment(tube_mesh(8, 10));
+    ASSERT_TRUE(built) << built.error().message;
+    GarmentFromBuildDesc d;
+    d.body = arm_and_shoulder();
+    d.skin_method = SkinMethod::dual_quaternion;
+    Result<Garment> made = garment_from_build(built.value(), d);
+    ASSERT_TRUE(made) << made.error().message;
+    Garment& g = made.value();
+    ASSERT_EQ(g.seams.size(), 1u);
+    EXPECT_EQ(g.seams[0].fold.vertices.size(), 8u);
+    double worst_g1 = 0.0, worst_pen = 0.0, worst_held = 0.0;
+    for (double deg : motion()) {
+        Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(deg)));
+        ASSERT_TRUE(f) << f.error().message;
+        EXPECT_NEAR(f.value().drives[0], deg / 180.0, 1e-5);
+        EXPECT_TRUE(validate(g.network));
+        worst_g1 = std::max(worst_g1, max_g1_error_degrees(g.network).value());
+        worst_pen = std::max(worst_pen, measure_penetration(g.network.patches, g.posed_body, 17).value().worst_percent);
+        worst_held = std::max(worst_held, std::abs(f.value().held_area_drift_percent));
+    }
+    EXPECT_LT(worst_g1, 0.01);
+    EXPECT_LE(worst_pen, 0.5);
+    EXPECT_LT(worst_held, 0.5);
+    // At 180 degrees the arm's end of the tube has turned up with the arm.
+    ASSERT_TRUE(update_garment(g, sleeve_joint_matrices(raised(180))));
+    float top = -1e9f;
+    for (const Patch& p : g.network.patches) top = std::max(top, p.at(0, 0).y);
+    EXPECT_GT(top, 3.0f) << "the cuff rose above the shoulder";
+    std::printf("  built tube (%zu patches): G1 %.1e deg, penetration %.3f%%, held area drift %.4f%%\n", g.network.patches.size(),
+                worst_g1, worst_pen, worst_held);
+}
+
+TEST(Garment, BuildWithoutASkinIsAnError) {
+    TriangleMesh mesh = tube_mesh(8, 4);
+    mesh.joints.clear();
+    mesh.weights.clear();
+    Result<Garment> g = garment_from_build(build_garment(mesh).value(), GarmentFromBuildDesc{});
+    ASSERT_FALSE(g);
+    EXPECT_NE(g.error().message.find("no skin"), std::string::npos) << g.error().message;
+}
+
+TEST(DualQuaternionSkinning, ARingBetweenTwoJointsKeepsItsSize) {
+    // The sleeve's shoulder-end ring (3/4 on the arm) at a 180-degree raise:
+    // linear blending halves it across, blended rigid motions keep it.
+    const Sleeve s = make_sleeve(SleeveDesc{}).value();
+    const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(180));
+    std::array<DualQuaternion, 2> motions;
+    ASSERT_TRUE(to_dual_quaternions(joints, motions));
+    const PointSkin skin{glm::uvec4(0, 1, 0, 0), glm::vec4(0.25f, 0.75f, 0.0f, 0.0f)};
+    const glm::vec3 centre = s.desc.top_center, lateral = centre + s.desc.radius * s.desc.lateral;
+    const glm::vec3 medial = centre - s.desc.radius * s.desc.lateral;
+    const float rigid = glm::length(transform_point(blend(skin, motions), lateral) - transform_point(blend(skin, motions), medial));
+    const auto linear = [&](const glm::vec3& p) {
+        return glm::vec3(0.25f * (joints[0] * glm::vec4(p, 1)) + 0.75f * (joints[1] * glm::vec4(p, 1)));
+    };
+    EXPECT_NEAR(rigid, 2.0f * s.desc.radius, 1e-4f);
+    EXPECT_NEAR(glm::length(linear(lateral) - linear(medial)), s.desc.radius, 1e-4f) << "linear blend: half";
+}
+
+TEST(DualQuaternionSkinning, APointKeepsTurningPastAHalfTurnWithThePreviousSign) {
+    // Between the torso and the arm, a point 3/4 on the arm turns the same way
+    // at 179.9 and 180.1 degrees when each frame's signs follow the last's.
+    const PointSkin skin{glm::uvec4(0, 1, 0, 0), glm::vec4(0.25f, 0.75f, 0.0f, 0.0f)};
+    std::array<DualQuaternion, 2> motions;
+    glm::vec3 previous(0.0f);
+    for (double deg = 170.0; deg <= 190.0; deg += 0.1) {
+        ASSERT_TRUE(to_dual_quaternions(sleeve_joint_matrices(raised(deg)), motions, QuaternionSign::near_previous));
+        const glm::vec3 p = transform_point(blend(skin, motions), {0.0f, -1.0f, 0.0f});
+        if (deg > 170.0) {
+            EXPECT_LT(glm::length(p - previous), 0.01f) << deg;
+        }
+        previous = p;
+    }
+}
