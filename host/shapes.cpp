@@ -36,6 +36,12 @@ MeshData make_capsule(const glm::vec3& a, const glm::vec3& b, float radius, int 
     return m;
 }
 
+MeshData make_sphere(const glm::vec3& centre, float radius, int segments, int rings) {
+    // Two hemispheres a hair apart: make_capsule's rows, with a direction to build them on.
+    const glm::vec3 half{0.0f, 1e-4f * radius, 0.0f};
+    return make_capsule(centre - half, centre + half, radius, segments, rings);
+}
+
 void append(MeshData& into, const MeshData& more) {
     const std::uint32_t base = std::uint32_t(into.vertices.size());
     into.vertices.insert(into.vertices.end(), more.vertices.begin(), more.vertices.end());

@@ -18,6 +18,10 @@ struct MeshData {
 // around and `rings` per hemisphere; counter-clockwise seen from outside.
 MeshData make_capsule(const glm::vec3& a, const glm::vec3& b, float radius, int segments = 32, int rings = 8);
 
+// A sphere of `radius` about `centre`: a capsule whose axis has no length,
+// its poles on the y axis (make_capsule needs a direction from a to b).
+MeshData make_sphere(const glm::vec3& centre, float radius, int segments = 32, int rings = 12);
+
 // Appends `more` to `into`, offsetting its indices.
 void append(MeshData& into, const MeshData& more);
 

@@ -1,21 +1,25 @@
 // shoulder: the sample shoulder scene, headless by default.
 //
-// A stylised torso and arm, drawn by the sample itself as ordinary meshes
-// (the way a host engine draws its own geometry), wearing a sleeve of 8 x 3
-// Gregory patches drawn by gregfold::vulkan. The arm rises and falls; the
-// sleeve follows it (its control points rotate with the shoulder joint) and
-// the raise angle (0..180 degrees) drives the fold along the ring seam near
-// the shoulder: the upper row lifts and overhangs, the row below tucks in
-// under it, deepest on the outer side of the arm (gregfold/sleeve.h).
+// A figure of anime proportions, drawn by the sample itself as ordinary
+// meshes (the way a host engine draws its own geometry), its right arm
+// wearing a sleeve of 8 x 3 Gregory patches drawn by gregfold::vulkan. The
+// arm rises and falls; the sleeve is the core's garment runtime
+// (gregfold/garment.h): the sample hands it the arm's two joint matrices a
+// frame, and it skins the cage, folds the ring seam near the shoulder by the
+// raise (the upper row lifts and overhangs, the row below tucks in under it,
+// deepest on the outer side of the arm), keeps the cloth outside the body's
+// capsules (the drawn ones), holds the area and reconnects every edge G1.
 //
 //   shoulder [--out DIR] [--frames N] [--size WxH] [--write-every N] [--dump-patches DIR] [--garment FILE]
 //   shoulder --window [--exit-after N] [--validate]      (see window.cpp)
 //
 // Writes DIR/frames/frame_NNN.png, DIR/contact_sheet.png (the fold forming
-// over the motion, the seed's fig. 5.1 as one picture), DIR/seam_correction.png
-// (the seed's two-patch seam without and with the correction, figs. 5.2 /
-// 5.3) and prints per frame: max G1 error (deg), area drift (%), CPU update
-// time (us), frame time (ms).
+// over the motion, the seed's fig. 5.1, and seen along the seam, fig. 2.3),
+// DIR/closeup_sheet.png (the shoulder at 0, 90, 135, 180 degrees),
+// DIR/seam_correction.png (the seed's two-patch seam without and with the
+// correction, figs. 5.2 / 5.3) and prints per frame: max G1 error (deg), area
+// drift (%), the nearest control point and surface sample to the body, the
+// surface's penetration (%), CPU update time (us), frame time (ms).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,6 +28,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -31,7 +36,9 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include <gregfold/body.h>
 #include <gregfold/fold.h>
+#include <gregfold/garment.h>
 #include <gregfold/measure.h>
 #include <gregfold/network.h>
 #include <gregfold/network_json.h>
@@ -156,7 +163,8 @@ struct Gpu {
     vulkan::Renderer* renderer = nullptr;
     vulkan::PatchBuffer* cages = nullptr;
     headless::MeshRenderer host;
-    headless::Mesh body;
+    headless::Mesh body;   // the skin-coloured parts, rewritten for each pose
+    headless::Mesh bodice; // on the torso joint: made once
     std::uint64_t frame_index = 0; // one a picture: the cages' frame slot
     headless::Image picture;       // the motion's frames, read back into one image (no allocation a frame)
 };
@@ -187,6 +195,10 @@ Status create_gpu(Gpu& g, const Options& opt) {
     Result<headless::Mesh> body_gpu = headless::create_mesh(d, body.vertices, body.indices);
     if (!body_gpu) return body_gpu.error();
     g.body = body_gpu.value();
+    const headless::MeshData bodice = bodice_mesh();
+    Result<headless::Mesh> bodice_gpu = headless::create_mesh(d, bodice.vertices, bodice.indices);
+    if (!bodice_gpu) return bodice_gpu.error();
+    g.bodice = bodice_gpu.value();
     return {};
 }
 
@@ -194,6 +206,7 @@ void destroy_gpu(Gpu& g) {
     if (!g.device) return;
     headless::Device& d = *g.device;
     headless::destroy_mesh(d, g.body);
+    headless::destroy_mesh(d, g.bodice);
     headless::destroy_mesh_renderer(d, g.host);
     vulkan::destroy_patch_buffer(d.context(), g.cages);
     vulkan::destroy_renderer(g.renderer);
@@ -206,11 +219,30 @@ void destroy_gpu(Gpu& g) {
 struct View {
     glm::vec3 eye, look;
     vulkan::Shading shading = vulkan::Shading::cel;
+    float fov_deg = 28.0f; // long lens: little perspective distortion of the body's proportions
+    bool body = true;      // false: the cloth alone (the seed's two patches)
 };
-const View kFrontView{{5.0f, 1.0f, 15.0f}, {5.0f, -0.8f, -1.5f}};            // the motion's frames
-const View kCloseView{kShoulderJoint + glm::vec3(1.6f, 1.8f, 11.5f),           // the contact sheet
-                      kShoulderJoint + glm::vec3(1.6f, 0.4f, 0.0f)};
-const View kSeamView{{4.6f, 4.2f, 3.5f}, {3.2f, 0.0f, -1.5f}};               // the seed's two patches
+
+// A camera `distance` from `look`, turned `azimuth` degrees from the front
+// (+z) towards the arm's side (+x) and raised `elevation` degrees.
+View orbit_view(const glm::vec3& look, float distance, float azimuth, float elevation) {
+    const float az = glm::radians(azimuth), el = glm::radians(elevation);
+    return View{look + distance * glm::vec3(std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el)), look};
+}
+
+// The motion's frames and the contact sheet: three-quarter from the front
+// and the body's other side (so the fold, deepest on the arm's outer side,
+// which faces up and then towards the head as the arm rises, faces the
+// camera where it is largest), a little above the shoulder, one camera for
+// every raise. The sleeve sweeps a half disc of radius 5.6 about the joint
+// (down, out, up); 24.5 units at 28 degrees frame about 12 units top to
+// bottom about the joint, so no raise crops it; the head stays in view.
+const View kThreeQuarterView = orbit_view(kShoulderJoint + glm::vec3(0.6f, -0.5f, 0.0f), 24.5f, -28.0f, 12.0f);
+// Along the seam where the fold is deepest (the lateral side, whose ring
+// tangent is the z axis): straight from the front, so the lateral
+// silhouette is the fold's cross-section, the seed's fig. 2.3.
+const View kSideView = orbit_view(kShoulderJoint + glm::vec3(0.8f, -0.5f, 0.0f), 25.5f, 0.0f, 0.0f);
+const View kSeamView{{4.6f, 4.2f, 3.5f}, {3.2f, 0.0f, -1.5f}, vulkan::Shading::cel, 40.0f, false}; // the seed's two patches
 
 // Renders one picture of the scene into `out`; returns the frame time in ms.
 Result<double> render_picture(Gpu& g, const PatchNetwork& net, double raise_deg, const View& view, headless::Image& out) {
@@ -218,12 +250,14 @@ Result<double> render_picture(Gpu& g, const PatchNetwork& net, double raise_deg,
     headless::Target& t = *g.target;
     headless::update_mesh(g.body, body_mesh(raise_deg).vertices);
     HOST_TRY(vulkan::upload(*g.cages, g.frame_index, net.patches));
-    vulkan::DrawSettings s = view_settings(view.eye, view.look, t.width, t.height);
+    vulkan::DrawSettings s = view_settings(view.eye, view.look, t.width, t.height, view.fov_deg);
     s.tess_level = 24.0f;
     s.shading = view.shading;
     s.outline = view.shading == vulkan::Shading::cel; // ink lines on silhouettes and the fold's lip
     const Status ok = headless::render(*g.device, t, kBackground, [&](VkCommandBuffer cmd) -> Status {
-        return draw_scene(cmd, g.host, g.body, *g.renderer, *g.cages, g.frame_index, s);
+        if (view.body) return draw_scene(cmd, g.host, g.body, g.bodice, *g.renderer, *g.cages, g.frame_index, s);
+        Result<vulkan::DrawStats> drawn = vulkan::record_draw(*g.renderer, cmd, *g.cages, g.frame_index, s);
+        return drawn ? Status{} : Status{drawn.error()};
     });
     ++g.frame_index;
     if (!ok) return Error{ok.error().code, "render failed: " + ok.error().message, ok.error().api_result};
@@ -265,12 +299,17 @@ Result<ImportedGarment> import_garment(const std::filesystem::path& path) {
     return g;
 }
 
-// The garment the arm wears: the built-in sleeve, or one imported from glTF.
+// The garment the arm wears: the built-in sleeve through the core's garment
+// runtime (skin, fold driven by the raise, body proxy, area hold,
+// reconnection), or one imported from glTF.
 struct WornGarment {
-    Sleeve sleeve;
+    Garment sleeve;
     ImportedGarment imported;
     bool use_import = false;
     double rest_area = 0.0;
+    std::vector<Capsule> proxy;      // body_proxy(), for the figures of either garment
+    std::vector<PosedCapsule> posed; // this frame's
+    SurfaceSampler sampler;          // level 16: 17 x 17 samples a patch
 
     PatchNetwork& network() { return use_import ? imported.network : sleeve.network; }
 };
@@ -278,37 +317,79 @@ struct WornGarment {
 Status set_up_garment(const Options& opt, WornGarment& g) {
     Result<Sleeve> made = make_sleeve(sleeve_desc());
     if (!made) return made.error();
-    g.sleeve = std::move(made.value());
+    const BodyConstraintDesc body = body_proxy();
+    Result<Garment> garment = garment_from_sleeve(made.value(), body);
+    if (!garment) return garment.error();
+    g.sleeve = std::move(garment.value());
     g.use_import = !opt.garment.empty();
     if (g.use_import) {
         Result<ImportedGarment> imported = import_garment(opt.garment);
         if (!imported) return imported.error();
         g.imported = std::move(imported.value());
     }
-    g.rest_area = total_area(g.use_import ? g.imported.rest : g.sleeve.network);
+    g.rest_area = total_area(g.use_import ? g.imported.rest : g.sleeve.rest);
+    g.proxy = body.capsules;
+    g.posed.resize(g.proxy.size());
+    Result<SurfaceSampler> sampler = make_surface_sampler(g.network().patches.size(), 17);
+    if (!sampler) return sampler.error();
+    g.sampler = std::move(sampler.value());
     return {};
 }
 
-// One step of the CPU module for the arm at `raise` degrees, timed.
-Result<SleeveUpdate> update_garment(WornGarment& g, double raise, double& update_us) {
+// One frame's figures beside the network: the fold, and how near the cloth
+// comes to the body (negative: inside).
+struct Step {
+    double fold_amount = 0.0;
+    double point_clearance = 0.0;   // nearest control point to the proxy
+    double surface_clearance = 0.0; // nearest tessellated sample (17 x 17 a patch)
+    double penetration = 0.0;       // deepest sample inside, % of that capsule's radius
+};
+
+// The imported garment has no body step; its control points are measured alone.
+double nearest_point(std::span<const PosedCapsule> body, const PatchNetwork& net) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const Patch& p : net.patches) {
+        for (const glm::vec3& q : p.points) nearest = std::min(nearest, double(signed_distance(body, q).distance));
+    }
+    return nearest;
+}
+
+// One step of the CPU module for the arm at `raise` degrees, timed (the
+// update alone, not the figures measured after it).
+Result<Step> step_garment(WornGarment& g, double raise, double& update_us) {
+    const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(pose_of(raise));
     const Clock::time_point u0 = Clock::now();
+    Step step;
     if (g.use_import) {
         const Status ok = update_imported(g.imported, raise);
         update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
         if (!ok) return ok.error();
-        SleeveUpdate u;
-        u.fold_amount = g.imported.folds ? double(g.imported.fold.max_fold) * raise / 180.0 : 0.0;
-        return u;
+        step.fold_amount = g.imported.folds ? double(g.imported.fold.max_fold) * raise / 180.0 : 0.0;
+    } else {
+        GarmentUpdateOptions options;
+        options.g1_samples = 0; // measured below on every frame's network, the same way for either garment
+        Result<GarmentFrame> frame = update_garment(g.sleeve, joints, options);
+        update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
+        if (!frame) return frame.error();
+        step.fold_amount = frame.value().fold_amounts.empty() ? 0.0 : frame.value().fold_amounts[0];
+        step.point_clearance = frame.value().min_point_clearance;
     }
-    Result<SleeveUpdate> u = update_sleeve(g.sleeve, pose_of(raise), raise / 180.0);
-    update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
-    return u;
+    HOST_TRY(pose_capsules(g.proxy, joints, g.posed));
+    Result<Penetration> pen = measure_penetration(g.sampler, g.network().patches, g.posed);
+    if (!pen) return pen.error();
+    if (g.use_import) step.point_clearance = nearest_point(g.posed, g.network());
+    step.surface_clearance = pen.value().min_clearance;
+    step.penetration = pen.value().worst_percent;
+    return step;
 }
 
 // The frame's patch network in the core's JSON format, with the drive (the
 // raise, degrees) and the fold amount first, to 6 decimals as they always
-// were (the raise's cosine leaves 134.99999999999997 for 135).
-Status write_patch_dump(const std::filesystem::path& path, const PatchNetwork& net, double raise, double fold_amount) {
+// were (the raise's cosine leaves 134.99999999999997 for 135), and last the
+// body: the frame's collision proxy in the patches' space, a sphere as a
+// capsule with a == b.
+Status write_patch_dump(const std::filesystem::path& path, const PatchNetwork& net, double raise, double fold_amount,
+                        std::span<const PosedCapsule> body) {
     const auto six_decimals = [](double x) { return std::round(x * 1e6) / 1e6; };
     nlohmann::ordered_json doc;
     doc["drive"] = six_decimals(raise);
@@ -316,6 +397,14 @@ Status write_patch_dump(const std::filesystem::path& path, const PatchNetwork& n
     const nlohmann::ordered_json network = nlohmann::ordered_json::parse(to_json(net), nullptr, false);
     if (network.is_discarded()) return Error{ErrorCode::parse, path.string() + ": to_json wrote invalid JSON"};
     for (const auto& [key, value] : network.items()) doc[key] = value;
+    nlohmann::ordered_json capsules = nlohmann::ordered_json::array();
+    for (const PosedCapsule& c : body) {
+        const auto point = [&](const glm::vec3& p) {
+            return nlohmann::ordered_json{six_decimals(p.x), six_decimals(p.y), six_decimals(p.z)};
+        };
+        capsules.push_back({{"a", point(c.a)}, {"b", point(c.b)}, {"r", six_decimals(c.radius)}});
+    }
+    doc["body"]["capsules"] = std::move(capsules);
     std::ofstream file(path, std::ios::binary);
     file << doc.dump(2) << '\n';
     if (!file) return Error{ErrorCode::io, "cannot write " + path.string()};
@@ -325,6 +414,8 @@ Status write_patch_dump(const std::filesystem::path& path, const PatchNetwork& n
 // The worst figures over the motion, and its times a frame.
 struct Motion {
     double worst_g1 = 0.0, worst_drift = 0.0;
+    double nearest_point = std::numeric_limits<double>::infinity(), nearest_surface = nearest_point;
+    double worst_penetration = 0.0;
     std::vector<double> render_ms, loop_ms; // render: upload, draw, read back; loop: the whole frame
 };
 
@@ -340,15 +431,19 @@ Status play_frame(Gpu& gpu, WornGarment& g, const Options& opt, int f, Motion& m
     // Up and down again: 0 -> 180 -> 0 degrees.
     const double raise = 90.0 * (1.0 - std::cos(2.0 * std::numbers::pi * f / (opt.frames - 1)));
     double update_us = 0.0;
-    Result<SleeveUpdate> u = update_garment(g, raise, update_us);
+    Result<Step> u = step_garment(g, raise, update_us);
     if (!u) return u.error();
+    const Step& st = u.value();
     const PatchNetwork& net = g.network();
     Result<double> g1 = max_g1_error_degrees(net);
     if (!g1) return g1.error();
     const double drift = 100.0 * (total_area(net) - g.rest_area) / g.rest_area;
     m.worst_g1 = std::max(m.worst_g1, g1.value());
     m.worst_drift = std::max(m.worst_drift, std::abs(drift));
-    Result<double> frame_ms = render_picture(gpu, net, raise, kFrontView, gpu.picture);
+    m.nearest_point = std::min(m.nearest_point, st.point_clearance);
+    m.nearest_surface = std::min(m.nearest_surface, st.surface_clearance);
+    m.worst_penetration = std::max(m.worst_penetration, st.penetration);
+    Result<double> frame_ms = render_picture(gpu, net, raise, kThreeQuarterView, gpu.picture);
     if (!frame_ms) return frame_ms.error();
     char name[64];
     if (f % opt.write_every == 0 || f == opt.frames - 1) {
@@ -357,13 +452,14 @@ Status play_frame(Gpu& gpu, WornGarment& g, const Options& opt, int f, Motion& m
     }
     if (!opt.dump.empty()) {
         std::snprintf(name, sizeof(name), "frame_%03d.json", f);
-        HOST_TRY(write_patch_dump(opt.dump / name, net, raise, u.value().fold_amount));
+        HOST_TRY(write_patch_dump(opt.dump / name, net, raise, st.fold_amount, g.posed));
     }
     const double loop_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     m.render_ms.push_back(frame_ms.value());
     m.loop_ms.push_back(loop_ms);
-    std::printf("%6d %7.1f° %8.3f %14.6f %11.3f%% %16.1f %12.2f %10.2f\n", f, raise, u.value().fold_amount, g1.value(),
-                drift, update_us, frame_ms.value(), loop_ms);
+    std::printf("%6d %7.1f° %8.3f %14.6f %11.3f%% %11.4f %11.4f %9.2f%% %16.1f %12.2f %10.2f\n", f, raise,
+                st.fold_amount, g1.value(), drift, st.point_clearance, st.surface_clearance, st.penetration, update_us,
+                frame_ms.value(), loop_ms);
     return {};
 }
 
@@ -374,8 +470,8 @@ Result<Motion> play_motion(Gpu& gpu, WornGarment& g, const Options& opt) {
     if (!opt.dump.empty()) std::filesystem::create_directories(opt.dump, ec);
     std::printf("shoulder: %s, %ux%u, %d frames, writing to %s\n", gpu.device->name.c_str(), opt.width, opt.height,
                 opt.frames, opt.out.string().c_str());
-    std::printf("%6s %8s %8s %14s %12s %16s %12s %10s\n", "frame", "raise", "fold", "max G1 (deg)", "area drift",
-                "CPU update (us)", "render (ms)", "loop (ms)");
+    std::printf("%6s %8s %8s %14s %12s %11s %11s %10s %16s %12s %10s\n", "frame", "raise", "fold", "max G1 (deg)",
+                "area drift", "pt clear", "surf clear", "penetr.", "CPU update (us)", "render (ms)", "loop (ms)");
     Motion m;
     m.render_ms.reserve(std::size_t(opt.frames));
     m.loop_ms.reserve(std::size_t(opt.frames));
@@ -383,20 +479,52 @@ Result<Motion> play_motion(Gpu& gpu, WornGarment& g, const Options& opt) {
     return m;
 }
 
-// The fold forming over the motion (fig. 5.1): the shoulder close up.
+// The fold forming over the motion (fig. 5.1): rows 1-2 the eight raises
+// 0..180 from the motion's three-quarter camera, row 3 four of them (0, 60,
+// 120, 180) seen along the seam, the fold's cross-section on the silhouette.
 Status write_contact_sheet(Gpu& gpu, WornGarment& g, const Options& opt) {
     std::vector<headless::Image> tiles;
-    for (int i = 0; i < 8; ++i) {
-        const double raise = 180.0 * i / 7.0;
+    const auto shoot = [&](double raise, const View& view) -> Status {
         double us = 0.0;
-        Result<SleeveUpdate> u = update_garment(g, raise, us);
+        Result<Step> u = step_garment(g, raise, us);
         if (!u) return u.error();
         headless::Image img;
-        Result<double> ms = render_picture(gpu, g.network(), raise, kCloseView, img);
+        Result<double> ms = render_picture(gpu, g.network(), raise, view, img);
+        if (!ms) return ms.error();
+        tiles.push_back(std::move(img));
+        return {};
+    };
+    for (int i = 0; i < 8; ++i) HOST_TRY(shoot(180.0 * i / 7.0, kThreeQuarterView));
+    for (int i = 0; i < 4; ++i) HOST_TRY(shoot(60.0 * i, kSideView));
+    return headless::write_png(opt.out / "contact_sheet.png", contact_sheet(tiles, 4));
+}
+
+// The centre of the sleeve's two rows about the seam, this frame: where the
+// close-up looks (the rows lag the arm, so the joint alone is not it).
+glm::vec3 seam_centre(const PatchNetwork& net, std::size_t rows_patches) {
+    glm::vec3 c(0.0f);
+    for (std::size_t p = 0; p < rows_patches; ++p) {
+        for (const glm::vec3& q : net.patches[p].points) c += q;
+    }
+    return c / float(rows_patches * kPatchPoints);
+}
+
+// The shoulder close up at 0, 90, 135 and 180 degrees, three-quarter from
+// the front and above, framed on the seam of each raise.
+Status write_closeup_sheet(Gpu& gpu, WornGarment& g, const Options& opt) {
+    std::vector<headless::Image> tiles;
+    for (double raise : {0.0, 90.0, 135.0, 180.0}) {
+        double us = 0.0;
+        Result<Step> u = step_garment(g, raise, us);
+        if (!u) return u.error();
+        const std::size_t rows = std::min<std::size_t>(g.network().patches.size(), 2 * std::size_t(sleeve_desc().around));
+        const View view = orbit_view(seam_centre(g.network(), rows), 15.0f, -28.0f, 14.0f);
+        headless::Image img;
+        Result<double> ms = render_picture(gpu, g.network(), raise, view, img);
         if (!ms) return ms.error();
         tiles.push_back(std::move(img));
     }
-    return headless::write_png(opt.out / "contact_sheet.png", contact_sheet(tiles, 4));
+    return headless::write_png(opt.out / "closeup_sheet.png", contact_sheet(tiles, 2));
 }
 
 // The seed's two-patch seam without (left) and with (right) the
@@ -430,6 +558,9 @@ Status print_summary(const Motion& m, const TwoPatchFold& rest, const Options& o
     if (!crease_g1) return crease_g1.error();
     const std::string out = opt.out.string();
     std::printf("over the motion: max G1 error %.6f deg, max |area drift| %.3f%%\n", m.worst_g1, m.worst_drift);
+    std::printf("over the motion: nearest control point %.4f, nearest surface sample %.4f outside the body; worst "
+                "penetration %.2f%% of a capsule's radius\n",
+                m.nearest_point, m.nearest_surface, m.worst_penetration);
     double total_ms = 0.0;
     for (double ms : m.loop_ms) total_ms += ms;
     const double mean_loop = m.loop_ms.empty() ? 0.0 : total_ms / double(m.loop_ms.size());
@@ -438,8 +569,8 @@ Status print_summary(const Motion& m, const TwoPatchFold& rest, const Options& o
                 median(m.render_ms), median(m.loop_ms), mean_loop, mean_loop > 0.0 ? 1000.0 / mean_loop : 0.0,
                 opt.write_every);
     std::printf("seam at t = %.1f without the correction: G1 error %.2f deg\n", kLargestFold, crease_g1.value());
-    std::printf("wrote %s/frames/frame_*.png, %s/contact_sheet.png, %s/seam_correction.png\n", out.c_str(), out.c_str(),
-                out.c_str());
+    std::printf("wrote %s/frames/frame_*.png, %s/contact_sheet.png, %s/closeup_sheet.png, %s/seam_correction.png\n",
+                out.c_str(), out.c_str(), out.c_str(), out.c_str());
     return {};
 }
 
@@ -453,6 +584,7 @@ Status run_headless(Gpu& gpu, const Options& opt) {
     Result<Motion> motion = play_motion(gpu, garment, opt);
     if (!motion) return motion.error();
     HOST_TRY(write_contact_sheet(gpu, garment, opt));
+    HOST_TRY(write_closeup_sheet(gpu, garment, opt));
     HOST_TRY(write_seam_comparison(gpu, rest, opt));
     return print_summary(motion.value(), rest, opt);
 }

@@ -243,6 +243,7 @@ struct SceneGpu {
     vulkan::PatchBuffer* cages = nullptr;
     headless::MeshRenderer host;
     headless::Mesh body[kFrames];
+    headless::Mesh bodice; // on the torso: never rewritten
 };
 
 Status create_scene_gpu(headless::Device& d, VkFormat color_format, SceneGpu& g) {
@@ -266,11 +267,16 @@ Status create_scene_gpu(headless::Device& d, VkFormat color_format, SceneGpu& g)
         if (!mesh) return mesh.error();
         m = mesh.value();
     }
+    const headless::MeshData bodice = bodice_mesh();
+    Result<headless::Mesh> bodice_gpu = headless::create_mesh(d, bodice.vertices, bodice.indices);
+    if (!bodice_gpu) return bodice_gpu.error();
+    g.bodice = bodice_gpu.value();
     return {};
 }
 
 void destroy_scene_gpu(headless::Device& d, SceneGpu& g) {
     for (headless::Mesh& m : g.body) headless::destroy_mesh(d, m);
+    headless::destroy_mesh(d, g.bodice);
     headless::destroy_mesh_renderer(d, g.host);
     vulkan::destroy_patch_buffer(d.context(), g.cages);
     vulkan::destroy_renderer(g.renderer);
@@ -423,7 +429,8 @@ Status record_frame(App& app, std::uint32_t slot, std::uint32_t image, std::uint
                             VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT,
                             VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
     headless::begin_rendering(cmd, sc.views[image], sc.depth_view, sc.extent, kBackground);
-    const Status drawn = draw_scene(cmd, app.gpu.host, app.gpu.body[slot], *app.gpu.renderer, *app.gpu.cages, frame, s);
+    const Status drawn =
+        draw_scene(cmd, app.gpu.host, app.gpu.body[slot], app.gpu.bodice, *app.gpu.renderer, *app.gpu.cages, frame, s);
     vkCmdEndRendering(cmd);
     if (!drawn) return drawn;
     headless::image_barrier(cmd, sc.images[image], VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,

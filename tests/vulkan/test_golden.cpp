@@ -8,6 +8,7 @@
 //
 // Regenerate the goldens (after reviewing the change!):
 //   GREGFOLD_UPDATE_GOLDENS=1 ctest --test-dir build -R Golden
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <random>
@@ -183,9 +184,13 @@ TEST_F(Golden, SleeveFoldAtThreeDrives) {
             for (const glm::vec3& q : p.points) centre += q;
         }
         centre /= float(sleeve.network.patches.size() * kPatchPoints);
-        const glm::vec3 eye = centre + glm::vec3(1.5f, 2.0f, 8.0f);
+        // The shoulder sample's camera (samples/shoulder/main.cpp): three-quarter
+        // from the front and the body's other side, 28 degrees from the front
+        // and 12 above, a 28-degree lens, here 14 units from the sleeve.
+        const float az = glm::radians(-28.0f), el = glm::radians(12.0f);
+        const glm::vec3 eye = centre + 14.0f * glm::vec3(std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el));
         vulkan::DrawSettings s = camera(eye);
-        s.view_proj = test::view_projection(eye, centre, 45.0f, float(kW) / float(kH));
+        s.view_proj = test::view_projection(eye, centre, 28.0f, float(kW) / float(kH));
         s.tess_level = 12.0f;
         compare_with_golden("sleeve_fold_" + std::to_string(int(raise)), render_scene(sleeve.network.patches, s));
     }
