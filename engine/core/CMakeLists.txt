@@ -14,6 +14,9 @@ add_library(gregfold_core
   src/garment_area.cpp
   src/garment_builder.cpp
   src/garment_update.cpp
+  src/grid_avx2.cpp
+  src/grid_avx512.cpp
+  src/grid_scalar.cpp
   src/measure.cpp
   src/network.cpp
   src/network_fold.cpp
@@ -38,3 +41,13 @@ target_link_libraries(gregfold_core
     $<BUILD_INTERFACE:gregfold_gpu_headers>
     $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
     $<BUILD_INTERFACE:gregfold_warnings>)
+
+# The grid kernels (src/grid_layout.h): -O3 whatever the build type but Debug,
+# because at -O2 GCC 12 leaves their fixed-count loops rolled and they run
+# at half speed (measured); each instruction-set file enables its own
+# instructions with a target pragma, not a flag, so no inline function
+# compiled for AVX-512 can be picked by the linker for the rest of the library.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/grid_avx2.cpp src/grid_avx512.cpp src/grid_scalar.cpp
+    PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")
+endif()

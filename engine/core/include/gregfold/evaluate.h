@@ -44,8 +44,9 @@ SurfacePointD evaluate_precise(const Patch& patch, double u, double v);
 struct GridBasis {
     int nu = 0;
     int nv = 0;
-    // Weights laid out for the batch kernel (blocks of samples, three weight
-    // sets of 20 each); opaque to callers.
+    // Weights laid out for the batch kernel (an alignment header, then blocks
+    // of 16 samples of 20 weights each); opaque to callers. A copy still
+    // evaluates correctly, but may lose the table's 64-byte alignment.
     std::vector<float> weights;
 };
 
@@ -57,7 +58,17 @@ Result<GridBasis> make_grid_basis(int nu, int nv);
 // are written patch-major: entry p * nu * nv + s. Single-threaded; call it on
 // disjoint sub-spans from several threads to go wider. Returns an error (and
 // writes nothing) when a span has the wrong size or a patch has a non-finite
-// point (named in the message). Degenerate normals follow evaluate().
+// point (named in the message). Degenerate normals follow evaluate(): where
+// du x dv vanishes the sample gets evaluate()'s normal, bit for bit.
+//
+// The surface is summed as a tensor-product Bezier patch plus the four twin
+// corrections (docs/gregory-patch.md#formula), by a kernel picked once, at the
+// first call, from the CPU's features: AVX-512, else AVX2 with FMA, else
+// portable code. The AVX-512 and AVX2 kernels give the same bits; none gives
+// evaluate()'s bits. Against the surface evaluated in double, a position
+// coordinate is within 6 ulps of max(|coordinate|, the patch's extent from
+// P0) and a normal component within 6 x 2^-24 of the normal's rounding
+// sensitivity (docs/figures.md#evaluation-rate; tested).
 Status evaluate_grid(const GridBasis& basis, std::span<const Patch> patches,
                      std::span<glm::vec3> positions, std::span<glm::vec3> normals);
 
