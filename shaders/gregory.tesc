@@ -5,7 +5,8 @@
 // adaptive per edge from the projected length of the edge's four boundary
 // points: both patches sharing an edge hold the same four points, and the sum
 // below does not depend on their order, so a shared edge always gets the same
-// level and the surface has no cracks.
+// level and the surface has no cracks. A collapsed or non-finite patch is
+// discarded (levels 0).
 #define GF_GLSL
 #include "gregfold/gpu/layout.h"
 
@@ -27,14 +28,34 @@ float edge_level(int i0, int i1, int i2, int i3) {
     precise vec2 s3 = to_screen(v_position[i3]);
     // (end segments) + middle: the same sum when the edge is read backwards.
     precise float len = (length(s0 - s1) + length(s2 - s3)) + length(s1 - s2);
-    return clamp(ceil(len / max(pc.base_color.a, 1e-3)), 1.0, pc.light.w);
+    precise float segments = len / max(pc.base_color.a, 1e-3);
+    // Not a finite number (points near float's range project to infinities,
+    // and their differences to NaN): the largest level, as for a point
+    // behind the eye. So clamp() only ever sees a finite value, and both
+    // patches of a shared edge still get the same level.
+    if (isnan(segments) || isinf(segments)) return pc.light.w;
+    return clamp(ceil(segments), 1.0, pc.light.w);
+}
+
+// A patch that draws nothing: one whose 20 points are all one point (what
+// upload() writes in place of a non-finite patch, gregfold/vulkan/patch_buffer.h),
+// or, should one get here at all, one with a non-finite point.
+bool discarded() {
+    bool collapsed = true, finite = true;
+    for (int i = 0; i < 20; ++i) {
+        collapsed = collapsed && v_position[i] == v_position[0];
+        finite = finite && !any(isnan(v_position[i])) && !any(isinf(v_position[i]));
+    }
+    return collapsed || !finite;
 }
 
 void main() {
     c_position[gl_InvocationID] = v_position[gl_InvocationID];
     if (gl_InvocationID == 0) {
         float l0, l1, l2, l3;
-        if (pc.camera.w > 0.0) {
+        if (discarded()) {
+            l0 = l1 = l2 = l3 = 0.0; // an outer level of 0 discards the patch
+        } else if (pc.camera.w > 0.0) {
             l0 = l1 = l2 = l3 = clamp(pc.camera.w, 1.0, pc.light.w);
         } else {
             l0 = edge_level(0, 4, 8, 12);   // u = 0

@@ -162,3 +162,7 @@ if(TARGET gregfold-import)
             -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/missing.json -DEXPECT_EXIT=1 "-DEXPECT_TEXT=missing.glb: no such file"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_import_cli.cmake)
 endif()
+
+# The fuzz harnesses replayed over their seeds and kept regression inputs
+# (tests/fuzz/README.md; the libFuzzer build is tests/fuzz configured on its own).
+add_subdirectory(fuzz)

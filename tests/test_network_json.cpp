@@ -139,3 +139,87 @@ TEST(NetworkJson, InvalidJsonIsAParseError) {
     parse_fails("");
     parse_fails(std::string("{\"patches\": \0]}", 15));
 }
+
+// The streaming reader gives what a parse tree checked afterwards gave
+// (docs/network-json.md#validation); tests/fuzz/ compares the two on every input.
+
+TEST(NetworkJson, EdgesMayComeBeforePatches) {
+    const std::string text = "{\"edges\": [{\"a\": 1, \"ea\": \"u0\", \"b\": 0, \"eb\": \"u1\", \"reversed\": true}], \"patches\": [" +
+                             twenty_points() + ", " + twenty_points("[1,2,3]") + "]}";
+    Result<PatchNetwork> r = from_json(text);
+    ASSERT_TRUE(r) << r.error().message;
+    ASSERT_EQ(r.value().edges.size(), 1u);
+    EXPECT_EQ(r.value().edges[0].a, 1u);
+    EXPECT_TRUE(r.value().edges[0].reversed);
+    const std::string out_of_range = "{\"edges\": [{\"a\": 2, \"ea\": \"u0\", \"b\": 0, \"eb\": \"u1\"}], \"patches\": [" +
+                                     twenty_points() + ", " + twenty_points() + "]}";
+    EXPECT_NE(parse_fails(out_of_range).message.find("edges[0]: \"a\" = 2 is out of range (2 patches)"), std::string::npos);
+}
+
+TEST(NetworkJson, ARepeatedKeyTakesItsLastValueEvenAfterABadOne) {
+    const std::string text = "{\"patches\": 7, \"edges\": [1], \"patches\": [[[0,0]]], \"patches\": [" + twenty_points() +
+                             "], \"edges\": [{\"a\": 0, \"a\": \"x\", \"ea\": \"u0\", \"b\": 0, \"eb\": \"u1\", \"a\": 0, \"reversed\": 2, "
+                             "\"reversed\": false}]}";
+    Result<PatchNetwork> r = from_json(text);
+    ASSERT_TRUE(r) << r.error().message;
+    EXPECT_EQ(r.value().patches.size(), 1u);
+    EXPECT_EQ(r.value().edges.size(), 1u);
+    EXPECT_NE(parse_fails("{\"patches\": [" + twenty_points() + "], \"patches\": {}}").message.find("expected \"patches\""),
+              std::string::npos);
+}
+
+TEST(NetworkJson, UnknownMembersOfAnyDepthAreSkipped) {
+    const std::string deep = std::string(100000, '[') + "{\"patches\": 1}" + std::string(100000, ']');
+    const std::string text = "{\"drive\": " + deep + ", \"patches\": [" + twenty_points("[1,2,3]") +
+                             "], \"edges\": [], \"x\": {\"patches\": null, \"edges\": 3}}";
+    Result<PatchNetwork> r = from_json(text);
+    ASSERT_TRUE(r) << r.error().message;
+    EXPECT_EQ(r.value().patches[0].points[4], glm::vec3(1, 2, 3));
+}
+
+TEST(NetworkJson, ASyntaxErrorAnywhereIsReportedBeforeAFormatError) {
+    const Error e = parse_fails("{\"patches\": [[1]], \"edges\": [3], }");
+    EXPECT_NE(e.message.find("bad.json: invalid JSON"), std::string::npos) << e.message;
+    EXPECT_NE(parse_fails("[1, 2] 3").message.find("invalid JSON"), std::string::npos);
+    EXPECT_NE(parse_fails("{\"patches\": [1e400]}").message.find("invalid JSON"), std::string::npos) << "number overflow";
+}
+
+TEST(NetworkJson, TheFirstProblemInTheDocumentedOrderIsTheOneReported) {
+    const std::string p2 = "{\"patches\": [" + twenty_points() + ", ";
+    // A patch's length before its points, a point's length before its coordinates.
+    EXPECT_NE(parse_fails(p2 + "[[0,\"x\"], [0]]]}").message.find("patches[1]: expected an array of 20 points"),
+              std::string::npos);
+    std::string twenty_one = twenty_points("\"x\"");
+    twenty_one.insert(1, "[0,0,0],");
+    EXPECT_NE(parse_fails(p2 + twenty_one + "]}").message.find("patches[1]: expected an array of 20 points"), std::string::npos);
+    EXPECT_NE(parse_fails(p2 + twenty_points("[\"x\",0,0,0]") + "]}").message.find("patches[1][0]: expected [x, y, z]"),
+              std::string::npos);
+    EXPECT_NE(parse_fails(p2 + twenty_points("[0,1e39,\"x\"]") + "]}").message.find("coordinate 1 is not a finite float"),
+              std::string::npos);
+    // An earlier edge's range before a later edge's types; within an edge, "a" before "b" before the names.
+    const std::string base = "{\"patches\": [" + twenty_points() + "], \"edges\": [";
+    EXPECT_NE(parse_fails(base + "{\"a\": 0, \"ea\": \"u0\", \"b\": 1, \"eb\": \"u1\"}, 5]}").message.find("edges[0]: \"b\" = 1"),
+              std::string::npos);
+    EXPECT_NE(parse_fails(base + "{\"a\": 3, \"b\": -1}]}").message.find("edges[0]: \"a\" = 3 is out of range"), std::string::npos);
+    EXPECT_NE(parse_fails(base + "{\"ea\": \"x\", \"b\": -1, \"a\": 0}]}").message.find("edges[0]: \"b\" must be"),
+              std::string::npos);
+    EXPECT_NE(parse_fails(base + "{\"a\": 0, \"b\": 0, \"eb\": 1, \"ea\": \"u0\", \"reversed\": 0}]}").message.find("\"eb\" must be"),
+              std::string::npos);
+}
+
+TEST(NetworkJson, LoadJsonStreamsTheFileWithFromJsonsResults) {
+    const std::filesystem::path path = temp_file("streamed.json");
+    const std::string good = to_json(sample_network());
+    for (const std::string& text : {good, good.substr(0, good.size() / 2), std::string("{\"patches\": [[1]]}")}) {
+        std::ofstream(path, std::ios::binary).write(text.data(), std::streamsize(text.size()));
+        Result<PatchNetwork> loaded = load_json(path);
+        Result<PatchNetwork> parsed = from_json(text, path.string());
+        ASSERT_EQ(bool(loaded), bool(parsed));
+        if (loaded) {
+            EXPECT_EQ(loaded.value().patches.size(), parsed.value().patches.size());
+        } else {
+            EXPECT_EQ(loaded.error().message, parsed.error().message);
+        }
+    }
+    std::filesystem::remove(path);
+}

@@ -545,3 +545,197 @@ TEST_F(Renderer, TwoRenderersAndBuffersLiveSideBySide) {
     vulkan::destroy_renderer(r1);
     vulkan::destroy_renderer(r2);
 }
+
+// Non-finite control points (gregfold/vulkan/patch_buffer.h): skipped by
+// upload(), drawn by nothing, and no NaN in a tessellation level.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <tuple>
+
+namespace {
+
+// Five patches side by side, the middle three each with a non-finite control
+// point: NaN on a boundary corner, +infinity in an interior twin, -infinity
+// on the v = 1 boundary. The origin, where upload() collapses them, is left
+// uncovered so a stray cage line there would show.
+std::vector<Patch> patches_with_non_finite_points(std::mt19937& rng) {
+    std::vector<Patch> p{facing_patch(rng, -4.5f, -4.0f), facing_patch(rng, -1.5f, -4.0f), facing_patch(rng, 1.5f, -4.0f),
+                         facing_patch(rng, -4.5f, 1.0f), facing_patch(rng, 1.5f, 1.0f)};
+    p[1].points[0].x = std::numeric_limits<float>::quiet_NaN();
+    p[2].at(1, 1, 1).y = std::numeric_limits<float>::infinity();
+    p[3].at(2, 3).z = -std::numeric_limits<float>::infinity();
+    return p;
+}
+
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// A captured vertex as (patch, u, v, position), sortable, to compare captures.
+using VertexKey = std::tuple<std::uint32_t, float, float, float, float, float>;
+
+} // namespace
+
+TEST_F(Renderer, UploadSkipsNonFinitePatchesAndReportsThem) {
+    std::mt19937 rng(77);
+    const std::vector<Patch> patches = patches_with_non_finite_points(rng);
+    Result<vulkan::PatchBuffer*> pbr = vulkan::create_patch_buffer(device().context(), {8, 2});
+    ASSERT_TRUE(pbr);
+    vulkan::PatchBuffer* pb = pbr.value();
+    ASSERT_TRUE(vulkan::upload(*pb, 0, patches)) << "non-finite patches are skipped, not an error";
+    vulkan::UploadStats st = vulkan::upload_stats(*pb);
+    EXPECT_EQ(st.patches, 5u) << "skipped patches keep their ids";
+    EXPECT_EQ(st.non_finite_patches, 3u);
+    EXPECT_EQ(st.first_non_finite_patch, 1u);
+    EXPECT_EQ(st.bytes_last_upload, 5u * 240u);
+    const std::vector<Patch> clean{patches[0], patches[4]};
+    ASSERT_TRUE(vulkan::upload(*pb, 1, clean));
+    st = vulkan::upload_stats(*pb);
+    EXPECT_EQ(st.non_finite_patches, 0u) << "the report is the latest upload's";
+    EXPECT_EQ(st.first_non_finite_patch, vulkan::kNoPatch);
+    std::vector<Patch> all_bad(3, patches[2]);
+    ASSERT_TRUE(vulkan::upload(*pb, 0, all_bad));
+    EXPECT_EQ(vulkan::upload_stats(*pb).non_finite_patches, 3u);
+    EXPECT_EQ(vulkan::upload_stats(*pb).first_non_finite_patch, 0u);
+    vulkan::destroy_patch_buffer(device().context(), pb);
+}
+
+TEST_F(Renderer, NonFinitePatchesDrawNothingAtFixedAndAdaptiveLevelsCageIncluded) {
+    // The five patches, two of them finite, drawn with the cage, wireframe
+    // and ink lines on and the vertices captured, must come out exactly as
+    // the two finite patches alone: same picture, same vertices (ids kept).
+    std::mt19937 rng(78);
+    const std::vector<Patch> patches = patches_with_non_finite_points(rng);
+    const std::vector<Patch> finite_only{patches[0], patches[4]};
+    const std::uint32_t id_of_finite[2] = {0, 4};
+    vulkan::Renderer* r = make_renderer();
+    vulkan::PatchBuffer* mixed = make_patch_buffer(patches);
+    vulkan::PatchBuffer* clean = make_patch_buffer(finite_only);
+    ASSERT_TRUE(r && mixed && clean);
+    EXPECT_EQ(vulkan::upload_stats(*mixed).non_finite_patches, 3u);
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    test::CaptureBuffer cap = test::make_capture(device(), 5 * 65 * 65 * 3);
+    ASSERT_TRUE(vulkan::set_capture_buffer(*r, cap.buffer.buffer, 0, cap.buffer.size));
+    for (float level : {8.0f, 0.0f}) { // fixed, adaptive
+        vulkan::DrawSettings s;
+        s.view_proj = test::view_projection({0, 0, 12}, {0, 0, 0}, 45.0f, 1.0f);
+        s.width = kW;
+        s.height = kH;
+        s.tess_level = level;
+        s.cage = true;
+        s.outline = true;
+        s.wireframe = device().features.fill_mode_non_solid;
+        s.capture = true;
+        std::vector<headless::Image> images;
+        std::vector<std::vector<VertexKey>> captures;
+        for (vulkan::PatchBuffer* pb : {mixed, clean}) {
+            cap.reset();
+            ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
+                Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, 0, s);
+                return st ? Status{} : Status{st.error()};
+            }));
+            images.push_back(headless::copy_pixels(*t));
+            ASSERT_LE(cap.count(), cap.capacity) << "capture overflowed";
+            std::vector<VertexKey> keys;
+            for (const test::CapturedVertex& cv : cap.vertices()) {
+                EXPECT_TRUE(finite(cv.position) && finite(cv.normal) && std::isfinite(cv.u) && std::isfinite(cv.v))
+                    << "non-finite vertex of patch " << cv.patch << " at level " << level;
+                const std::uint32_t id = pb == clean ? id_of_finite[std::min<std::uint32_t>(cv.patch, 1)] : cv.patch;
+                keys.emplace_back(id, cv.u, cv.v, cv.position.x, cv.position.y, cv.position.z);
+            }
+            std::sort(keys.begin(), keys.end());
+            captures.push_back(std::move(keys));
+        }
+        EXPECT_GT(coverage(*t), 0.05) << "the finite patches are drawn";
+        EXPECT_EQ(images[0].rgba, images[1].rgba) << "level " << level << ": the non-finite patches left a mark";
+        EXPECT_EQ(captures[0], captures[1]) << "level " << level << ": the same vertices, under the same ids";
+        std::set<std::uint32_t> ids;
+        for (const VertexKey& k : captures[0]) ids.insert(std::get<0>(k));
+        EXPECT_EQ(ids, (std::set<std::uint32_t>{0, 4})) << "only patches 0 and 4 are evaluated";
+        if (level > 0.0f) {
+            EXPECT_EQ(captures[0].size(), 2u * 81u) << "level 8: 81 vertices a patch";
+        }
+        std::printf("  level %s: %zu vertices captured, all finite, from patches 0 and 4 only\n",
+                    level > 0.0f ? "8" : "adaptive", captures[0].size());
+    }
+    headless::destroy_buffer(device(), cap.buffer);
+    headless::destroy_target(device(), t);
+    vulkan::destroy_patch_buffer(device().context(), mixed);
+    vulkan::destroy_patch_buffer(device().context(), clean);
+    vulkan::destroy_renderer(r);
+}
+
+TEST_F(Renderer, AnUploadOfOnlyNonFinitePatchesDrawsNothing) {
+    std::mt19937 rng(79);
+    std::vector<Patch> patches(3, facing_patch(rng, -1.5f, -1.5f));
+    for (glm::vec3& q : patches[0].points) q = glm::vec3(std::numeric_limits<float>::quiet_NaN());
+    patches[1].points[19] = glm::vec3(std::numeric_limits<float>::infinity());
+    patches[2].points[3].x = -std::numeric_limits<float>::infinity();
+    vulkan::Renderer* r = make_renderer();
+    vulkan::PatchBuffer* pb = make_patch_buffer(patches);
+    ASSERT_TRUE(r && pb);
+    EXPECT_EQ(vulkan::upload_stats(*pb).non_finite_patches, 3u);
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    for (float level : {1.0f, 64.0f, 0.0f}) {
+        vulkan::DrawSettings s;
+        s.view_proj = test::view_projection({0.5f, -1.0f, 6}, {0, 0, 0}, 50.0f, 1.0f);
+        s.width = kW;
+        s.height = kH;
+        s.tess_level = level;
+        s.cage = true;
+        s.outline = true;
+        s.wireframe = device().features.fill_mode_non_solid;
+        ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
+            Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, 0, s);
+            return st ? Status{} : Status{st.error()};
+        }));
+        EXPECT_EQ(coverage(*t), 0.0) << "level " << level << ": nothing of a non-finite patch, cage included, is drawn";
+    }
+    headless::destroy_target(device(), t);
+    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_renderer(r);
+}
+
+TEST_F(Renderer, AdaptiveLevelIsTheLargestWhereAnEdgeProjectsToNoFiniteLength) {
+    // Finite control points whose projection is not: two points of the u = 0
+    // boundary just in front of the eye and far to the side project to an
+    // infinite x each, and their difference to NaN. That edge gets the largest
+    // level (shaders/gregory.tesc) instead of clamp(NaN), which GLSL leaves undefined.
+    std::mt19937 rng(80);
+    Patch p = facing_patch(rng, -1.5f, -1.5f);
+    const float near_eye = 12.0f - 2e-6f; // the eye is at z = 12; clip w is about 2e-6 there
+    p.at(0, 0) = glm::vec3(1e31f, -1.0f, near_eye);
+    p.at(0, 1) = glm::vec3(1e31f, 0.0f, near_eye);
+    vulkan::Renderer* r = make_renderer();
+    vulkan::PatchBuffer* pb = make_patch_buffer(std::span<const Patch>(&p, 1));
+    ASSERT_TRUE(r && pb);
+    EXPECT_EQ(vulkan::upload_stats(*pb).non_finite_patches, 0u) << "the points themselves are finite";
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    test::CaptureBuffer cap = test::make_capture(device(), 65 * 65 * 3);
+    ASSERT_TRUE(vulkan::set_capture_buffer(*r, cap.buffer.buffer, 0, cap.buffer.size));
+    vulkan::DrawSettings s;
+    s.view_proj = test::view_projection({0, 0, 12}, {0, 0, 0}, 45.0f, 1.0f);
+    s.width = kW;
+    s.height = kH;
+    s.tess_level = 0.0f;
+    s.cage = true;
+    s.capture = true;
+    ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
+        Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, 0, s);
+        return st ? Status{} : Status{st.error()};
+    }));
+    ASSERT_LE(cap.count(), cap.capacity) << "capture overflowed";
+    std::set<float> on_u0, on_u1;
+    for (const test::CapturedVertex& cv : cap.vertices()) {
+        EXPECT_TRUE(finite(cv.position)) << "u " << cv.u << " v " << cv.v;
+        if (cv.u == 0.0f) on_u0.insert(cv.v);
+        if (cv.u == 1.0f) on_u1.insert(cv.v);
+    }
+    EXPECT_EQ(on_u0.size(), 65u) << "level 64 on the edge whose projected length is NaN";
+    EXPECT_GE(on_u1.size(), 2u);
+    EXPECT_LT(on_u1.size(), 65u) << "the other edges keep their adaptive levels";
+    std::printf("  u = 0 edge: %zu vertices (level %zu); u = 1 edge: %zu\n", on_u0.size(), on_u0.size() - 1, on_u1.size());
+    headless::destroy_buffer(device(), cap.buffer);
+    headless::destroy_target(device(), t);
+    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_renderer(r);
+}

@@ -34,11 +34,19 @@ std::string to_json(const PatchNetwork& network);
 // Parses the format above. Errors name `source` (a file name, for messages)
 // and the offending element, e.g. "garment.json: patches[3][7]: ...".
 // Only structure and values are checked; call validate() for topology.
+//
+// Memory (docs/network-json.md#limits): no parse tree is built. The parser's
+// events fill the network directly, so beyond the caller's text this holds
+// the network it returns (240 bytes a patch, 24 an edge while reading),
+// at most twice that while its vectors grow, and the longest single token.
 Result<PatchNetwork> from_json(std::string_view text, std::string_view source = "<json>");
 
 Status save_json(const PatchNetwork& network, const std::filesystem::path& path);
 
 // Reads and parses a file; files over 1 GiB are refused rather than read.
+// The file is streamed through the parser, never held whole: the memory is
+// from_json's without the text (a 185 MB file of 250,000 patches peaks at
+// 68 MB). Same results and messages as from_json, `source` being the path.
 Result<PatchNetwork> load_json(const std::filesystem::path& path);
 
 } // namespace gregfold

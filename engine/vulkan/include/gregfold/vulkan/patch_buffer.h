@@ -33,10 +33,24 @@ void destroy_patch_buffer(const Context& context, PatchBuffer* buffer);
 // into the region of frame `frame % frames_in_flight` and makes it the one
 // record_draw() draws for that frame. More patches than max_patches is an
 // error, and nothing is written.
+//
+// Non-finite patches are skipped, not refused: a patch with a NaN or
+// infinite coordinate still takes its place in the region, so every patch
+// keeps its index as its id (the patch-id view, the capture's patch field),
+// but its 240 bytes are written as 20 copies of the origin instead, and the
+// renderer draws nothing of it: the tessellation control stage discards a
+// patch whose 20 points are all one point (shaders/gregory.tesc), and its
+// cage lines have zero length. No NaN or infinity ever reaches the GPU. The
+// upload still succeeds; upload_stats() reports how many were skipped and
+// the index of the first.
 Status upload(PatchBuffer& buffer, std::uint64_t frame, std::span<const Patch> patches);
 
+inline constexpr std::uint32_t kNoPatch = 0xFFFFFFFFu;
+
 struct UploadStats {
-    std::uint32_t patches = 0;          // in the latest upload
+    std::uint32_t patches = 0;          // in the latest upload, skipped ones included (the ids 0..patches-1)
+    std::uint32_t non_finite_patches = 0; // of those, skipped for a NaN or infinite coordinate
+    std::uint32_t first_non_finite_patch = kNoPatch; // the index of the first skipped, or kNoPatch
     std::uint64_t bytes_last_upload = 0; // bytes written by the latest upload
     std::uint64_t bytes_total = 0;       // since creation
     std::uint32_t frames_in_flight = 0;
