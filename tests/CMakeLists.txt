@@ -148,6 +148,16 @@ if(TARGET gregfold_gltf)
   add_executable(gregfold_gltf_tests test_gltf.cpp gltf/test_gltf_hostile.cpp)
   target_link_libraries(gregfold_gltf_tests PRIVATE gregfold::gltf gregfold_warnings GTest::gtest_main)
   gtest_discover_tests(gregfold_gltf_tests DISCOVERY_TIMEOUT 60)
+  # Every glTF test again (each hostile file is written by its test) in a
+  # process limited to 3 GB of address space: each ends, within the timeout,
+  # with the error it expects, never a signal or bad_alloc. Not under the
+  # sanitizers, whose shadow memory needs more address space than that.
+  find_program(GREGFOLD_SH sh)
+  if(GREGFOLD_SH AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+    add_test(NAME Gltf.HostileFilesEndInErrorsUnderA3GBAddressSpaceLimit
+      COMMAND ${GREGFOLD_SH} -c "ulimit -v 3000000 && exec \"$0\" --gtest_brief=1" $<TARGET_FILE:gregfold_gltf_tests>)
+    set_tests_properties(Gltf.HostileFilesEndInErrorsUnderA3GBAddressSpaceLimit PROPERTIES TIMEOUT 60)
+  endif()
 endif()
 
 # The gregfold-import tool: a summary for a good file, exit 1 and a message for a bad one.
