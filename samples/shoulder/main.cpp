@@ -10,7 +10,8 @@
 // deepest on the outer side of the arm), keeps the cloth outside the body's
 // capsules (the drawn ones), holds the area and reconnects every edge G1.
 //
-//   shoulder [--out DIR] [--frames N] [--size WxH] [--write-every N] [--dump-patches DIR] [--garment FILE]
+//   shoulder [--out DIR] [--frames N] [--size WxH] [--write-every N] [--level L] [--dump-patches DIR]
+//            [--garment FILE] [--trim-heap]
 //   shoulder --window [--exit-after N] [--validate]      (see window.cpp)
 //
 // Writes DIR/frames/frame_NNN.png, DIR/contact_sheet.png (the fold forming
@@ -73,6 +74,7 @@ struct Options {
     std::filesystem::path garment; // --garment: a glTF garment instead of the built-in sleeve
     int frames = 24;
     int write_every = 1; // --write-every: write every Nth frame's picture (and the last)
+    float level = 0.0f;  // --level: a fixed tessellation level in [1, 64]; 0, the default, adapts to the screen
     std::uint32_t width = 640, height = 400;
 };
 
@@ -81,7 +83,8 @@ Error usage_error(const std::string& message) { return Error{ErrorCode::invalid_
 // One option that takes a value; `value` is null when the command line ended.
 Status set_option(Options& o, const std::string& name, const char* value) {
     const bool known = name == "--keys" || name == "--exit-after" || name == "--out" || name == "--garment" ||
-                       name == "--dump-patches" || name == "--frames" || name == "--size" || name == "--write-every";
+                       name == "--dump-patches" || name == "--frames" || name == "--size" || name == "--write-every" ||
+                       name == "--level";
     if (!known) return usage_error("unknown option " + name);
     if (!value) return usage_error(name + " needs a value");
     if (name == "--keys") o.keys = value;
@@ -90,6 +93,9 @@ Status set_option(Options& o, const std::string& name, const char* value) {
     else if (name == "--dump-patches") o.dump = value;
     else if (name == "--exit-after") {
         if ((o.exit_after = std::atoi(value)) < 1) return usage_error("--exit-after needs N >= 1");
+    } else if (name == "--level") {
+        o.level = float(std::atof(value));
+        if (!(o.level == 0.0f || (o.level >= 1.0f && o.level <= 64.0f))) return usage_error("--level needs 0 or 1..64");
     } else if (name == "--write-every") {
         if ((o.write_every = std::atoi(value)) < 1) return usage_error("--write-every needs N >= 1");
     } else if (name == "--frames") {
@@ -167,10 +173,52 @@ struct Gpu {
     headless::Mesh bodice; // on the torso joint: made once
     std::uint64_t frame_index = 0; // one a picture: the cages' frame slot
     headless::Image picture;       // the motion's frames, read back into one image (no allocation a frame)
+    float level = 0.0f;            // tessellation level; 0: adaptive, kPixelsPerSegment on screen
+    float low_level = 0.0f, high_level = 0.0f; // the last picture's edge levels, fewest and most
 };
+
+// Adaptive tessellation: about this many pixels a segment along every edge.
+constexpr float kPixelsPerSegment = 6.0f;
+constexpr float kLargestLevel = 64.0f; // the renderer's default max_tess_level
+
+// The level gregory.tesc gives a patch edge under adaptive tessellation,
+// computed the same way on the CPU (the GPU does not report its levels):
+// the projected length of the edge's four boundary points over the pixels
+// a segment, rounded up and clamped; off-screen or non-finite, the largest.
+float adaptive_edge_level(const vulkan::DrawSettings& s, const Patch& p, const int (&edge)[4]) {
+    glm::vec2 screen[4];
+    for (int i = 0; i < 4; ++i) {
+        const glm::vec4 c = s.view_proj * glm::vec4(p.points[std::size_t(edge[i])], 1.0f);
+        if (!(c.w > 1e-6f)) return kLargestLevel;
+        screen[i] = (glm::vec2(c) / c.w * 0.5f + 0.5f) * glm::vec2(float(s.width), float(s.height));
+    }
+    const float len = (glm::length(screen[0] - screen[1]) + glm::length(screen[2] - screen[3])) +
+                      glm::length(screen[1] - screen[2]);
+    if (!std::isfinite(len)) return kLargestLevel;
+    return std::clamp(std::ceil(len / kPixelsPerSegment), 1.0f, kLargestLevel);
+}
+
+// The fewest and most segments any edge of the network gets in this view.
+void note_levels(Gpu& g, const PatchNetwork& net, const vulkan::DrawSettings& s) {
+    if (s.tess_level > 0.0f) {
+        g.low_level = g.high_level = s.tess_level;
+        return;
+    }
+    static constexpr int kEdges[4][4] = {{0, 4, 8, 12}, {0, 1, 2, 3}, {3, 7, 11, 15}, {12, 13, 14, 15}};
+    g.low_level = kLargestLevel;
+    g.high_level = 1.0f;
+    for (const Patch& p : net.patches) {
+        for (const auto& e : kEdges) {
+            const float l = adaptive_edge_level(s, p, e);
+            g.low_level = std::min(g.low_level, l);
+            g.high_level = std::max(g.high_level, l);
+        }
+    }
+}
 
 Status create_gpu(Gpu& g, const Options& opt) {
     const std::uint32_t width = opt.width, height = opt.height;
+    g.level = opt.level;
     headless::DeviceOptions options;
     options.validation = false;
     options.keep_heap_on_cpu_device = opt.keep_heap;
@@ -251,8 +299,10 @@ Result<double> render_picture(Gpu& g, const PatchNetwork& net, double raise_deg,
     headless::update_mesh(g.body, body_mesh(raise_deg).vertices);
     HOST_TRY(vulkan::upload(*g.cages, g.frame_index, net.patches));
     vulkan::DrawSettings s = view_settings(view.eye, view.look, t.width, t.height, view.fov_deg);
-    s.tess_level = 24.0f;
+    s.tess_level = g.level;
+    s.pixels_per_segment = kPixelsPerSegment;
     s.shading = view.shading;
+    note_levels(g, net, s);
     s.outline = view.shading == vulkan::Shading::cel; // ink lines on silhouettes and the fold's lip
     const Status ok = headless::render(*g.device, t, kBackground, [&](VkCommandBuffer cmd) -> Status {
         if (view.body) return draw_scene(cmd, g.host, g.body, g.bodice, *g.renderer, *g.cages, g.frame_index, s);
@@ -457,9 +507,9 @@ Status play_frame(Gpu& gpu, WornGarment& g, const Options& opt, int f, Motion& m
     const double loop_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     m.render_ms.push_back(frame_ms.value());
     m.loop_ms.push_back(loop_ms);
-    std::printf("%6d %7.1f° %8.3f %14.6f %11.3f%% %11.4f %11.4f %9.2f%% %16.1f %12.2f %10.2f\n", f, raise,
-                st.fold_amount, g1.value(), drift, st.point_clearance, st.surface_clearance, st.penetration, update_us,
-                frame_ms.value(), loop_ms);
+    std::printf("%6d %7.1f° %8.3f %14.6f %11.3f%% %11.4f %11.4f %9.2f%% %16.1f %5.0f-%-5.0f %12.2f %10.2f\n", f,
+                raise, st.fold_amount, g1.value(), drift, st.point_clearance, st.surface_clearance, st.penetration,
+                update_us, gpu.low_level, gpu.high_level, frame_ms.value(), loop_ms);
     return {};
 }
 
@@ -470,8 +520,9 @@ Result<Motion> play_motion(Gpu& gpu, WornGarment& g, const Options& opt) {
     if (!opt.dump.empty()) std::filesystem::create_directories(opt.dump, ec);
     std::printf("shoulder: %s, %ux%u, %d frames, writing to %s\n", gpu.device->name.c_str(), opt.width, opt.height,
                 opt.frames, opt.out.string().c_str());
-    std::printf("%6s %8s %8s %14s %12s %11s %11s %10s %16s %12s %10s\n", "frame", "raise", "fold", "max G1 (deg)",
-                "area drift", "pt clear", "surf clear", "penetr.", "CPU update (us)", "render (ms)", "loop (ms)");
+    std::printf("%6s %8s %8s %14s %12s %11s %11s %10s %16s %11s %12s %10s\n", "frame", "raise", "fold", "max G1 (deg)",
+                "area drift", "pt clear", "surf clear", "penetr.", "CPU update (us)", "levels", "render (ms)",
+                "loop (ms)");
     Motion m;
     m.render_ms.reserve(std::size_t(opt.frames));
     m.loop_ms.reserve(std::size_t(opt.frames));
@@ -596,7 +647,7 @@ int main(int argc, char** argv) {
     if (!opt) {
         std::fprintf(stderr, "shoulder: %s\n", opt.error().message.c_str());
         std::fprintf(stderr, "usage: %s [--out DIR] [--frames N>=2] [--size WxH] [--write-every N] [--dump-patches DIR]\n"
-                             "          [--garment FILE.gltf|.glb] [--trim-heap]\n"
+                             "          [--level 0|1..64] [--garment FILE.gltf|.glb] [--trim-heap]\n"
                              "       %s --window [--exit-after N] [--validate] [--keys KEYS]\n", argv[0], argv[0]);
         return 2;
     }
