@@ -18,7 +18,7 @@
 // area drift, and whether a tuck-under fold appears (the backtrack of the
 // lateral line along the arm, as in the fold tests).
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -47,7 +47,13 @@
 #include "render_target.h"
 
 using namespace gregfold;
-using Clock = std::chrono::steady_clock;
+// The "CPU ms" columns: this thread's CPU time, not the wall clock, so other
+// work on the machine does not count (each garment steps on this thread).
+double thread_cpu_ms() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+}
 
 namespace {
 
@@ -401,9 +407,9 @@ int main(int argc, char** argv) {
         ArmPose pose;
         pose.joint = kJoint;
         pose.angle = angle;
-        auto t0 = Clock::now();
+        double t0 = thread_cpu_ms();
         const Result<SleeveUpdate> updated = update_sleeve(gregory.sleeve, pose, raise / 180.0);
-        const double g_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        const double g_ms = thread_cpu_ms() - t0;
         if (!updated) {
             std::fprintf(stderr, "gregfold_bench_cloth: %s\n", updated.error().message.c_str());
             if (dev) headless::destroy_device(dev.value());
@@ -411,13 +417,13 @@ int main(int argc, char** argv) {
         }
         gregory.refresh_surface();
         sg.add(gregory.surface, g_rest, g_ms, backtrack(gregory.lateral_line(), arm_axis) / row);
-        t0 = Clock::now();
+        t0 = thread_cpu_ms();
         cloth1.step(angle);
-        const double c1_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        const double c1_ms = thread_cpu_ms() - t0;
         s1.add(cloth1.surface, c1_rest, c1_ms, backtrack(cloth1.lateral_line(), arm_axis) / row);
-        t0 = Clock::now();
+        t0 = thread_cpu_ms();
         cloth2.step(angle);
-        const double c2_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        const double c2_ms = thread_cpu_ms() - t0;
         s2.add(cloth2.surface, c2_rest, c2_ms, backtrack(cloth2.lateral_line(), arm_axis) / row);
         // The picture: the frames at 90 degrees (a quarter through) and 180 (half way).
         if (dev && (f == (frames - 1) / 4 || f == (frames - 1) / 2)) {

@@ -113,11 +113,10 @@ BENCHMARK(BM_Sleeve10k_Memcpy)->Unit(benchmark::kMicrosecond);
 
 class TimeReporter : public benchmark::ConsoleReporter {
 public:
-    std::map<std::string, double> us, cpu_us;
+    std::map<std::string, double> cpu_us;
     void ReportRuns(const std::vector<Run>& runs) override {
         for (const Run& r : runs) {
             if (r.run_type != Run::RT_Iteration) continue;
-            us[r.benchmark_name()] = r.GetAdjustedRealTime();
             cpu_us[r.run_name.function_name] = r.GetAdjustedCPUTime(); // without the /process_time suffix
         }
         ConsoleReporter::ReportRuns(runs);
@@ -131,10 +130,10 @@ int main(int argc, char** argv) {
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     TimeReporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
-    std::printf("\nsummary (per frame, one thread)\n");
+    std::printf("\nsummary (CPU time per frame, one thread)\n");
     for (const char* g : {"SampleSleeve", "Sleeve10k"}) {
-        const double path = reporter.us[std::string("BM_") + g + "_FramePath"];
-        const double copy = reporter.us[std::string("BM_") + g + "_Memcpy"];
+        const double path = reporter.cpu_us[std::string("BM_") + g + "_FramePath"];
+        const double copy = reporter.cpu_us[std::string("BM_") + g + "_Memcpy"];
         std::printf("  %-13s frame path %10.1f us, memcpy of the same bytes %8.2f us, ratio %.0fx\n", g, path, copy,
                     copy > 0 ? path / copy : 0.0);
     }
