@@ -1,14 +1,26 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <cstring>
+#include <limits>
 #include <map>
+#include <mutex>
 #include <numbers>
+#include <thread>
 
 #include <gregfold/network.h>
 
 #include "test_util.h"
 
 using namespace gregfold;
+
+// The core's hook (engine/core/src/connect_kernels.h) that caps the
+// instruction set of connect_all's kernels, to compare their copies.
+namespace gregfold::detail {
+int set_kernel_isa(int highest);
+}
 
 namespace {
 
@@ -122,6 +134,156 @@ bool boundaries_bitwise_shared(const PatchNetwork& net) {
     return true;
 }
 
+
+// connect_all as it was before the per-frame kernels, step by step as
+// docs/g1-connection.md#vertex-planes and #edges describe it: the vertex
+// planes in double, then connect_g1 on every edge in order.
+ConnectReport reference_connect_all(PatchNetwork& net, const ConnectPlan& plan) {
+    const int corner_point[4] = {0, 3, 15, 12};
+    const int edge_point[4][2] = {{1, 4}, {2, 7}, {14, 11}, {13, 8}};
+    ConnectReport report;
+    for (std::size_t v = 0; v + 1 < plan.vertex_start.size(); ++v) {
+        ++report.shared_vertices;
+        const std::uint32_t first = plan.vertex_start[v], last = plan.vertex_start[v + 1];
+        const glm::dvec3 vertex(net.patches[plan.corners[first] / 4].points[corner_point[plan.corners[first] % 4]]);
+        glm::dvec3 normal(0.0);
+        for (std::uint32_t i = first; i < last; ++i) {
+            const Patch& p = net.patches[plan.corners[i] / 4];
+            const int k = int(plan.corners[i] % 4);
+            const glm::dvec3 c(p.points[corner_point[k]]), eu(p.points[edge_point[k][0]]), ev(p.points[edge_point[k][1]]);
+            const glm::dvec3 du = (k == 0 || k == 3) ? eu - c : c - eu, dv = (k == 0 || k == 1) ? ev - c : c - ev;
+            const glm::dvec3 n = glm::cross(du, dv);
+            if (glm::length(n) > 0.0) normal += double(plan.orientation[i]) / glm::length(n) * n;
+        }
+        if (!(glm::length(normal) > 1e-9)) {
+            ++report.degenerate_vertices;
+            continue;
+        }
+        normal /= glm::length(normal);
+        for (std::uint32_t i = first; i < last; ++i) {
+            Patch& p = net.patches[plan.corners[i] / 4];
+            for (int idx : edge_point[plan.corners[i] % 4]) {
+                const glm::dvec3 e(p.points[idx]);
+                const double off = glm::dot(e - vertex, normal);
+                if (std::abs(off) <= 1e-6 * glm::length(e - vertex)) continue;
+                report.max_vertex_move = std::max(report.max_vertex_move, std::abs(off));
+                p.points[idx] = glm::vec3(e - off * normal);
+            }
+        }
+    }
+    G1Options keep_points;
+    keep_points.project_end_points = false;
+    for (const SharedEdge& e : net.edges) {
+        Result<G1Connection> r = connect_g1(net.patches[e.a], e.ea, net.patches[e.b], e.eb, e.reversed, keep_points);
+        EXPECT_TRUE(r) << r.error().message;
+        if (r && r.value().least_squares) ++report.least_squares_edges;
+    }
+    return report;
+}
+
+// How many floats of two networks' points differ in any bit, and by how much at most.
+struct Difference {
+    std::size_t floats = 0;
+    double largest = 0.0;
+};
+Difference difference(const PatchNetwork& x, const PatchNetwork& y) {
+    Difference d;
+    for (std::size_t p = 0; p < x.patches.size(); ++p) {
+        for (int k = 0; k < kPatchPoints; ++k) {
+            for (int c = 0; c < 3; ++c) {
+                const float a = x.patches[p].points[k][c], b = y.patches[p].points[k][c];
+                if (std::memcmp(&a, &b, sizeof(float)) == 0) continue;
+                ++d.floats;
+                d.largest = std::max(d.largest, std::abs(double(a) - double(b)));
+            }
+        }
+    }
+    return d;
+}
+
+// A host's job system in miniature: `workers` threads and the caller take
+// the tasks of each run one at a time. Allocates nothing per run.
+class TestPool {
+public:
+    explicit TestPool(int workers) {
+        for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { work(); });
+    }
+    ~TestPool() {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            stop_ = true;
+        }
+        wake_.notify_all();
+        for (std::thread& t : threads_) t.join();
+    }
+    ParallelFor parallel_for() { return {&TestPool::run, this}; }
+    int runs = 0; // calls of run, each with two or more tasks
+
+private:
+    static void run(void* host, std::size_t count, ParallelFor::Task task, void* data) {
+        TestPool& pool = *static_cast<TestPool*>(host);
+        std::unique_lock<std::mutex> lock(pool.mutex_);
+        pool.task_ = task;
+        pool.data_ = data;
+        pool.count_ = count;
+        pool.next_ = pool.done_ = 0;
+        ++pool.job_;
+        ++pool.runs;
+        pool.wake_.notify_all();
+        pool.drain(lock);
+        pool.finished_.wait(lock, [&] { return pool.done_ == pool.count_; });
+    }
+    void drain(std::unique_lock<std::mutex>& lock) {
+        while (next_ < count_) {
+            const std::size_t i = next_++;
+            lock.unlock();
+            task_(data_, i);
+            lock.lock();
+            if (++done_ == count_) finished_.notify_all();
+        }
+    }
+    void work() {
+        std::unique_lock<std::mutex> lock(mutex_);
+        std::uint64_t seen = 0;
+        for (;;) {
+            wake_.wait(lock, [&] { return stop_ || job_ != seen; });
+            if (stop_) return;
+            seen = job_;
+            drain(lock);
+        }
+    }
+    std::vector<std::thread> threads_;
+    std::mutex mutex_;
+    std::condition_variable wake_, finished_;
+    ParallelFor::Task task_ = nullptr;
+    void* data_ = nullptr;
+    std::size_t count_ = 0, next_ = 0, done_ = 0;
+    std::uint64_t job_ = 0;
+    bool stop_ = false;
+};
+
+// n patches around one vertex (valence n), like the sectors of a disc: patch
+// k has corner (0,0) at the centre, its v0 edge on ray k and its u0 edge on
+// ray k + 1, which is patch k + 1's v0 edge.
+std::vector<Patch> fan(int n) {
+    auto ray = [n](int k, float t) {
+        const float a = 2.0f * std::numbers::pi_v<float> * float(k % n) / float(n);
+        return glm::vec3(3.0f * t * std::cos(a), 3.0f * t * std::sin(a), 0.0f);
+    };
+    std::vector<Patch> patches;
+    for (int k = 0; k < n; ++k) {
+        std::array<glm::vec3, 16> grid;
+        for (int j = 0; j < 4; ++j) {
+            for (int i = 0; i < 4; ++i) {
+                const float u = float(i) / 3.0f, v = float(j) / 3.0f;
+                // Bilinear between the rays; on the shared edges (u = 0 or v = 0) exactly the ray's point.
+                grid[i + 4 * j] = j == 0 ? ray(k, u) : (i == 0 ? ray(k + 1, v) : ray(k, u) + ray(k + 1, v));
+            }
+        }
+        patches.push_back(make_bezier_patch(grid));
+    }
+    return patches;
+}
 } // namespace
 
 TEST(Network, FindSharedEdgesOfASheet) {
@@ -257,4 +419,157 @@ TEST(Network, EmptyNetworkIsFine) {
     EXPECT_TRUE(validate(net));
     ASSERT_TRUE(connect_all(net));
     EXPECT_EQ(max_g1_error_degrees(net).value(), 0.0);
+}
+
+TEST(Network, ConnectAllGivesTheEdgeByEdgeResult) {
+    // The per-frame kernels against the reference steps, on networks with
+    // valence 2, 3, 4 (their own code paths) and 5, 6, 8 (the general one).
+    std::mt19937 rng(60);
+    std::vector<PatchNetwork> nets = {jittered_network(wavy_sheet(rng), rng, 0.4f),
+                                      jittered_network(cube(), rng, 0.2f),
+                                      jittered_network(cylinder(12, 6, 1.0f, 3.0f), rng, 0.15f)};
+    for (int n : {5, 6, 8}) nets.push_back(jittered_network(fan(n), rng, 0.2f));
+    for (PatchNetwork& net : nets) {
+        const ConnectPlan plan = make_connect_plan(net).value();
+        PatchNetwork reference = net;
+        const ConnectReport want = reference_connect_all(reference, plan);
+        Result<ConnectReport> got = connect_all(net, plan);
+        ASSERT_TRUE(got) << got.error().message;
+        EXPECT_EQ(got.value().shared_vertices, want.shared_vertices);
+        EXPECT_EQ(got.value().degenerate_vertices, want.degenerate_vertices);
+        EXPECT_EQ(got.value().least_squares_edges, want.least_squares_edges);
+        EXPECT_NEAR(got.value().max_vertex_move, want.max_vertex_move, 1e-12 * (1.0 + want.max_vertex_move));
+        // Reciprocals instead of divisions move a double by an ulp, which
+        // seldom shows in float: far below the points' own rounding.
+        const Difference d = difference(net, reference);
+        EXPECT_LT(d.largest, 1e-5) << d.floats << " floats differ";
+        EXPECT_LT(max_g1(net), 0.01);
+        EXPECT_TRUE(boundaries_bitwise_shared(net));
+        std::printf("  %zu patches, %zu edges: %zu of %zu floats differ from edge-by-edge connection\n",
+                    net.patches.size(), net.edges.size(), d.floats, net.patches.size() * 60);
+    }
+}
+
+TEST(Network, ConnectAllOnAJobSystemGivesTheSameBits) {
+    std::mt19937 rng(61);
+    PatchNetwork net = jittered_network(cylinder(48, 40, 1.0f, 12.0f), rng, 0.01f);
+    ConnectPlan plan = make_connect_plan(net).value();
+    ASSERT_GT(plan.colour_start.size(), 1u);
+    PatchNetwork alone = net;
+    Result<ConnectReport> one = connect_all(alone, plan);
+    ASSERT_TRUE(one) << one.error().message;
+    for (int workers : {1, 3}) {
+        TestPool pool(workers);
+        plan.parallel_for = pool.parallel_for();
+        PatchNetwork pooled = net;
+        Result<ConnectReport> many = connect_all(pooled, plan);
+        ASSERT_TRUE(many) << many.error().message;
+        EXPECT_GT(pool.runs, 0) << "the job system was not used";
+        EXPECT_EQ(difference(pooled, alone).floats, 0u) << workers << " workers";
+        EXPECT_EQ(many.value().least_squares_edges, one.value().least_squares_edges);
+        EXPECT_EQ(many.value().degenerate_vertices, one.value().degenerate_vertices);
+        EXPECT_EQ(many.value().max_vertex_move, one.value().max_vertex_move);
+    }
+    EXPECT_LT(max_g1(alone), 0.01);
+}
+
+TEST(Network, PlanSegmentsOfAColourShareNoPatch) {
+    std::mt19937 rng(62);
+    const PatchNetwork net = jittered_network(cylinder(40, 30, 1.0f, 9.0f), rng, 0.0f);
+    const ConnectPlan plan = make_connect_plan(net).value();
+    std::vector<int> seen(net.edges.size(), 0);
+    for (std::uint32_t i : plan.edge_order) ++seen[i];
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), std::ptrdiff_t(net.edges.size())) << "every edge exactly once";
+    ASSERT_GE(plan.colour_start.size(), 2u);
+    EXPECT_LE(plan.colour_start.size() - 1, 4u) << "neighbouring edges together need few colours";
+    for (std::size_t c = 0; c + 1 < plan.colour_start.size(); ++c) {
+        std::map<std::uint32_t, std::uint32_t> owner; // patch -> segment
+        for (std::uint32_t s = plan.colour_start[c]; s < plan.colour_start[c + 1]; ++s) {
+            for (std::uint32_t i = plan.segment_start[s]; i < plan.segment_start[s + 1]; ++i) {
+                const SharedEdge& e = net.edges[plan.edge_order[i]];
+                for (std::uint32_t p : {e.a, e.b}) {
+                    auto [it, fresh] = owner.emplace(p, s);
+                    EXPECT_TRUE(fresh || it->second == s) << "colour " << c << ": patch " << p << " in two segments";
+                }
+            }
+        }
+    }
+}
+
+TEST(Network, ConnectAllChecksEveryPointOnceAndNamesThePatch) {
+    std::mt19937 rng(63);
+    PatchNetwork net = jittered_network(cylinder(8, 4, 1.0f, 3.0f), rng, 0.1f);
+    const ConnectPlan plan = make_connect_plan(net).value();
+    net.patches[5].points[17].y = std::numeric_limits<float>::infinity(); // a twin: read by no kernel, still checked
+    const PatchNetwork before = net;
+    Result<ConnectReport> r = connect_all(net, plan);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().code, ErrorCode::non_finite);
+    EXPECT_NE(r.error().message.find("patches[5]"), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find("control point 17"), std::string::npos) << r.error().message;
+    EXPECT_EQ(difference(net, before).floats, 0u) << "nothing moves before the check";
+}
+
+TEST(Network, ConnectAllNamesTheEdgeItCannotJoinAndRefusesAnotherNetworksPlan) {
+    std::mt19937 rng(64);
+    PatchNetwork net = jittered_network(cylinder(8, 4, 1.0f, 3.0f), rng, 0.1f);
+    const ConnectPlan plan = make_connect_plan(net).value();
+    PatchNetwork open = net;
+    const SharedEdge e = open.edges[9];
+    open.patches[e.b].points[edge_indices(e.eb).boundary[1]] += glm::vec3(0.5f); // no longer shared
+    Result<ConnectReport> r = connect_all(open, plan);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().code, ErrorCode::not_watertight);
+    EXPECT_NE(r.error().message.find("edges[9]"), std::string::npos) << r.error().message;
+
+    PatchNetwork smaller = net;
+    smaller.patches.pop_back();
+    r = connect_all(smaller, plan);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().code, ErrorCode::invalid_argument);
+}
+
+TEST(Network, BoundaryPointsSharedOnlyToRoundingAreCopiedAsConnectG1Does) {
+    // Copies of a boundary point that agree to within the watertightness
+    // tolerance but not bitwise take connect_g1's own path, which sets b's to a's.
+    std::mt19937 rng(65);
+    PatchNetwork net = jittered_network(cylinder(12, 6, 1.0f, 3.0f), rng, 0.1f);
+    const ConnectPlan plan = make_connect_plan(net).value();
+    for (std::size_t i = 0; i < net.edges.size(); i += 5) {
+        const SharedEdge& e = net.edges[i];
+        glm::vec3& q = net.patches[e.b].points[edge_indices(e.eb).boundary[2]];
+        q.x = std::nextafter(q.x, q.x + 1.0f);
+    }
+    EXPECT_FALSE(boundaries_bitwise_shared(net));
+    PatchNetwork reference = net;
+    reference_connect_all(reference, plan);
+    Result<ConnectReport> r = connect_all(net, plan);
+    ASSERT_TRUE(r) << r.error().message;
+    EXPECT_TRUE(boundaries_bitwise_shared(net));
+    EXPECT_LT(difference(net, reference).largest, 1e-5);
+    EXPECT_LT(max_g1(net), 0.01);
+}
+
+TEST(Network, EveryInstructionSetsKernelsGiveTheSameBits) {
+    // Baseline x86-64, AVX2 and AVX-512 copies of the kernels (as far as this
+    // CPU has them), on the cube's valence 3, a sleeve's 2 and 4 and a fan's 6.
+    std::mt19937 rng(66);
+    std::vector<PatchNetwork> nets = {jittered_network(cube(), rng, 0.2f),
+                                      jittered_network(cylinder(24, 12, 1.0f, 6.0f), rng, 0.1f),
+                                      jittered_network(fan(6), rng, 0.2f)};
+    for (const PatchNetwork& net : nets) {
+        const ConnectPlan plan = make_connect_plan(net).value();
+        std::vector<PatchNetwork> results;
+        for (int isa : {1, 3, 4}) {
+            const int used = detail::set_kernel_isa(isa);
+            PatchNetwork copy = net;
+            Result<ConnectReport> r = connect_all(copy, plan);
+            ASSERT_TRUE(r) << r.error().message;
+            if (used == isa) results.push_back(std::move(copy));
+        }
+        detail::set_kernel_isa(4);
+        ASSERT_FALSE(results.empty());
+        for (const PatchNetwork& r : results) EXPECT_EQ(difference(r, results.front()).floats, 0u);
+        std::printf("  %zu patches: %zu instruction sets compared\n", net.patches.size(), results.size());
+    }
 }

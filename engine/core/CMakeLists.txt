@@ -6,6 +6,7 @@ find_package(nlohmann_json 3 CONFIG REQUIRED)
 add_library(gregfold_core
   src/body.cpp
   src/connect.cpp
+  src/connect_kernels.cpp
   src/dual_quaternion_skinning.cpp
   src/evaluate.cpp
   src/fold.cpp
@@ -25,6 +26,7 @@ add_library(gregfold_core
   src/result.cpp
   src/skinning.cpp
   src/sleeve.cpp
+  src/sleeve_kernels.cpp
 )
 file(GLOB core_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/gregfold/*.h)
 target_sources(gregfold_core PUBLIC FILE_SET HEADERS BASE_DIRS include FILES ${core_headers})
@@ -41,6 +43,18 @@ target_link_libraries(gregfold_core
     $<BUILD_INTERFACE:gregfold_gpu_headers>
     $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
     $<BUILD_INTERFACE:gregfold_warnings>)
+
+# The per-frame kernels (src/isa_clones.h): no contraction into fused
+# multiply-adds, so every instruction-set clone rounds as the baseline build
+# does (same bits); no errno from sqrt and no floating-point traps (which
+# change no value), so square roots and both sides of a select vectorise.
+# connect.cpp's connect_g1, which the edge kernel falls back on and must
+# match, does not contract either, whatever -march a build adds.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/connect_kernels.cpp src/measure.cpp src/sleeve_kernels.cpp
+    PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
+  set_source_files_properties(src/connect.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+endif()
 
 # The grid kernels (src/grid_layout.h): -O3 whatever the build type but Debug,
 # because at -O2 GCC 12 leaves their fixed-count loops rolled and they run

@@ -41,6 +41,11 @@ endif()
 add_executable(gregfold_bench_sleeve bench_sleeve.cpp)
 target_link_libraries(gregfold_bench_sleeve PRIVATE gregfold::core gregfold_warnings benchmark::benchmark)
 
+# The 10,000-patch frame and connect_all alone, today's code (a copy in the
+# file) against the library's, one and two threads.
+add_executable(gregfold_bench_frame bench_frame.cpp)
+target_link_libraries(gregfold_bench_frame PRIVATE gregfold::core gregfold_gpu_headers gregfold_warnings benchmark::benchmark)
+
 if(TARGET gregfold_gltf)
   add_executable(gregfold_bench_import bench_import.cpp)
   target_link_libraries(gregfold_bench_import PRIVATE gregfold::gltf gregfold_warnings benchmark::benchmark)

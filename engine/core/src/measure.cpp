@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <numbers>
 
 #include <glm/geometric.hpp>
 
 #include "area_rule.h"
 #include "evaluate_detail.h"
+#include "isa_clones.h"
 #include "gregfold/gpu/gregory_basis.h"
 
 namespace gregfold {
@@ -145,6 +148,13 @@ const AreaRule& area_rule_4x4_on_2x2() {
                         r.wu.insert(r.wu.end(), wu, wu + 20);
                         r.wv.insert(r.wv.end(), wv, wv + 20);
                         ++r.nodes;
+                        if (r.nodes > AreaRule::kMaxNodes) continue; // cannot happen: 4 x 4 x 2 x 2 = kMaxNodes
+                        r.wu_by_point.resize(20 * AreaRule::kMaxNodes);
+                        r.wv_by_point.resize(20 * AreaRule::kMaxNodes);
+                        for (int k = 0; k < 20; ++k) {
+                            r.wu_by_point[std::size_t(k * AreaRule::kMaxNodes + r.nodes - 1)] = wu[k];
+                            r.wv_by_point[std::size_t(k * AreaRule::kMaxNodes + r.nodes - 1)] = wv[k];
+                        }
                     }
                 }
             }
@@ -154,21 +164,69 @@ const AreaRule& area_rule_4x4_on_2x2() {
     return rule;
 }
 
+#if defined(__GNUC__)
+// Eight nodes at a time: one vector of doubles per coordinate of du and dv.
+using Nodes = double __attribute__((vector_size(64)));
+#else
+struct Nodes { // lane by lane where there are no vector extensions
+    double v[8];
+    double& operator[](int l) { return v[l]; }
+    double operator[](int l) const { return v[l]; }
+    friend Nodes operator+(Nodes a, Nodes b) { for (int l = 0; l < 8; ++l) a.v[l] += b.v[l]; return a; }
+    friend Nodes operator-(Nodes a, Nodes b) { for (int l = 0; l < 8; ++l) a.v[l] -= b.v[l]; return a; }
+    friend Nodes operator*(Nodes a, Nodes b) { for (int l = 0; l < 8; ++l) a.v[l] *= b.v[l]; return a; }
+    friend Nodes operator*(Nodes a, double b) { for (int l = 0; l < 8; ++l) a.v[l] *= b; return a; }
+};
+#endif
+
+GREGFOLD_ISA_CLONES
 double patch_area(const Patch& patch, const AreaRule& rule) {
+    // The reference's sums node by node, eight nodes to a vector, each
+    // node's terms still added in the order k = 1..19 and the nodes' areas
+    // in node order: the same bits, many nodes at once. The weights are
+    // zero past rule.nodes and kMaxNodes is a multiple of 16, so the
+    // vectors never read past the rule.
+    constexpr int kMax = AreaRule::kMaxNodes, kBlock = 8;
+    if (rule.nodes > kMax) return std::numeric_limits<double>::quiet_NaN(); // no such rule is built
     // Relative to P0, as the evaluator does (the derivative weights sum to 0).
     const glm::dvec3 origin(patch.points[0]);
-    glm::dvec3 rel[20];
-    for (int k = 0; k < 20; ++k) rel[k] = glm::dvec3(patch.points[std::size_t(k)]) - origin;
+    double rx[20], ry[20], rz[20];
+    for (int k = 0; k < 20; ++k) {
+        rx[k] = double(patch.points[std::size_t(k)].x) - origin.x;
+        ry[k] = double(patch.points[std::size_t(k)].y) - origin.y;
+        rz[k] = double(patch.points[std::size_t(k)].z) - origin.z;
+    }
+    // Two blocks at once: twelve independent sums hide the adds' latency.
     double area = 0.0;
-    for (int n = 0; n < rule.nodes; ++n) {
-        glm::dvec3 du(0.0), dv(0.0);
-        const double* wu = rule.wu.data() + std::size_t(n) * 20;
-        const double* wv = rule.wv.data() + std::size_t(n) * 20;
+    for (int n0 = 0; n0 < rule.nodes; n0 += 2 * kBlock) {
+        Nodes ux{}, uy{}, uz{}, vx{}, vy{}, vz{}, ux2{}, uy2{}, uz2{}, vx2{}, vy2{}, vz2{};
         for (int k = 1; k < 20; ++k) {
-            du += wu[k] * rel[k];
-            dv += wv[k] * rel[k];
+            Nodes wu, wv, wu2, wv2;
+            const double* at_u = rule.wu_by_point.data() + std::size_t(k * kMax + n0);
+            const double* at_v = rule.wv_by_point.data() + std::size_t(k * kMax + n0);
+            std::memcpy(&wu, at_u, sizeof(wu));
+            std::memcpy(&wv, at_v, sizeof(wv));
+            std::memcpy(&wu2, at_u + kBlock, sizeof(wu2));
+            std::memcpy(&wv2, at_v + kBlock, sizeof(wv2));
+            ux = ux + wu * rx[k];
+            uy = uy + wu * ry[k];
+            uz = uz + wu * rz[k];
+            vx = vx + wv * rx[k];
+            vy = vy + wv * ry[k];
+            vz = vz + wv * rz[k];
+            ux2 = ux2 + wu2 * rx[k];
+            uy2 = uy2 + wu2 * ry[k];
+            uz2 = uz2 + wu2 * rz[k];
+            vx2 = vx2 + wv2 * rx[k];
+            vy2 = vy2 + wv2 * ry[k];
+            vz2 = vz2 + wv2 * rz[k];
         }
-        area += rule.weight[std::size_t(n)] * glm::length(glm::cross(du, dv));
+        const Nodes nx = uy * vz - vy * uz, ny = uz * vx - vz * ux, nz = ux * vy - vx * uy; // glm::cross
+        const Nodes nx2 = uy2 * vz2 - vy2 * uz2, ny2 = uz2 * vx2 - vz2 * ux2, nz2 = ux2 * vy2 - vx2 * uy2;
+        const Nodes len2 = nx * nx + ny * ny + nz * nz, len2_2 = nx2 * nx2 + ny2 * ny2 + nz2 * nz2;
+        const int in_block = std::min(kBlock, rule.nodes - n0), in_block2 = std::min(kBlock, rule.nodes - n0 - kBlock);
+        for (int l = 0; l < in_block; ++l) area += rule.weight[std::size_t(n0 + l)] * std::sqrt(len2[l]);
+        for (int l = 0; l < in_block2; ++l) area += rule.weight[std::size_t(n0 + kBlock + l)] * std::sqrt(len2_2[l]);
     }
     return area;
 }

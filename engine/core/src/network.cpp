@@ -9,6 +9,9 @@
 
 #include <glm/geometric.hpp>
 
+#include "connect_kernels.h"
+#include "parallel.h"
+
 namespace gregfold {
 namespace {
 
@@ -21,14 +24,6 @@ std::string describe(const SharedEdge& e, std::size_t index) {
            ", patch " + std::to_string(e.b) + " " + to_string(e.eb) + ")";
 }
 
-// Corners 0..3 at (u,v) = (0,0), (1,0), (1,1), (0,1).
-constexpr int kCornerPoint[4] = {point_index(0, 0), point_index(3, 0), point_index(3, 3), point_index(0, 3)};
-// The corner's edge points: along u (on a v edge), along v (on a u edge).
-constexpr int kCornerEdgePoint[4][2] = {{point_index(1, 0), point_index(0, 1)},
-                                        {point_index(2, 0), point_index(3, 1)},
-                                        {point_index(2, 3), point_index(3, 2)},
-                                        {point_index(1, 3), point_index(0, 2)}};
-
 // Corners at t = 0 and t = 1 of an edge.
 void edge_corners(Edge e, int& start, int& end) {
     switch (e) {
@@ -37,17 +32,6 @@ void edge_corners(Edge e, int& start, int& end) {
     case Edge::v0: start = 0; end = 1; return;
     case Edge::v1: start = 3; end = 2; return;
     }
-}
-
-// The corner's du x dv direction, from its edge points.
-dvec3 corner_normal(const Patch& p, int corner) {
-    const dvec3 v(p.points[kCornerPoint[corner]]);
-    const dvec3 eu(p.points[kCornerEdgePoint[corner][0]]);
-    const dvec3 ev(p.points[kCornerEdgePoint[corner][1]]);
-    // du points away from the corner at u = 0, towards it at u = 1; likewise dv.
-    const dvec3 du = (corner == 0 || corner == 3) ? eu - v : v - eu;
-    const dvec3 dv = (corner == 0 || corner == 1) ? ev - v : v - ev;
-    return glm::cross(du, dv);
 }
 
 struct DisjointSets {
@@ -59,6 +43,143 @@ struct DisjointSets {
     }
     void unite(std::uint32_t x, std::uint32_t y) { parent[find(x)] = find(y); }
 };
+
+// Edges per segment: enough that a segment's points stay in cache while it
+// runs and that a job system's dispatch is small beside it.
+constexpr std::size_t kSegmentEdges = 256;
+
+// The segments' patches, at most four a patch (one per shared edge).
+struct PatchSegments {
+    std::vector<std::array<std::uint32_t, 4>> of;
+    std::vector<std::uint8_t> count;
+    explicit PatchSegments(std::size_t patches) : of(patches), count(patches, 0) {}
+    void add(std::uint32_t patch, std::uint32_t segment) {
+        if (count[patch] > 0 && of[patch][count[patch] - 1u] == segment) return;
+        of[patch][count[patch]++] = segment;
+    }
+};
+
+// Edges in order of their lower patch index (neighbours together), cut into
+// segments, and a greedy colouring of the segments: each takes the lowest
+// colour that no earlier segment sharing one of its patches has. A segment
+// writes its patches' twins and may copy boundary points between them, so
+// segments of one colour never touch each other's points.
+void order_edges(const PatchNetwork& network, ConnectPlan& plan) {
+    const std::vector<SharedEdge>& edges = network.edges;
+    std::vector<std::uint32_t> by_patch(edges.size());
+    std::iota(by_patch.begin(), by_patch.end(), 0u);
+    std::stable_sort(by_patch.begin(), by_patch.end(), [&](std::uint32_t x, std::uint32_t y) {
+        return std::min(edges[x].a, edges[x].b) < std::min(edges[y].a, edges[y].b);
+    });
+    const std::size_t segments = (edges.size() + kSegmentEdges - 1) / kSegmentEdges;
+    PatchSegments touched(network.patches.size());
+    std::vector<std::uint32_t> colour(segments, 0);
+    std::vector<char> taken;
+    std::uint32_t colours = 0;
+    for (std::uint32_t s = 0; s < segments; ++s) {
+        const std::size_t lo = s * kSegmentEdges, hi = std::min(edges.size(), lo + kSegmentEdges);
+        taken.assign(colours + 1, 0);
+        for (std::size_t i = lo; i < hi; ++i) {
+            for (std::uint32_t p : {edges[by_patch[i]].a, edges[by_patch[i]].b}) {
+                for (std::uint8_t k = 0; k < touched.count[p]; ++k) {
+                    if (touched.of[p][k] != s) taken[colour[touched.of[p][k]]] = 1;
+                }
+            }
+        }
+        colour[s] = std::uint32_t(std::find(taken.begin(), taken.end(), 0) - taken.begin());
+        colours = std::max(colours, colour[s] + 1);
+        for (std::size_t i = lo; i < hi; ++i) {
+            touched.add(edges[by_patch[i]].a, s);
+            touched.add(edges[by_patch[i]].b, s);
+        }
+    }
+    // Segments colour by colour, each keeping its edges' order.
+    plan.colour_start.assign(colours > 0 ? colours + 1 : 0, 0);
+    plan.segment_start.assign(1, 0);
+    plan.edge_order.clear();
+    for (std::uint32_t c = 0; c < colours; ++c) {
+        for (std::uint32_t s = 0; s < segments; ++s) {
+            if (colour[s] != c) continue;
+            const std::size_t lo = s * kSegmentEdges, hi = std::min(edges.size(), lo + kSegmentEdges);
+            plan.edge_order.insert(plan.edge_order.end(), by_patch.begin() + std::ptrdiff_t(lo),
+                                   by_patch.begin() + std::ptrdiff_t(hi));
+            plan.segment_start.push_back(std::uint32_t(plan.edge_order.size()));
+        }
+        plan.colour_start[c + 1] = std::uint32_t(plan.segment_start.size() - 1);
+    }
+}
+
+// Chunks of the per-frame steps: large enough to outweigh a job system's
+// dispatch, few enough for one result slot each on the stack.
+constexpr std::size_t kPatchGrain = 2048, kVertexGrain = 512, kSegmentGrain = 2, kMaxChunks = 64;
+
+Status check_all_finite(const PatchNetwork& network, const ParallelFor& parallel) {
+    const std::size_t n = network.patches.size();
+    const std::size_t chunks = detail::chunk_count(n, kPatchGrain, kMaxChunks);
+    std::size_t first_bad[kMaxChunks];
+    auto task = [&](std::size_t c) {
+        const std::size_t lo = detail::chunk_begin(n, chunks, c), hi = detail::chunk_begin(n, chunks, c + 1);
+        first_bad[c] = detail::first_non_finite(network.patches.data(), lo, hi);
+        if (first_bad[c] == hi) first_bad[c] = n;
+    };
+    detail::run_chunks(parallel, chunks, task);
+    std::size_t bad = n;
+    for (std::size_t c = 0; c < chunks; ++c) bad = std::min(bad, first_bad[c]);
+    if (bad >= n) return {};
+    return Error{ErrorCode::non_finite, "connect_all: patches[" + std::to_string(bad) +
+                                            "]: " + check_finite(network.patches[bad]).error().message};
+}
+
+// docs/g1-connection.md#vertex-planes for every vertex of the plan.
+void plane_all_vertices(PatchNetwork& network, const ConnectPlan& plan, ConnectReport& report) {
+    const std::size_t vertices = plan.vertex_start.empty() ? 0 : plan.vertex_start.size() - 1;
+    const std::size_t chunks = detail::chunk_count(vertices, kVertexGrain, kMaxChunks);
+    detail::VertexChunkResult results[kMaxChunks];
+    auto task = [&](std::size_t c) {
+        results[c] = detail::plane_vertices(network.patches.data(), plan, detail::chunk_begin(vertices, chunks, c),
+                                            detail::chunk_begin(vertices, chunks, c + 1));
+    };
+    detail::run_chunks(plan.parallel_for, chunks, task);
+    report.shared_vertices = int(vertices);
+    for (std::size_t c = 0; c < chunks; ++c) {
+        report.degenerate_vertices += results[c].degenerate;
+        report.max_vertex_move = std::max(report.max_vertex_move, results[c].max_move);
+    }
+}
+
+// docs/g1-connection.md#edges for one colour's segments, which touch disjoint patches.
+Status connect_colour(PatchNetwork& network, const ConnectPlan& plan, std::size_t colour, ConnectReport& report) {
+    const std::size_t first = plan.colour_start[colour], segments = plan.colour_start[colour + 1] - first;
+    const std::size_t chunks = detail::chunk_count(segments, kSegmentGrain, kMaxChunks);
+    detail::EdgeRunResult results[kMaxChunks];
+    auto task = [&](std::size_t c) {
+        detail::EdgeRunResult& out = results[c];
+        out = {};
+        const std::size_t hi = first + detail::chunk_begin(segments, chunks, c + 1);
+        for (std::size_t s = first + detail::chunk_begin(segments, chunks, c); s < hi; ++s) {
+            const std::uint32_t lo = plan.segment_start[s];
+            const detail::EdgeRunResult r =
+                detail::connect_edges(network.patches.data(), network.patches.size(), network.edges.data(),
+                                      plan.edge_order.data() + lo, plan.segment_start[s + 1] - lo);
+            out.least_squares += r.least_squares;
+            if (out.failed == detail::kNoEdge) out.failed = r.failed; // the chunk's first failing segment
+        }
+    };
+    detail::run_chunks(plan.parallel_for, chunks, task);
+    std::uint32_t failed = detail::kNoEdge;
+    for (std::size_t c = 0; c < chunks; ++c) {
+        report.least_squares_edges += results[c].least_squares;
+        if (failed == detail::kNoEdge) failed = results[c].failed;
+    }
+    if (failed == detail::kNoEdge) return {};
+    // The failed edge is as it was; connect_g1 gives the same error again, with its message.
+    const SharedEdge& e = network.edges[failed];
+    G1Options keep_points;
+    keep_points.project_end_points = false;
+    Result<G1Connection> r = connect_g1(network.patches[e.a], e.ea, network.patches[e.b], e.eb, e.reversed, keep_points);
+    const Error error = r ? Error{ErrorCode::degenerate, "connect_g1 refused the edge, then accepted it"} : r.error();
+    return Error{error.code, describe(e, failed) + ": " + error.message};
+}
 
 } // namespace
 
@@ -200,15 +321,23 @@ Result<ConnectPlan> make_connect_plan(const PatchNetwork& network) {
     ConnectPlan plan;
     plan.patch_count = n;
     plan.edge_count = network.edges.size();
+    // Vertices of one valence next to each other (stably), so that the vertex
+    // step fills its blocks of eight; their order changes nothing else.
+    std::vector<std::uint32_t> roots;
+    for (std::uint32_t c = 0; c < n * 4; ++c) {
+        if (members[c].size() >= 2) roots.push_back(c);
+    }
+    std::stable_sort(roots.begin(), roots.end(),
+                     [&](std::uint32_t x, std::uint32_t y) { return members[x].size() < members[y].size(); });
     plan.vertex_start.push_back(0);
-    for (const std::vector<std::uint32_t>& corners : members) {
-        if (corners.size() < 2) continue;
-        for (std::uint32_t c : corners) {
+    for (std::uint32_t root : roots) {
+        for (std::uint32_t c : members[root]) {
             plan.corners.push_back(c);
             plan.orientation.push_back(std::int8_t(orientation[c]));
         }
         plan.vertex_start.push_back(std::uint32_t(plan.corners.size()));
     }
+    order_edges(network, plan);
     return plan;
 }
 
@@ -220,53 +349,18 @@ Result<ConnectReport> connect_all(PatchNetwork& network, const ConnectPlan& plan
                                                       std::to_string(network.patches.size()) + " and " +
                                                       std::to_string(network.edges.size())};
     }
-    ConnectReport report;
-    for (std::size_t vtx = 0; vtx + 1 < plan.vertex_start.size(); ++vtx) {
-        const std::uint32_t first = plan.vertex_start[vtx], last = plan.vertex_start[vtx + 1];
-        ++report.shared_vertices;
-        const std::uint32_t c0 = plan.corners[first];
-        const dvec3 v(network.patches[c0 / 4].points[kCornerPoint[c0 % 4]]);
-        dvec3 normal(0.0);
-        for (std::uint32_t i = first; i < last; ++i) {
-            const std::uint32_t c = plan.corners[i];
-            const dvec3 nc = corner_normal(network.patches[c / 4], int(c % 4));
-            const double len = glm::length(nc);
-            if (len > 0.0) normal += double(plan.orientation[i]) / len * nc; // mirrored patches vote for one plane
-        }
-        const double len = glm::length(normal);
-        if (!(len > 1e-9)) {
-            ++report.degenerate_vertices;
-            continue;
-        }
-        normal /= len;
-        for (std::uint32_t i = first; i < last; ++i) {
-            const std::uint32_t c = plan.corners[i];
-            Patch& p = network.patches[c / 4];
-            for (int idx : kCornerEdgePoint[c % 4]) {
-                const dvec3 e(p.points[idx]);
-                const double off = glm::dot(e - v, normal);
-                // Already in the plane (to float rounding): leave the point bitwise
-                // as it is, so copies on edges that are not joined (creases) stay equal.
-                if (std::abs(off) <= 1e-6 * glm::length(e - v)) continue;
-                report.max_vertex_move = std::max(report.max_vertex_move, std::abs(off));
-                p.points[idx] = glm::vec3(e - off * normal);
-            }
-        }
+    if (plan.edge_order.size() != network.edges.size() || plan.segment_start.empty() ||
+        plan.segment_start.back() != plan.edge_order.size() ||
+        (!plan.colour_start.empty() && plan.colour_start.back() + 1 != plan.segment_start.size())) {
+        return Error{ErrorCode::invalid_argument, "connect_all: the plan has no edge order for its " +
+                                                      std::to_string(plan.edge_count) + " edges (make it with make_connect_plan)"};
     }
-
-    for (std::size_t i = 0; i < network.edges.size(); ++i) {
-        const SharedEdge& e = network.edges[i];
-        // Patch a and b may be the same patch (a cylinder closed on itself).
-        Patch& pa = network.patches[e.a];
-        Patch& pb = network.patches[e.b];
-        // The vertices are coplanar already; a residual is rounding or a
-        // degenerate vertex, and moving b's shared end points would open the
-        // edges they lie on.
-        G1Options keep_points;
-        keep_points.project_end_points = false;
-        Result<G1Connection> r = connect_g1(pa, e.ea, pb, e.eb, e.reversed, keep_points);
-        if (!r) return Error{r.error().code, describe(e, i) + ": " + r.error().message};
-        if (r.value().least_squares) ++report.least_squares_edges;
+    // Once per frame, before anything moves, instead of both patches at every edge.
+    if (Status s = check_all_finite(network, plan.parallel_for); !s) return s.error();
+    ConnectReport report;
+    plane_all_vertices(network, plan, report);
+    for (std::size_t colour = 0; colour + 1 < plan.colour_start.size(); ++colour) {
+        if (Status s = connect_colour(network, plan, colour, report); !s) return s.error();
     }
     return report;
 }

@@ -10,6 +10,8 @@
 #include "gregfold/measure.h"
 
 #include "area_rule.h"
+#include "parallel.h"
+#include "sleeve_kernels.h"
 
 namespace gregfold {
 namespace {
@@ -24,34 +26,86 @@ float smoothstep01(float x) {
     return x * x * (3.0f - 2.0f * x);
 }
 
+// Per-frame loops cut into chunks of about this many points or patches for
+// the host's threads (parallel.h); one result slot each is not needed here.
+constexpr std::size_t kPointGrain = 16384, kPatchGrain = 2048, kMaxChunks = 64;
+
 glm::vec3& at(Sleeve& s, int ring, int column) {
     return s.lattice[std::size_t(ring) * std::size_t(s.columns) + std::size_t((column % s.columns + s.columns) % s.columns)];
 }
 
 // Patches from the lattice: patch (row q, column k) takes P(i, j) from lattice
-// (3q + j, 3k + i); interior twins start equal (connect_all sets them).
-void pack(Sleeve& s, PatchNetwork& into) {
+// (3q + j, 3k + i); interior twins start equal (connect_all sets them). Rows
+// [q0, q1) of `into`; P(0..3, j) are four consecutive lattice points (the
+// last patch of a row closes the tube on column 0), so no index wraps but that one.
+void pack_rows(const Sleeve& s, PatchNetwork& into, int q0, int q1) {
     const int around = s.desc.around;
-    const int rows = int(into.patches.size()) / around;
-    for (int q = 0; q < rows; ++q) {
-        for (int k = 0; k < around; ++k) {
-            Patch& p = into.patches[std::size_t(q * around + k)];
-            for (int j = 0; j < 4; ++j) {
-                for (int i = 0; i < 4; ++i) {
-                    const glm::vec3& v = at(s, 3 * q + j, 3 * k + i);
-                    p.at(i, j, 0) = v;
-                    if ((i == 1 || i == 2) && (j == 1 || j == 2)) p.at(i, j, 1) = v;
+    const std::size_t columns = std::size_t(s.columns);
+    for (int q = q0; q < q1; ++q) {
+        for (int j = 0; j < 4; ++j) {
+            const glm::vec3* ring = s.lattice.data() + std::size_t(3 * q + j) * columns;
+            for (int k = 0; k < around; ++k) {
+                Patch& p = into.patches[std::size_t(q * around + k)];
+                const std::size_t c0 = std::size_t(3 * k);
+                // Point by point (a 36-byte memcpy becomes a slow `rep movs` here).
+                p.at(0, j, 0) = ring[c0];
+                p.at(1, j, 0) = ring[c0 + 1];
+                p.at(2, j, 0) = ring[c0 + 2];
+                p.at(3, j, 0) = ring[c0 + 3 < columns ? c0 + 3 : 0];
+                if (j == 1 || j == 2) {
+                    p.at(1, j, 1) = p.at(1, j, 0);
+                    p.at(2, j, 1) = p.at(2, j, 0);
                 }
             }
         }
     }
 }
 
-double seam_rows_area(const Sleeve& s, const PatchNetwork& net) {
-    double area = 0.0;
+// Rows at a time, through the host's threads when the sleeve's plan has them
+// (each row is written by one task; the result does not depend on how they
+// are spread).
+void pack(const Sleeve& s, PatchNetwork& into, const ParallelFor& parallel) {
+    const int rows = int(into.patches.size()) / s.desc.around;
+    const std::size_t chunks = detail::chunk_count(into.patches.size(), kPatchGrain, kMaxChunks);
+    auto task = [&](std::size_t c) {
+        pack_rows(s, into, int(detail::chunk_begin(std::size_t(rows), chunks, c)),
+                  int(detail::chunk_begin(std::size_t(rows), chunks, c + 1)));
+    };
+    detail::run_chunks(parallel, chunks, task);
+}
+
+// Step 1 for rings [r0, r1): each ring rotated about the joint by its skin
+// weight times the raise (sleeve.h).
+void follow_body(Sleeve& s, const ArmPose& pose, const glm::vec3& k, int r0, int r1) {
+    const std::size_t columns = std::size_t(s.columns);
+    for (int r = r0; r < r1; ++r) {
+        const float a = s.ring_weight[std::size_t(r)] * pose.angle;
+        const float c = std::cos(a), sn = std::sin(a);
+        const std::size_t i = std::size_t(r) * columns;
+        detail::rotate_points(s.rest.data() + i, s.lattice.data() + i, columns, pose.joint, k, c, sn);
+    }
+}
+
+// The patches' areas are computed a batch at a time, on the host's threads
+// when there are some, and summed in patch order: the same sum, bit for bit,
+// however they are spread.
+double seam_rows_area(const Sleeve& s, const PatchNetwork& net, const ParallelFor& parallel) {
+    constexpr std::size_t kBatch = 256, kAreaGrain = 64; // a patch is about half a microsecond
+    double area = 0.0, areas[kBatch];
     const std::size_t n = std::size_t((s.desc.fold_row + 1) * s.desc.around);
     const detail::AreaRule& rule = detail::area_rule_4x4_on_2x2();
-    for (std::size_t p = 0; p < n; ++p) area += detail::patch_area(net.patches[p], rule);
+    for (std::size_t first = 0; first < n; first += kBatch) {
+        const std::size_t count = std::min(kBatch, n - first);
+        const std::size_t chunks = detail::chunk_count(count, kAreaGrain, kMaxChunks);
+        auto task = [&](std::size_t c) {
+            const std::size_t hi = detail::chunk_begin(count, chunks, c + 1);
+            for (std::size_t i = detail::chunk_begin(count, chunks, c); i < hi; ++i) {
+                areas[i] = detail::patch_area(net.patches[first + i], rule);
+            }
+        };
+        detail::run_chunks(parallel, chunks, task);
+        for (std::size_t i = 0; i < count; ++i) area += areas[i];
+    }
     return area;
 }
 
@@ -113,12 +167,12 @@ Result<Sleeve> make_sleeve(const SleeveDesc& d) {
             if (q + 1 < d.along) s.network.edges.push_back({p, Edge::v1, p + std::uint32_t(d.around), Edge::v0, false});
         }
     }
-    pack(s, s.network);
+    pack(s, s.network, ParallelFor{});
     Result<ConnectPlan> plan = make_connect_plan(s.network);
     if (!plan) return Error{plan.error().code, "make_sleeve: " + plan.error().message};
     s.plan = std::move(plan.value());
     if (Result<ConnectReport> r = connect_all(s.network, s.plan); !r) return r.error();
-    s.rest_area = seam_rows_area(s, s.network);
+    s.rest_area = seam_rows_area(s, s.network, ParallelFor{});
 
     const std::uint32_t prefix = std::uint32_t(std::min(d.fold_row + 3, d.along) * d.around);
     s.seam_rows.patches.assign(s.network.patches.begin(), s.network.patches.begin() + prefix);
@@ -141,16 +195,15 @@ Result<SleeveUpdate> update_sleeve(Sleeve& s, const ArmPose& pose, double drive)
     const glm::vec3 k = pose.rotation_axis / axis_len;
     SleeveUpdate out;
     out.fold_amount = double(d.max_fold) * std::clamp(drive, 0.0, 1.0);
+    s.seam_rows_plan.parallel_for = s.plan.parallel_for; // the host lends its job system through s.plan
 
-    // 1. Follow the body.
-    for (int r = 0; r < s.rings; ++r) {
-        const float a = s.ring_weight[std::size_t(r)] * pose.angle;
-        const float c = std::cos(a), sn = std::sin(a);
-        for (int col = 0; col < s.columns; ++col) {
-            const std::size_t i = std::size_t(r) * std::size_t(s.columns) + std::size_t(col);
-            s.lattice[i] = pose.joint + rotate(s.rest[i] - pose.joint, k, c, sn);
-        }
-    }
+    // 1. Follow the body, rings at a time (on the host's threads, if any).
+    const std::size_t ring_chunks = detail::chunk_count(s.lattice.size(), kPointGrain, kMaxChunks);
+    auto follow = [&](std::size_t c) {
+        follow_body(s, pose, k, int(detail::chunk_begin(std::size_t(s.rings), ring_chunks, c)),
+                    int(detail::chunk_begin(std::size_t(s.rings), ring_chunks, c + 1)));
+    };
+    detail::run_chunks(s.plan.parallel_for, ring_chunks, follow);
     const int seam = 3 * d.fold_row;
     const float ca = std::cos(pose.angle), sa = std::sin(pose.angle);
     const glm::vec3 arm_axis = rotate(d.axis, k, ca, sa); // the rows past the seam have weight 1
@@ -176,17 +229,15 @@ Result<SleeveUpdate> update_sleeve(Sleeve& s, const ArmPose& pose, double drive)
     const std::size_t ring_size = std::size_t(s.columns);
     auto apply_slide = [&](double lambda, double previous) {
         const glm::vec3 step = float(lambda - previous) * arm_axis;
-        for (int r = 0; r <= seam - 3; ++r) {
-            for (std::size_t c = 0; c < ring_size; ++c) s.lattice[std::size_t(r) * ring_size + c] += step;
-        }
-        for (int r = seam + 3; r < s.rings; ++r) {
-            for (std::size_t c = 0; c < ring_size; ++c) s.lattice[std::size_t(r) * ring_size + c] -= step;
-        }
+        const std::size_t above = std::size_t(std::max(seam - 2, 0)) * ring_size;      // rings 0 .. seam - 3
+        const std::size_t below = std::size_t(seam + 3) * ring_size;                    // rings seam + 3 ..
+        detail::shift_points(s.lattice.data(), above, step, +1);
+        detail::shift_points(s.lattice.data() + below, s.lattice.size() - below, step, -1);
     };
     auto area_error = [&]() -> Result<double> {
-        pack(s, s.seam_rows);
+        pack(s, s.seam_rows, ParallelFor{}); // four rows: not worth a dispatch
         if (Result<ConnectReport> r = connect_all(s.seam_rows, s.seam_rows_plan); !r) return r.error();
-        return (seam_rows_area(s, s.seam_rows) - s.rest_area) / s.rest_area;
+        return (seam_rows_area(s, s.seam_rows, s.plan.parallel_for) - s.rest_area) / s.rest_area;
     };
     double l0 = 0.0;
     Result<double> e0 = area_error();
@@ -216,7 +267,7 @@ Result<SleeveUpdate> update_sleeve(Sleeve& s, const ArmPose& pose, double drive)
     out.area_drift = f1;
 
     // 4. The whole garment, connected.
-    pack(s, s.network);
+    pack(s, s.network, s.plan.parallel_for);
     if (Result<ConnectReport> r = connect_all(s.network, s.plan); !r) return r.error();
     return out;
 }

@@ -61,23 +61,54 @@ struct ConnectReport {
 // connected; call validate() first to rule out bad input.
 Result<ConnectReport> connect_all(PatchNetwork& network);
 
+// The host's job system, optionally lent to connect_all through its plan.
+// run(host, count, task, task_data) must call task(task_data, i) exactly once
+// for every i in [0, count), on any of the host's threads and in any order,
+// and return only when every call has returned. connect_all's results do not
+// depend on how the calls are spread (they are bitwise those of run == null,
+// which runs the tasks in order on the calling thread). It stays
+// allocation-free if run does not allocate.
+struct ParallelFor {
+    using Task = void (*)(void* task_data, std::size_t index);
+    void (*run)(void* host, std::size_t count, Task task, void* task_data) = nullptr;
+    void* host = nullptr; // handed back to run untouched
+};
+
 // connect_all's topology, computed once for networks whose points move but
 // whose patches and edges stay (a garment's per-frame update): which patch
-// corners meet at each vertex and how they are oriented.
+// corners meet at each vertex and how they are oriented, and the order and
+// colouring of the edges for joining them in parallel.
 struct ConnectPlan {
     std::vector<std::uint32_t> vertex_start; // vertex v's corners: [vertex_start[v], vertex_start[v+1])
     std::vector<std::uint32_t> corners;      // patch * 4 + corner, corners 0..3 at (0,0), (1,0), (1,1), (0,1)
     std::vector<std::int8_t> orientation;    // +1 / -1 per corner, relative to its vertex's first
+    // The edges (indices into network.edges) in the order connect_all joins
+    // them, as segments of neighbouring edges: segment s is
+    // edge_order[segment_start[s], segment_start[s+1]), joined in that order.
+    // No two segments of one colour touch the same patch, so they can be
+    // joined at once (on the host's threads); colour c is segments
+    // [colour_start[c], colour_start[c+1]), and colours run one after another.
+    std::vector<std::uint32_t> edge_order;
+    std::vector<std::uint32_t> segment_start;
+    std::vector<std::uint32_t> colour_start;
     std::size_t patch_count = 0;
     std::size_t edge_count = 0;
+    // Optional: set it after make_connect_plan to spread connect_all's work
+    // over the host's threads (a sleeve's update_sleeve uses its plan's).
+    ParallelFor parallel_for;
 };
 
 // Validates the network (see validate()) and builds its plan.
 Result<ConnectPlan> make_connect_plan(const PatchNetwork& network);
 
 // connect_all with a plan made for this network's topology: allocates
-// nothing, for per-frame use. The per-edge watertightness check of
-// connect_g1 still applies.
+// nothing, for per-frame use (with plan.parallel_for, on the host's threads).
+// Every control point is checked for NaN and infinity once, before anything
+// moves (the error names the patch); the per-edge watertightness and
+// degeneracy checks of connect_g1 still apply. On an edge error the colours
+// before it are connected, each segment of its colour up to its own first
+// failing edge, and the error names the failing edge of the first such
+// segment.
 Result<ConnectReport> connect_all(PatchNetwork& network, const ConnectPlan& plan);
 
 // The largest g1_error_degrees over all shared edges (0 with no edges).
