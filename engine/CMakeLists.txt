@@ -49,4 +49,5 @@ if(GREGFOLD_INSTALL)
     ${CMAKE_CURRENT_BINARY_DIR}/GregfoldConfig.cmake
     ${CMAKE_CURRENT_BINARY_DIR}/GregfoldConfigVersion.cmake
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Gregfold)
+  install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/gregfold)
 endif()
