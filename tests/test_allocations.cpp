@@ -3,15 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <condition_variable>
 #include <cstdlib>
-#include <mutex>
 #include <new>
-#include <thread>
 #include <vector>
 
 #include <gregfold/garment.h>
 #include <gregfold/sleeve.h>
+
+#include "test_pool.h"
 
 namespace {
 std::atomic<std::size_t> g_allocations{0};
@@ -72,71 +71,6 @@ TEST(Allocations, GarmentUpdateAllocatesNothingPerFrame) {
     }
 }
 
-namespace {
-
-// A host's job system in miniature (threads made up front, nothing allocated
-// per run): the workers and the caller take each run's tasks one at a time.
-class CountingPool {
-public:
-    explicit CountingPool(int workers) {
-        for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { work(); });
-    }
-    ~CountingPool() {
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            stop_ = true;
-        }
-        wake_.notify_all();
-        for (std::thread& t : threads_) t.join();
-    }
-    ParallelFor parallel_for() { return {&CountingPool::run, this}; }
-    std::atomic<int> runs{0};
-
-private:
-    static void run(void* host, std::size_t count, ParallelFor::Task task, void* data) {
-        CountingPool& pool = *static_cast<CountingPool*>(host);
-        ++pool.runs;
-        std::unique_lock<std::mutex> lock(pool.mutex_);
-        pool.task_ = task;
-        pool.data_ = data;
-        pool.count_ = count;
-        pool.next_ = pool.done_ = 0;
-        ++pool.job_;
-        pool.wake_.notify_all();
-        pool.drain(lock);
-        pool.finished_.wait(lock, [&] { return pool.done_ == pool.count_; });
-    }
-    void drain(std::unique_lock<std::mutex>& lock) {
-        while (next_ < count_) {
-            const std::size_t i = next_++;
-            lock.unlock();
-            task_(data_, i);
-            lock.lock();
-            if (++done_ == count_) finished_.notify_all();
-        }
-    }
-    void work() {
-        std::unique_lock<std::mutex> lock(mutex_);
-        std::uint64_t seen = 0;
-        for (;;) {
-            wake_.wait(lock, [&] { return stop_ || job_ != seen; });
-            if (stop_) return;
-            seen = job_;
-            drain(lock);
-        }
-    }
-    std::vector<std::thread> threads_;
-    std::mutex mutex_;
-    std::condition_variable wake_, finished_;
-    ParallelFor::Task task_ = nullptr;
-    void* data_ = nullptr;
-    std::size_t count_ = 0, next_ = 0, done_ = 0;
-    std::uint64_t job_ = 0;
-    bool stop_ = false;
-};
-
-} // namespace
-
 TEST(Allocations, SleeveUpdateOnAJobSystemAllocatesNothing) {
     // 40 x 40 patches: enough that connect_all's vertices and edges and the
     // area step are handed to the job system in chunks.
@@ -145,7 +79,7 @@ TEST(Allocations, SleeveUpdateOnAJobSystemAllocatesNothing) {
     d.around = 40;
     d.along = 40;
     Sleeve s = make_sleeve(d).value();
-    CountingPool pool(2);
+    test::TestPool pool(2);
     s.plan.parallel_for = pool.parallel_for();
     ArmPose pose;
     pose.angle = 0.3f;

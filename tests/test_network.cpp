@@ -2,16 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
 #include <cstring>
 #include <limits>
 #include <map>
-#include <mutex>
 #include <numbers>
-#include <thread>
 
 #include <gregfold/network.h>
 
+#include "test_pool.h"
 #include "test_util.h"
 
 using namespace gregfold;
@@ -200,67 +198,6 @@ Difference difference(const PatchNetwork& x, const PatchNetwork& y) {
     }
     return d;
 }
-
-// A host's job system in miniature: `workers` threads and the caller take
-// the tasks of each run one at a time. Allocates nothing per run.
-class TestPool {
-public:
-    explicit TestPool(int workers) {
-        for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { work(); });
-    }
-    ~TestPool() {
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            stop_ = true;
-        }
-        wake_.notify_all();
-        for (std::thread& t : threads_) t.join();
-    }
-    ParallelFor parallel_for() { return {&TestPool::run, this}; }
-    int runs = 0; // calls of run, each with two or more tasks
-
-private:
-    static void run(void* host, std::size_t count, ParallelFor::Task task, void* data) {
-        TestPool& pool = *static_cast<TestPool*>(host);
-        std::unique_lock<std::mutex> lock(pool.mutex_);
-        pool.task_ = task;
-        pool.data_ = data;
-        pool.count_ = count;
-        pool.next_ = pool.done_ = 0;
-        ++pool.job_;
-        ++pool.runs;
-        pool.wake_.notify_all();
-        pool.drain(lock);
-        pool.finished_.wait(lock, [&] { return pool.done_ == pool.count_; });
-    }
-    void drain(std::unique_lock<std::mutex>& lock) {
-        while (next_ < count_) {
-            const std::size_t i = next_++;
-            lock.unlock();
-            task_(data_, i);
-            lock.lock();
-            if (++done_ == count_) finished_.notify_all();
-        }
-    }
-    void work() {
-        std::unique_lock<std::mutex> lock(mutex_);
-        std::uint64_t seen = 0;
-        for (;;) {
-            wake_.wait(lock, [&] { return stop_ || job_ != seen; });
-            if (stop_) return;
-            seen = job_;
-            drain(lock);
-        }
-    }
-    std::vector<std::thread> threads_;
-    std::mutex mutex_;
-    std::condition_variable wake_, finished_;
-    ParallelFor::Task task_ = nullptr;
-    void* data_ = nullptr;
-    std::size_t count_ = 0, next_ = 0, done_ = 0;
-    std::uint64_t job_ = 0;
-    bool stop_ = false;
-};
 
 // n patches around one vertex (valence n), like the sectors of a disc: patch
 // k has corner (0,0) at the centre, its v0 edge on ray k and its u0 edge on
@@ -459,12 +396,12 @@ TEST(Network, ConnectAllOnAJobSystemGivesTheSameBits) {
     Result<ConnectReport> one = connect_all(alone, plan);
     ASSERT_TRUE(one) << one.error().message;
     for (int workers : {1, 3}) {
-        TestPool pool(workers);
+        test::TestPool pool(workers);
         plan.parallel_for = pool.parallel_for();
         PatchNetwork pooled = net;
         Result<ConnectReport> many = connect_all(pooled, plan);
         ASSERT_TRUE(many) << many.error().message;
-        EXPECT_GT(pool.runs, 0) << "the job system was not used";
+        EXPECT_GT(pool.runs.load(), 0) << "the job system was not used";
         EXPECT_EQ(difference(pooled, alone).floats, 0u) << workers << " workers";
         EXPECT_EQ(many.value().least_squares_edges, one.value().least_squares_edges);
         EXPECT_EQ(many.value().degenerate_vertices, one.value().degenerate_vertices);
