@@ -292,19 +292,6 @@ namespace {
 
 constexpr detail::GridIsa kKernels[] = {detail::GridIsa::scalar, detail::GridIsa::avx2, detail::GridIsa::avx512};
 
-double float_spacing(double x) {
-    const float f = float(std::fabs(x));
-    return double(std::nextafter(f, INFINITY)) - double(f);
-}
-
-double extent_from_p0(const Patch& p) {
-    double e = 0.0;
-    for (const glm::vec3& q : p.points) {
-        for (int c = 0; c < 3; ++c) e = std::max(e, std::fabs(double(q[c]) - double(p.points[0][c])));
-    }
-    return e;
-}
-
 // Wavy, far off, tiny, huge, crumpled and Bezier cages.
 Patch mixed_patch(std::mt19937& rng, int kind) {
     Patch p = test::random_patch(rng, 0.0f, 0.4f);
@@ -343,7 +330,7 @@ GridError grid_error(detail::GridIsa isa, int nu, int nv, std::span<const Patch>
     EXPECT_TRUE(detail::evaluate_grid_with(isa, basis, patches, pos, nrm));
     GridError e;
     for (std::size_t p = 0; p < patches.size(); ++p) {
-        const double extent = extent_from_p0(patches[p]);
+        const double extent = test::extent_from_p0(patches[p]);
         for (std::size_t s = 0; s < samples; ++s) {
             const SurfacePointD r = evaluate_precise(patches[p], double(s % nu) / (nu - 1), double(s / nu) / (nv - 1));
             const glm::vec3 fp = pos[p * samples + s], fn = nrm[p * samples + s];
@@ -354,7 +341,7 @@ GridError grid_error(detail::GridIsa isa, int nu, int nv, std::span<const Patch>
             const double cond = 1.0 + extent * (glm::length(r.du) + glm::length(r.dv)) / cross;
             for (int c = 0; c < 3; ++c) {
                 e.position = std::max(e.position, std::fabs(fp[c] - r.position[c]) /
-                                                      float_spacing(std::max(std::fabs(r.position[c]), extent)));
+                                                      test::float_spacing(std::max(std::fabs(r.position[c]), extent)));
                 if (check_normal) e.normal = std::max(e.normal, std::fabs(fn[c] - r.normal[c]) / (std::ldexp(1.0, -24) * cond));
             }
             e.normals_checked += check_normal ? 1 : 0;

@@ -2,6 +2,7 @@
 // reparameterisation of patches.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <utility>
@@ -16,6 +17,22 @@
 #include <gregfold/patch.h>
 
 namespace gregfold::test {
+
+// The grid kernels' accuracy measure (docs/figures.md#evaluation-rate): the
+// float spacing at |x|, and a patch's extent from P0 (its largest
+// |P_k - P_0| coordinate), the scale its sums relative to P0 round at.
+inline double float_spacing(double x) {
+    const float f = float(std::fabs(x));
+    return double(std::nextafter(f, INFINITY)) - double(f);
+}
+
+inline double extent_from_p0(const Patch& p) {
+    double e = 0.0;
+    for (const glm::vec3& q : p.points) {
+        for (int c = 0; c < 3; ++c) e = std::max(e, std::fabs(double(q[c]) - double(p.points[0][c])));
+    }
+    return e;
+}
 
 inline glm::vec3 random_vec(std::mt19937& rng, float lo, float hi) {
     std::uniform_real_distribution<float> d(lo, hi);

@@ -35,6 +35,7 @@
 
 // Not installed: the kernels by name, and the basis the old kernel used.
 #include "../../engine/core/src/grid_kernel.h"
+#include "../test_util.h"
 #include "../../shaders/include/gregfold/gpu/gregory_basis.h"
 
 #ifdef GREGFOLD_HAVE_OPENSUBDIV
@@ -431,19 +432,6 @@ struct Accuracy {
     double position = 0.0, normal = 0.0;
 };
 
-double float_spacing(double x) {
-    const float f = float(std::fabs(x));
-    return double(std::nextafter(f, INFINITY)) - double(f);
-}
-
-double extent_from_p0(const Patch& p) {
-    double e = 0.0;
-    for (const glm::vec3& q : p.points) {
-        for (int c = 0; c < 3; ++c) e = std::max(e, std::fabs(double(q[c]) - double(p.points[0][c])));
-    }
-    return e;
-}
-
 template <class Evaluate>
 Accuracy accuracy_of(Evaluate&& evaluate_grid_fn) {
     constexpr int kChecked = 200;
@@ -452,14 +440,14 @@ Accuracy accuracy_of(Evaluate&& evaluate_grid_fn) {
     evaluate_grid_fn(std::span<const Patch>(some), std::span<glm::vec3>(pos), std::span<glm::vec3>(nrm));
     Accuracy a;
     for (int p = 0; p < kChecked; ++p) {
-        const double extent = extent_from_p0(some[p]);
+        const double extent = test::extent_from_p0(some[p]);
         for (int s = 0; s < kSamples; ++s) {
             const SurfacePointD r = evaluate_precise(some[p], double(s % kGrid) / (kGrid - 1), double(s / kGrid) / (kGrid - 1));
             const double cond = 1.0 + extent * (glm::length(r.du) + glm::length(r.dv)) / glm::length(glm::cross(r.du, r.dv));
             for (int c = 0; c < 3; ++c) {
                 const std::size_t i = std::size_t(p) * kSamples + s;
                 a.position = std::max(a.position, std::fabs(pos[i][c] - r.position[c]) /
-                                                      float_spacing(std::max(std::fabs(r.position[c]), extent)));
+                                                      test::float_spacing(std::max(std::fabs(r.position[c]), extent)));
                 a.normal = std::max(a.normal, std::fabs(nrm[i][c] - r.normal[c]) / (std::ldexp(1.0, -24) * cond));
             }
         }
