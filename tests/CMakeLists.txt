@@ -6,6 +6,7 @@ add_executable(gregfold_core_tests
   test_connect.cpp
   test_evaluate.cpp
   test_fold.cpp
+  test_fold_on_body.cpp
   test_garment.cpp
   test_garment_builder.cpp
   test_measure.cpp
@@ -142,6 +143,9 @@ endif()
 add_executable(gregfold_allocation_tests test_allocations.cpp)
 target_link_libraries(gregfold_allocation_tests PRIVATE gregfold::core gregfold_warnings GTest::gtest_main)
 gtest_discover_tests(gregfold_allocation_tests DISCOVERY_TIMEOUT 60)
+add_executable(gregfold_fold_measure_allocation_tests test_fold_measure_allocations.cpp)
+target_link_libraries(gregfold_fold_measure_allocation_tests PRIVATE gregfold::core gregfold_warnings GTest::gtest_main)
+gtest_discover_tests(gregfold_fold_measure_allocation_tests DISCOVERY_TIMEOUT 60)
 
 # glTF import: its own binary, so CI can also run it under the sanitizers.
 if(TARGET gregfold_gltf)

@@ -186,7 +186,11 @@ TEST(Garment, AreaStaysWithinHalfAPercentOfRest) {
         Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(deg)));
         ASSERT_TRUE(f);
         const double drift = 100.0 * (total_area(g.network) - rest) / rest;
-        EXPECT_NEAR(f.value().area_drift_percent, drift, 0.05) << "the reported drift, at " << deg << " degrees";
+        // The report's 64-node rule (the area step's) against patch_area's
+        // finer one: on the lip's tight turn the coarse rule reads up to 0.26
+        // points low, and the area step holds what it reads
+        // (docs/fold.md#area-hold).
+        EXPECT_NEAR(f.value().area_drift_percent, drift, 0.3) << "the reported drift, at " << deg << " degrees";
         worst = std::max(worst, std::abs(drift));
     }
     EXPECT_LT(worst, 0.5);
@@ -246,7 +250,7 @@ TEST(Garment, DriveReadFromJointMatricesIsTheCurveOfTheRaise) {
         Result<GarmentFrame> f = update_garment(g, still);
         ASSERT_TRUE(f);
         EXPECT_NEAR(f.value().drives[0], deg / 180.0, 1e-5);
-        EXPECT_NEAR(f.value().fold_amounts[0], 2.0 * deg / 180.0, 2e-5) << "max_fold * drive";
+        EXPECT_NEAR(f.value().fold_amounts[0], double(g.seams[0].fold.max_fold) * deg / 180.0, 2e-5) << "max_fold * drive";
     }
 }
 

@@ -11,6 +11,7 @@ add_library(gregfold_core
   src/evaluate.cpp
   src/fold.cpp
   src/fold_driver.cpp
+  src/fold_measure.cpp
   src/garment.cpp
   src/garment_area.cpp
   src/garment_builder.cpp

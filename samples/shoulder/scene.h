@@ -123,6 +123,7 @@ inline headless::MeshData bodice_mesh() {
 inline SleeveDesc sleeve_desc() {
     SleeveDesc d; // the defaults, hung from the body's shoulder; lateral +x faces up once raised
     d.top_center += kShoulderJoint;
+    d.skin_top_weight = 1.0f; // the top ring follows the shoulder fully (issue 10): the fold is made square to the arm
     return d;
 }
 

@@ -6,7 +6,8 @@
 // Garment (gregfold/garment.h: joint matrices in, dual-quaternion skin, fold
 // driver, body constraint on an arm capsule and a shoulder sphere with its
 // surface check, area step, reconnection, the frame's figures), timed as
-// process CPU time.
+// process CPU time; and the shoulder sample's own garment (its skin and body
+// proxy), with and without the fold's figures (gregfold/fold_measure.h).
 //
 //   gregfold_bench_sleeve [google-benchmark flags]
 #include <benchmark/benchmark.h>
@@ -19,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include <gregfold/fold_measure.h>
 #include <gregfold/garment.h>
 #include <gregfold/sleeve.h>
 
@@ -98,7 +100,58 @@ void garment_path(benchmark::State& state, bool report_g1) {
     state.counters["bytes"] = double(upload.size() * sizeof(Patch));
 }
 
+// The shoulder sample's garment as the sample builds it (samples/shoulder/
+// scene.h: the sleeve's top ring following the shoulder fully, the body
+// proxy's parts within the sleeve's reach, about the joint at the origin):
+// update_garment with the body constraint and its surface check, then the
+// upload copy. fold_figures: measure_fold (the layered share and the
+// overhang, level 16) as well, as the sample prints it each frame.
+void sample_garment_path(benchmark::State& state, bool fold_figures) {
+    SleeveDesc d = desc(8, 3);
+    d.skin_top_weight = 1.0f;
+    const glm::vec3 down{0.0f, -1.0f, 0.0f}, torso{-3.3f, 0.0f, 0.0f};
+    BodyConstraintDesc body;
+    body.capsules.push_back({0, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, 0.8f});
+    body.capsules.push_back({1, {0.0f, 0.0f, 0.0f}, 4.4f * down, 0.72f});
+    body.capsules.push_back({1, 4.4f * down, 8.0f * down, 0.55f});
+    body.capsules.push_back({1, 8.3f * down, 9.1f * down, 0.5f});
+    body.capsules.push_back({0, torso + glm::vec3(-1.5f, -0.3f, 0.0f), torso + glm::vec3(1.5f, -0.3f, 0.0f), 0.6f});
+    body.capsules.push_back({0, torso + glm::vec3(0.0f, -2.85f, 0.0f), torso + glm::vec3(0.0f, -1.45f, 0.0f), 1.6f});
+    Result<Garment> made = garment_from_sleeve(make_sleeve(d).value(), body);
+    if (!made) {
+        state.SkipWithError(made.error().message.c_str());
+        return;
+    }
+    Garment& g = made.value();
+    Result<FoldMeasure> measure = make_fold_measure(g, 17);
+    if (!measure) {
+        state.SkipWithError(measure.error().message.c_str());
+        return;
+    }
+    std::vector<Patch> upload(g.network.patches.size());
+    ArmPose pose;
+    int f = 0;
+    for (auto _ : state) {
+        const double raise = 90.0 * (1.0 - std::cos(0.1 * double(f++)));
+        pose.angle = float(raise * 3.14159265358979 / 180.0);
+        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(pose);
+        Result<GarmentFrame> u = update_garment(g, joints);
+        if (!u) state.SkipWithError(u.error().message.c_str());
+        if (fold_figures) {
+            Result<FoldFigures> figures = measure_fold(measure.value(), g);
+            if (!figures) state.SkipWithError(figures.error().message.c_str());
+            benchmark::DoNotOptimize(figures);
+        }
+        std::memcpy(upload.data(), g.network.patches.data(), upload.size() * sizeof(Patch));
+        benchmark::DoNotOptimize(upload.data());
+        benchmark::ClobberMemory();
+    }
+    state.counters["bytes"] = double(upload.size() * sizeof(Patch));
+}
+
 void BM_SampleSleeve_FramePath(benchmark::State& s) { frame_path(s, 8, 3); }
+void BM_SampleGarment_Update(benchmark::State& s) { sample_garment_path(s, false); }
+void BM_SampleGarment_UpdateAndFoldFigures(benchmark::State& s) { sample_garment_path(s, true); }
 void BM_SampleSleeve_GarmentPath(benchmark::State& s) { garment_path(s, true); }
 void BM_SampleSleeve_GarmentPathWithoutG1Figure(benchmark::State& s) { garment_path(s, false); }
 void BM_SampleSleeve_Memcpy(benchmark::State& s) { memcpy_path(s, 24); }
@@ -107,6 +160,8 @@ void BM_Sleeve10k_Memcpy(benchmark::State& s) { memcpy_path(s, 10000); }
 BENCHMARK(BM_SampleSleeve_FramePath)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SampleSleeve_GarmentPath)->Unit(benchmark::kMicrosecond)->MeasureProcessCPUTime();
 BENCHMARK(BM_SampleSleeve_GarmentPathWithoutG1Figure)->Unit(benchmark::kMicrosecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_SampleGarment_Update)->Unit(benchmark::kMicrosecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_SampleGarment_UpdateAndFoldFigures)->Unit(benchmark::kMicrosecond)->MeasureProcessCPUTime();
 BENCHMARK(BM_SampleSleeve_Memcpy)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Sleeve10k_FramePath)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Sleeve10k_Memcpy)->Unit(benchmark::kMicrosecond);
@@ -146,5 +201,10 @@ int main(int argc, char** argv) {
     std::printf("  SampleSleeve  garment path (body, figures) %8.1f us CPU (%.1f without the G1 figure), update_sleeve path "
                 "%.1f us CPU (garment/sleeve %.2fx), memcpy %.2f us CPU (ratio %.0fx)\n",
                 garment, bare, sleeve, sleeve > 0 ? garment / sleeve : 0.0, copy, copy > 0 ? garment / copy : 0.0);
+    const double sample = reporter.cpu_us["BM_SampleGarment_Update"];
+    const double figures = reporter.cpu_us["BM_SampleGarment_UpdateAndFoldFigures"];
+    std::printf("  SampleGarment the sample's garment (update_garment, body included) %8.1f us CPU, memcpy of the same "
+                "bytes %.2f us CPU (ratio %.0fx); with measure_fold (level 16) %.1f us CPU\n",
+                sample, copy, copy > 0 ? sample / copy : 0.0, figures);
     return 0;
 }

@@ -52,7 +52,9 @@ enum class SkinMethod : std::uint8_t {
 struct BodyConstraintDesc {
     std::vector<Capsule> capsules; // empty: no body
     float clearance = 0.02f;       // the cloth's thickness: boundary points and surface held this far outside (> 0)
-    int surface_samples = 6;       // per patch side, for the check against the tessellated surface (2..64)
+    // Per patch side, for the check against the tessellated surface (2..64);
+    // 6 missed a sag 0.55% of the arm's radius deep on the lip (docs/fold.md#body-constraint).
+    int surface_samples = 8;
     int surface_iterations = 6;    // re-runs of steps 3-5 at most when the surface is too near (0..32)
 };
 

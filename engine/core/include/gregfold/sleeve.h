@@ -33,7 +33,10 @@
 namespace gregfold {
 
 // The defaults are the shoulder sample's sleeve (tests and benchmarks use it
-// as it is, the sample moves it onto its body's shoulder).
+// as it is, the sample moves it onto its body's shoulder and has its top ring
+// follow the shoulder fully, skin_top_weight 1). max_fold 3 puts A two steps
+// past the seam at a full drive: the lip then overhangs the tuck by half the
+// radius on the sample's body (docs/fold.md#the-samples-fold).
 struct SleeveDesc {
     glm::vec3 top_center{0.0f, -0.3f, 0.0f}; // centre of the shoulder-end ring, rest pose
     glm::vec3 axis{0.0f, -1.0f, 0.0f};       // unit, from the shoulder down the arm at rest
@@ -45,8 +48,8 @@ struct SleeveDesc {
     int fold_row = 1; // the seam is the ring between rows fold_row - 1 (lifts) and fold_row (tucks), 1..along-1
     float lift_ratio = 0.2f; // the seed's x : y = 5 : 1
     bool seam_correction = true; // step 2's B = 2V - A; off, B stays where the body put it (no tuck)
-    float max_fold = 2.0f;   // fold amount at drive 1, in units of |A - V|
-    float fold_spread = 2.0f;
+    float max_fold = 3.0f;   // fold amount at drive 1, in units of |A - V|
+    float fold_spread = 1.0f; // the fold weight around the arm: ((1 + cos theta) / 2)^fold_spread
     // Skinning: weight top_weight at the shoulder-end ring rising smoothly to
     // 1 over blend_length along the arm (the rows past the seam must be at 1).
     float skin_top_weight = 0.75f;
