@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <gregfold/connect.h>
@@ -244,4 +246,54 @@ TEST(Connect, OrientationConsistencyFollowsTheBoundaryLoop) {
     EXPECT_TRUE(consistent_orientation(Edge::v0, Edge::u0, false));
     EXPECT_FALSE(consistent_orientation(Edge::v0, Edge::v0, false));
     EXPECT_TRUE(consistent_orientation(Edge::v0, Edge::u1, true));
+}
+
+namespace {
+
+// The G1 figure as defined: the angle between the two patches' normals by
+// the full evaluation (evaluate_precise), at `samples` points of the edge.
+double g1_by_full_evaluation(const Pair& p, int samples) {
+    const double sign = consistent_orientation(p.ea, p.eb, p.reversed) ? 1.0 : -1.0;
+    double worst = 0.0;
+    for (int i = 0; i < samples; ++i) {
+        const float t = float(i) / float(samples - 1);
+        const UV pa = edge_uv(p.ea, t), pb = edge_uv(p.eb, p.reversed ? 1.0f - t : t);
+        const glm::dvec3 na = evaluate_precise(p.a, pa.u, pa.v).normal;
+        const glm::dvec3 nb = sign * evaluate_precise(p.b, pb.u, pb.v).normal;
+        worst = std::max(worst, std::atan2(glm::length(glm::cross(na, nb)), glm::dot(na, nb)));
+    }
+    return worst * 57.29577951308232;
+}
+
+} // namespace
+
+TEST(Connect, G1ErrorAgreesWithTheFullEvaluationsNormals) {
+    // g1_error_degrees takes the normals from the edge's own points; on
+    // unconnected random pairs (every edge kind, either direction) it reads
+    // what the full evaluation reads.
+    std::mt19937 rng(41);
+    double worst_gap = 0.0, largest = 0.0;
+    for (int trial = 0; trial < 300; ++trial) {
+        const Pair p = random_pair(rng);
+        const double full = g1_by_full_evaluation(p, 7);
+        worst_gap = std::max(worst_gap, std::abs(g1_error_degrees(p.a, p.ea, p.b, p.eb, p.reversed, 7).value() - full));
+        largest = std::max(largest, full);
+    }
+    EXPECT_GT(largest, 1.0) << "the pairs are not G1 before connection";
+    EXPECT_LT(worst_gap, 1e-9);
+    std::printf("  300 random pairs, 7 points an edge: largest G1 error %.2f deg, largest gap to the full evaluation %.1e deg\n",
+                largest, worst_gap);
+}
+
+TEST(Connect, G1ErrorAtACollapsedCornerUsesTheLimitFromInside) {
+    // A's first cross-boundary point moved onto the edge's first point: the
+    // derivative across the edge vanishes at t = 0, where the normal is then
+    // the limit from inside the patch, as evaluate_precise takes it.
+    std::mt19937 rng(42);
+    Pair p = random_pair(rng, 0.2f);
+    const EdgeIndices ia = edge_indices(p.ea);
+    p.a.points[std::size_t(ia.inner[0])] = p.a.points[std::size_t(ia.boundary[0])];
+    const double full = g1_by_full_evaluation(p, 5);
+    ASSERT_TRUE(std::isfinite(full));
+    EXPECT_NEAR(g1_error_degrees(p.a, p.ea, p.b, p.eb, p.reversed, 5).value(), full, 1e-9);
 }

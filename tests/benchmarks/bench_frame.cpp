@@ -6,7 +6,10 @@
 // per-frame kernels (the vertex planes and connect_g1 edge by edge, the
 // scalar area rule, the sleeve update that calls them); the library's runs on
 // one thread and on two (a small spinning pool passed as the plan's
-// ParallelFor).
+// ParallelFor). The garment runtime's full path (update_garment: skin,
+// fold, body constraint, area step, connect_all, surface check, the frame's
+// figures) runs on the same 10,000-patch sleeve as a Garment, on an arm
+// capsule along the whole sleeve and a shoulder sphere, on one thread and two.
 //
 // One-thread rows report CPU time per frame; two-thread rows report wall
 // time (the CPU time of the calling thread alone would hide the helper's).
@@ -19,6 +22,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -31,6 +35,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <gregfold/garment.h>
 #include <gregfold/gpu/gregory_basis.h>
 #include <gregfold/network.h>
 #include <gregfold/sleeve.h>
@@ -416,11 +421,46 @@ void connect_path(benchmark::State& state, Path path, int threads) {
     state.counters["edges"] = double(s.network.edges.size());
 }
 
+// update_garment on the 10,000-patch sleeve: the sample's arm (a capsule of
+// radius 0.72 from the shoulder joint, here as long as the sleeve) and its
+// shoulder ball (a sphere of 0.8), the dual-quaternion skin, the frame's
+// figures with their G1 measure (3 points an edge, the default).
+Garment garment_10k() {
+    const SleeveDesc d = synthetic_desc();
+    BodyConstraintDesc body;
+    body.capsules.push_back({1, {0.0f, 0.0f, 0.0f}, {0.0f, -4.4f * float(d.along) / 3.0f, 0.0f}, 0.72f});
+    body.capsules.push_back({0, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, 0.8f});
+    return garment_from_sleeve(make_sleeve(d).value(), body).value();
+}
+
+void garment_path(benchmark::State& state, int threads) {
+    Garment g = garment_10k();
+    SpinPool pool(threads - 1);
+    if (threads > 1) g.plan.parallel_for = pool.parallel_for();
+    std::vector<Patch> upload(g.network.patches.size());
+    int f = 0;
+    double evaluations = 0.0;
+    for (auto _ : state) {
+        double drive = 0.0;
+        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(pose_of_frame(f++, drive));
+        Result<GarmentFrame> u = update_garment(g, joints);
+        if (!u) state.SkipWithError(u.error().message.c_str());
+        evaluations += u ? double(u.value().area_evaluations) : 0.0;
+        std::memcpy(upload.data(), g.network.patches.data(), upload.size() * sizeof(Patch));
+        benchmark::DoNotOptimize(upload.data());
+        benchmark::ClobberMemory();
+    }
+    state.counters["patches"] = double(upload.size());
+    state.counters["area_trials"] = evaluations / double(std::max<benchmark::IterationCount>(state.iterations(), 1));
+}
+
 void BM_SampleFrame_Today(benchmark::State& s) { frame_path(s, Path::today, 1, 8, 3); }
 void BM_SampleFrame_Library_1Thread(benchmark::State& s) { frame_path(s, Path::library, 1, 8, 3); }
 void BM_Frame_Today(benchmark::State& s) { frame_path(s, Path::today, 1); }
 void BM_Frame_Library_1Thread(benchmark::State& s) { frame_path(s, Path::library, 1); }
 void BM_Frame_Library_2Threads(benchmark::State& s) { frame_path(s, Path::library, 2); }
+void BM_Garment_1Thread(benchmark::State& s) { garment_path(s, 1); }
+void BM_Garment_2Threads(benchmark::State& s) { garment_path(s, 2); }
 void BM_ConnectAll_Today(benchmark::State& s) { connect_path(s, Path::today, 1); }
 void BM_ConnectAll_Library_1Thread(benchmark::State& s) { connect_path(s, Path::library, 1); }
 void BM_ConnectAll_Library_2Threads(benchmark::State& s) { connect_path(s, Path::library, 2); }
@@ -429,6 +469,8 @@ BENCHMARK(BM_SampleFrame_Library_1Thread)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Frame_Today)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Frame_Library_1Thread)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Frame_Library_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_Garment_1Thread)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Garment_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_ConnectAll_Today)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ConnectAll_Library_1Thread)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ConnectAll_Library_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
@@ -504,6 +546,10 @@ void print_summary(TimeReporter& rep) {
                     std::strcmp(what, "Frame") == 0 ? "whole frame" : "connect_all", today_cpu, one_cpu,
                     today_cpu / one_cpu, one_wall, two_wall, one_wall / two_wall);
     }
+    std::printf("  garment runtime (update_garment, 10,000 patches, arm capsule and shoulder sphere): 1 thread %8.1f us CPU, "
+                "%8.1f us wall | 2 threads %8.1f us wall (%.2fx the 1-thread wall)\n",
+                cpu("BM_Garment_1Thread"), wall("BM_Garment_1Thread"), wall("BM_Garment_2Threads"),
+                wall("BM_Garment_1Thread") / wall("BM_Garment_2Threads"));
     std::printf("  the sample's sleeve (24 patches): today %.1f us CPU | library, 1 thread %.1f us CPU (%.2fx)\n",
                 cpu("BM_SampleFrame_Today"), cpu("BM_SampleFrame_Library_1Thread"),
                 cpu("BM_SampleFrame_Today") / cpu("BM_SampleFrame_Library_1Thread"));

@@ -31,6 +31,39 @@ Fit fit_plane(const dvec3& b, const dvec3& a, const dvec3& c) {
     return {k, h, glm::length(b - (k * a + h * c)), true};
 }
 
+// The unit normal at parameter t of a patch's boundary edge from the edge's
+// eight points alone: along the edge the derivative of its boundary cubic,
+// across it the (cross-derivative) of docs/gregory-patch.md#twins-and-edges
+// (the twins of the other edges drop out there). A few dozen operations
+// instead of evaluate_precise's 20-point basis with its rational blends;
+// where this tangent plane is undefined (a collapsed corner) evaluate_precise
+// decides, with its limit from inside the patch.
+dvec3 edge_normal(const Patch& patch, Edge edge, float t) {
+    const EdgeIndices idx = edge_indices(edge);
+    const double x = double(t), y = 1.0 - x;
+    const double b[4] = {y * y * y, 3.0 * x * y * y, 3.0 * x * x * y, x * x * x};
+    const double d[4] = {-3.0 * y * y, 3.0 * y * y - 6.0 * x * y, 6.0 * x * y - 3.0 * x * x, 3.0 * x * x};
+    const dvec3 origin(patch.points[idx.boundary[0]]);
+    dvec3 along(0.0), across(0.0);
+    for (int i = 0; i < 4; ++i) {
+        const dvec3 p = dvec3(patch.points[idx.boundary[i]]) - origin;
+        along += d[i] * p;
+        across += (3.0 * b[i]) * (dvec3(patch.points[idx.inner[i]]) - origin - p);
+    }
+    dvec3 du = along, dv = across;
+    switch (edge) {
+    case Edge::u0: du = across; dv = along; break;
+    case Edge::u1: du = -across; dv = along; break;
+    case Edge::v0: break;
+    case Edge::v1: dv = -across; break;
+    }
+    const dvec3 n = glm::cross(du, dv);
+    const double len = glm::length(n);
+    if (len > 1e-12 * glm::length(du) * glm::length(dv) && len > 0.0) return n / len; // evaluate_precise's test
+    const UV at = edge_uv(edge, t);
+    return evaluate_precise(patch, at.u, at.v).normal;
+}
+
 // Edge direction in the patch's counter-clockwise boundary loop (v0, u1, v1, u0).
 int loop_sign(Edge e) { return (e == Edge::v0 || e == Edge::u1) ? 1 : -1; }
 
@@ -141,10 +174,8 @@ Result<double> g1_error_degrees(const Patch& a, Edge edge_a, const Patch& b, Edg
     double worst = 0.0;
     for (int i = 0; i < samples; ++i) {
         const float t = float(i) / float(samples - 1);
-        const UV pa = edge_uv(edge_a, t);
-        const UV pb = edge_uv(edge_b, reversed ? 1.0f - t : t);
-        const dvec3 na = evaluate_precise(a, pa.u, pa.v).normal;
-        const dvec3 nb = sign * evaluate_precise(b, pb.u, pb.v).normal;
+        const dvec3 na = edge_normal(a, edge_a, t);
+        const dvec3 nb = sign * edge_normal(b, edge_b, reversed ? 1.0f - t : t);
         if (!(glm::dot(na, na) > 0.5) || !(glm::dot(nb, nb) > 0.5)) {
             return Error{ErrorCode::degenerate, "g1_error_degrees: undefined normal at t = " + std::to_string(t) +
                                                     " on " + edge_name("a's", edge_a) + " / " +

@@ -57,20 +57,22 @@ GREGFOLD_KERNEL_INLINE const unsigned char* point_bytes(const Patch& p, int inde
     return reinterpret_cast<const unsigned char*>(p.points.data()) + std::size_t(index) * sizeof(glm::vec3);
 }
 
-// ---------------------------------------------------------------- vertices
+#if GREGFOLD_KERNEL_ISA >= 4
+// Lanes [0, count) as an AVX-512 mask.
+GREGFOLD_KERNEL_INLINE __mmask8 first_lanes(int count) { return __mmask8((1u << count) - 1u); }
+GREGFOLD_KERNEL_INLINE __mmask8 mask_bits(Mask m) { return _mm512_movepi64_mask(__m512i(m)); }
+// The lanes of v rounded to float (as to_floats) and stored at base + at[l]
+// for the lanes in `lanes`: three scatters instead of a store per lane and
+// component. The targets of one call are distinct points.
+GREGFOLD_KERNEL_INLINE void scatter_points(unsigned char* base, __mmask8 lanes, Offsets at, const V3& v) {
+    float* f = reinterpret_cast<float*>(base);
+    _mm256_mask_i32scatter_ps(f, lanes, __m256i(at), __m256(__builtin_convertvector(v.x, LaneF)), 1);
+    _mm256_mask_i32scatter_ps(f + 1, lanes, __m256i(at), __m256(__builtin_convertvector(v.y, LaneF)), 1);
+    _mm256_mask_i32scatter_ps(f + 2, lanes, __m256i(at), __m256(__builtin_convertvector(v.z, LaneF)), 1);
+}
+#endif
 
-// Vertices of one valence, one per lane; corners up to kSaved keep their
-// edge points' loads for the projection.
-constexpr int kSaved = 8;
-struct VertexBlock {
-    int count = 0;     // real lanes; the others repeat the last one and store nothing
-    int valence = 0;
-    std::uint32_t first[kLanes]; // index into plan.corners of each lane's first corner
-    V3 vertex;                    // the first corner's point, as the reference takes it
-    V3 normal;
-    Mask planar;                  // the vertex has a plane (|sum| > 1e-9)
-    V3 edge_point[kSaved][2];
-};
+// ---------------------------------------------------------------- vertices
 
 // Where corner j of every lane's vertex keeps its point and its two edge
 // points (along u, along v), and the sign its du x dv enters the sum with:
@@ -86,6 +88,20 @@ struct CornerRefs {
     const unsigned char* e[2][kLanes];
 #endif
     Lane sign;
+};
+
+// Vertices of one valence, one per lane; corners up to kSaved keep their
+// edge points' loads for the projection.
+constexpr int kSaved = 8;
+struct VertexBlock {
+    int count = 0;     // real lanes; the others repeat the last one and store nothing
+    int valence = 0;
+    std::uint32_t first[kLanes]; // index into plan.corners of each lane's first corner
+    V3 vertex;                    // the first corner's point, as the reference takes it
+    V3 normal;
+    Mask planar;                  // the vertex has a plane (|sum| > 1e-9)
+    V3 edge_point[kSaved][2];
+    CornerRefs refs[kSaved];
 };
 
 #if GREGFOLD_KERNEL_ISA >= 3
@@ -166,6 +182,7 @@ GREGFOLD_KERNEL_INLINE void add_corner_normals(VertexBlock& b, const Patch* patc
     if (j < kSaved) {
         b.edge_point[j][0] = eu;
         b.edge_point[j][1] = ev;
+        b.refs[j] = r;
     }
     const V3 n = cross(eu - c, ev - c);
     const Lane len = lane_sqrt(dot(n, n));
@@ -214,7 +231,20 @@ GREGFOLD_KERNEL_INLINE double move_edge_points(const VertexBlock& b, Patch* patc
                                                int which) {
     const Projection p = project(b, edge_points_of(b, patches, plan, j, which));
     if (none(p.move | p.unsure)) return 0.0;
-    const CornerRefs r = refs_of(b, patches, plan, j);
+    const CornerRefs r = j < kSaved ? b.refs[j] : refs_of(b, patches, plan, j);
+#if GREGFOLD_KERNEL_ISA >= 4
+    // The lanes that move: the sure ones, and the unsure ones the square root
+    // decides, as the scalar test below (all of them, then one scatter).
+    Mask write = p.move;
+    if (!none(p.unsure)) write = write | (p.unsure & (lane_abs(p.off) > 1e-6 * lane_sqrt(p.dd)));
+    const __mmask8 lanes = mask_bits(write) & first_lanes(b.count);
+    if (lanes == 0) return 0.0;
+    scatter_points(reinterpret_cast<unsigned char*>(patches), lanes, r.e[which], p.e - p.off * b.normal);
+    const Lane moved = select(write, lane_abs(p.off), splat(0.0));
+    double worst = 0.0;
+    for (int l = 0; l < b.count; ++l) worst = std::max(worst, moved[l]);
+    return worst;
+#else
     float x[kLanes], y[kLanes], z[kLanes];
     to_floats(p.e - p.off * b.normal, x, y, z);
     double worst = 0.0;
@@ -224,6 +254,7 @@ GREGFOLD_KERNEL_INLINE double move_edge_points(const VertexBlock& b, Patch* patc
         worst = std::max(worst, std::abs(double(p.off[l])));
     }
     return worst;
+#endif
 }
 
 // N blocks of vertices of one valence: V corners each (V > 0, so the loops
@@ -240,7 +271,9 @@ GREGFOLD_KERNEL_INLINE void plane_blocks(VertexBlock* b, Patch* patches, const C
     for (int n = 0; n < N; ++n) normalise(b[n]);
     for (int n = 0; n < N; ++n) {
         for (int l = 0; l < b[n].count; ++l) out.degenerate += b[n].planar[l] ? 0 : 1;
-        // First only whether any edge point of the block moves, with one test.
+#if GREGFOLD_KERNEL_ISA < 4
+        // First only whether any edge point of the block moves, with one test
+        // (with AVX-512 each corner's scatter costs less than testing twice).
         Mask any = {};
         for (int j = 0; j < m; ++j) {
             for (int which = 0; which < 2; ++which) {
@@ -249,6 +282,7 @@ GREGFOLD_KERNEL_INLINE void plane_blocks(VertexBlock* b, Patch* patches, const C
             }
         }
         if (none(any)) continue;
+#endif
         for (int j = 0; j < m; ++j) {
             for (int which = 0; which < 2; ++which) {
                 out.max_move = std::max(out.max_move, move_edge_points(b[n], patches, plan, j, which));
@@ -273,7 +307,11 @@ GREGFOLD_KERNEL_INLINE void form_block(VertexBlock& b, const ConnectPlan& plan, 
 
 struct EdgeBlock {
     std::uint32_t index[kLanes]; // the edges (for connect_g1, when a lane is not solved here)
-    glm::vec3* twin[4][kLanes];  // a's twins 1 and 2, b's twins 1 and 2: what the block writes
+#if GREGFOLD_KERNEL_ISA >= 3
+    Offsets twin[4]; // a's twins 1 and 2, b's twins 1 and 2 (what the block writes), as byte offsets from the first patch
+#else
+    glm::vec3* twin[4][kLanes]; // a's twins 1 and 2, b's twins 1 and 2: what the block writes
+#endif
     Mask shared; // b's boundary points are bitwise a's (no watertightness check, nothing to copy)
     V3 v[4], a0, a3, b0, b3;
 };
@@ -339,13 +377,10 @@ GREGFOLD_KERNEL_INLINE void load_edges(EdgeBlock& k, Patch* patches, const Share
     Mask shared = splat_mask(-1);
     for (int t = 0; t < 4; ++t) shared = shared & same_bits(gather_at(base, at_b[2 + t]), k.v[t]);
     k.shared = shared;
-    unsigned char* out = reinterpret_cast<unsigned char*>(patches);
-    for (int l = 0; l < kLanes; ++l) {
-        k.twin[0][l] = reinterpret_cast<glm::vec3*>(out + at_a[6][l]);
-        k.twin[1][l] = reinterpret_cast<glm::vec3*>(out + at_a[7][l]);
-        k.twin[2][l] = reinterpret_cast<glm::vec3*>(out + at_b[6][l]);
-        k.twin[3][l] = reinterpret_cast<glm::vec3*>(out + at_b[7][l]);
-    }
+    k.twin[0] = at_a[6];
+    k.twin[1] = at_a[7];
+    k.twin[2] = at_b[6];
+    k.twin[3] = at_b[7];
 }
 #else
 GREGFOLD_KERNEL_INLINE void load_edges(EdgeBlock& k, Patch* patches, const SharedEdge* edges, const std::uint32_t* order,
@@ -438,9 +473,30 @@ GREGFOLD_KERNEL_INLINE EdgeSolution solve_edges(const EdgeBlock& k) {
             f0.above | f3.above};
 }
 
+#if GREGFOLD_KERNEL_ISA >= 3
+GREGFOLD_KERNEL_INLINE glm::vec3* twin_target(Patch* patches, const EdgeBlock& k, int t, int l) {
+    return reinterpret_cast<glm::vec3*>(reinterpret_cast<unsigned char*>(patches) + k.twin[t][l]);
+}
+#else
+GREGFOLD_KERNEL_INLINE glm::vec3* twin_target(Patch*, const EdgeBlock& k, int t, int l) { return k.twin[t][l]; }
+#endif
+
 // Writes the twins of lanes [0, count) up to the first lane the block could
 // not solve; returns how many it wrote.
-GREGFOLD_KERNEL_INLINE int store_edges(const EdgeBlock& k, const EdgeSolution& s, int count, int& least_squares) {
+GREGFOLD_KERNEL_INLINE int store_edges(Patch* patches, const EdgeBlock& k, const EdgeSolution& s, int count,
+                                       int& least_squares) {
+#if GREGFOLD_KERNEL_ISA >= 4
+    const __mmask8 lanes = first_lanes(count);
+    if ((mask_bits(s.fast) & lanes) == lanes) { // the usual case: every lane solved here
+        unsigned char* base = reinterpret_cast<unsigned char*>(patches);
+        scatter_points(base, lanes, k.twin[0], s.twin_a1);
+        scatter_points(base, lanes, k.twin[1], s.twin_a2);
+        scatter_points(base, lanes, k.twin[2], s.twin_b1);
+        scatter_points(base, lanes, k.twin[3], s.twin_b2);
+        least_squares += __builtin_popcount(unsigned(mask_bits(s.least_squares) & lanes));
+        return count;
+    }
+#endif
     float x[4][kLanes], y[4][kLanes], z[4][kLanes];
     to_floats(s.twin_a1, x[0], y[0], z[0]);
     to_floats(s.twin_a2, x[1], y[1], z[1]);
@@ -448,10 +504,7 @@ GREGFOLD_KERNEL_INLINE int store_edges(const EdgeBlock& k, const EdgeSolution& s
     to_floats(s.twin_b2, x[3], y[3], z[3]);
     for (int l = 0; l < count; ++l) {
         if (!s.fast[l]) return l;
-        *k.twin[0][l] = glm::vec3(x[0][l], y[0][l], z[0][l]);
-        *k.twin[1][l] = glm::vec3(x[1][l], y[1][l], z[1][l]);
-        *k.twin[2][l] = glm::vec3(x[2][l], y[2][l], z[2][l]);
-        *k.twin[3][l] = glm::vec3(x[3][l], y[3][l], z[3][l]);
+        for (int t = 0; t < 4; ++t) *twin_target(patches, k, t, l) = glm::vec3(x[t][l], y[t][l], z[t][l]);
         least_squares += s.least_squares[l] ? 1 : 0;
     }
     return count;
@@ -515,7 +568,7 @@ EdgeRunResult connect_edges(Patch* patches, const SharedEdge* edges, const std::
         const int n = int(std::min<std::size_t>(kLanes, count - i));
         EdgeBlock k;
         load_edges(k, patches, edges, order + i, n);
-        const int stored = store_edges(k, solve_edges(k), n, out.least_squares);
+        const int stored = store_edges(patches, k, solve_edges(k), n, out.least_squares);
         i += std::size_t(stored);
         if (stored == n) continue;
         // connect_g1 for this one, as the reference would. It may copy a's

@@ -1,6 +1,7 @@
 #include "gregfold/dual_quaternion_skinning.h"
 
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -75,13 +76,20 @@ DualQuaternion blend(const PointSkin& skin, std::span<const DualQuaternion> join
 
 glm::vec3 transform_direction(const DualQuaternion& q, const glm::vec3& d) { return q.real * d; }
 
-glm::vec3 transform_point(const DualQuaternion& q, const glm::vec3& p) {
-    // t = 2 dual conj(real): its vector part (the blend's real and dual need
-    // not be exactly orthogonal, so the scalar part is dropped).
+namespace {
+
+// t = 2 dual conj(real): its vector part (the blend's real and dual need
+// not be exactly orthogonal, so the scalar part is dropped).
+glm::vec3 translation_of(const DualQuaternion& q) {
     const glm::vec3 r(q.real.x, q.real.y, q.real.z), d(q.dual.x, q.dual.y, q.dual.z);
-    const glm::vec3 t = 2.0f * (q.real.w * d - q.dual.w * r + glm::cross(r, d));
-    return q.real * p + t;
+    return 2.0f * (q.real.w * d - q.dual.w * r + glm::cross(r, d));
 }
+
+bool same_skin(const PointSkin& a, const PointSkin& b) { return std::memcmp(&a, &b, sizeof(PointSkin)) == 0; }
+
+} // namespace
+
+glm::vec3 transform_point(const DualQuaternion& q, const glm::vec3& p) { return q.real * p + translation_of(q); }
 
 Status skin_points_dual_quaternion(std::span<const Patch> rest, std::span<const PointSkin> skin,
                                    std::span<const DualQuaternion> joints, std::span<Patch> out) {
@@ -99,10 +107,21 @@ Status skin_points_dual_quaternion(std::span<const Patch> rest, std::span<const 
             }
         }
     }
+    // Runs of points with bitwise the same skin (a patch's row of points on
+    // one ring, say) share one blend and its translation: the same
+    // operations on the same inputs, so the same bits as blending each.
+    DualQuaternion q;
+    glm::vec3 t(0.0f);
+    const PointSkin* last = nullptr;
     for (std::size_t p = 0; p < rest.size(); ++p) {
         for (int k = 0; k < kPatchPoints; ++k) {
             const std::size_t i = p * kPatchPoints + std::size_t(k);
-            out[p].points[std::size_t(k)] = transform_point(blend(skin[i], joints), rest[p].points[std::size_t(k)]);
+            if (last == nullptr || !same_skin(*last, skin[i])) {
+                q = blend(skin[i], joints);
+                t = translation_of(q);
+                last = &skin[i];
+            }
+            out[p].points[std::size_t(k)] = q.real * rest[p].points[std::size_t(k)] + t;
         }
     }
     return {};

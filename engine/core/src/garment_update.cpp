@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -104,10 +105,25 @@ Status skin_cage(Garment& g, std::span<const glm::mat4> joints) {
         return s;
     }
     if (!g.posed_body.empty()) push_each(g, g.folded, false);
+    // The area step's slide directions. Neighbouring groups mostly have
+    // bitwise the same skin (a ring's points): their dual-quaternion blend is
+    // made once, the same operations on the same inputs as blending each.
+    const PointSkin* last = nullptr;
+    DualQuaternion q;
     for (std::size_t i = 0; i < g.area.slide_groups.size(); ++i) {
         const PointRef& r = g.groups.refs[g.groups.start[g.area.slide_groups[i]]];
         const PointSkin& skin = g.skin[std::size_t(r.patch) * kPatchPoints + r.point];
-        g.slide_direction[i] = skinned_direction(g, skin, joints, g.area.slide_rest[i]);
+        if (g.skin_method != SkinMethod::dual_quaternion) {
+            g.slide_direction[i] = skinned_direction(g, skin, joints, g.area.slide_rest[i]);
+            continue;
+        }
+        if (last == nullptr || std::memcmp(last, &skin, sizeof(PointSkin)) != 0) {
+            q = blend(skin, g.joint_motions);
+            last = &skin;
+        }
+        const glm::vec3 d = transform_direction(q, g.area.slide_rest[i]);
+        const float l = glm::length(d);
+        g.slide_direction[i] = l > 0.0f ? d / l : g.area.slide_rest[i]; // as skinned_direction
     }
     return {};
 }
