@@ -21,25 +21,45 @@ if(GREGFOLD_BUILD_VULKAN)
   add_subdirectory(vulkan)
 endif()
 
+# The shared libraries' soname: ABI compatibility follows semantic
+# versioning, so it is the major version from 1.0 on and major.minor before
+# (where a minor version may break the ABI, as the package's
+# SameMinorVersion check says); VERSION stays the full version.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(GREGFOLD_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+else()
+  set(GREGFOLD_SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
+foreach(lib gregfold_core gregfold_gltf gregfold_vulkan)
+  if(TARGET ${lib})
+    set_target_properties(${lib} PROPERTIES SOVERSION ${GREGFOLD_SOVERSION})
+  endif()
+endforeach()
+
 if(GREGFOLD_INSTALL)
   include(CMakePackageConfigHelpers)
-  set(install_targets gregfold_core)
-  if(GREGFOLD_BUILD_VULKAN)
-    list(APPEND install_targets gregfold_vulkan)
-  endif()
+  # One export set a component (cmake/GregfoldConfig.cmake.in loads those
+  # asked for, and only their dependencies).
+  set(GREGFOLD_INSTALLED_COMPONENTS core)
   if(GREGFOLD_BUILD_GLTF)
-    list(APPEND install_targets gregfold_gltf)
+    list(APPEND GREGFOLD_INSTALLED_COMPONENTS gltf)
   endif()
-  set(GREGFOLD_WITH_GLTF ${GREGFOLD_BUILD_GLTF})
-  set(GREGFOLD_WITH_VULKAN ${GREGFOLD_BUILD_VULKAN})
-  install(TARGETS ${install_targets} EXPORT GregfoldTargets
-    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-    FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(EXPORT GregfoldTargets
-    NAMESPACE gregfold::
-    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Gregfold)
+  if(GREGFOLD_BUILD_VULKAN)
+    list(APPEND GREGFOLD_INSTALLED_COMPONENTS vulkan)
+  endif()
+  foreach(component IN LISTS GREGFOLD_INSTALLED_COMPONENTS)
+    string(SUBSTRING ${component} 0 1 first)
+    string(TOUPPER ${first} first)
+    string(SUBSTRING ${component} 1 -1 rest)
+    install(TARGETS gregfold_${component} EXPORT Gregfold${first}${rest}Targets
+      ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+      LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+      RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+      FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    install(EXPORT Gregfold${first}${rest}Targets
+      NAMESPACE gregfold::
+      DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Gregfold)
+  endforeach()
   configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/GregfoldConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/GregfoldConfig.cmake
     INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Gregfold)

@@ -14,6 +14,7 @@ add_executable(gregfold_core_tests
   test_network_json.cpp
   test_network_fold.cpp
   test_patch.cpp
+  test_result.cpp
   test_sleeve.cpp
 )
 target_link_libraries(gregfold_core_tests PRIVATE gregfold::core gregfold_warnings GTest::gtest_main)
@@ -33,6 +34,28 @@ foreach(mode install subdirectory without_vulkan without_gltf)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
   set_tests_properties(${name} PROPERTIES TIMEOUT 600)
 endforeach()
+set_tests_properties(Package.InstallsNoHeaderOfAMissingLibrary_without_vulkan PROPERTIES
+  FIXTURES_SETUP gregfold_install_without_vulkan)
+# find_package(Gregfold COMPONENTS ...) fails, naming the component, for one
+# Gregfold does not have and for one the install was built without.
+add_test(NAME Package.UnknownComponentFailsToFind
+  COMMAND ${CMAKE_COMMAND} -DMODE=unknown_component -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_unknown_component -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
+add_test(NAME Package.ComponentNotBuiltFailsToFind
+  COMMAND ${CMAKE_COMMAND} -DMODE=component_not_built -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/package_without_vulkan/prefix
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_component_not_built -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
+set_tests_properties(Package.ComponentNotBuiltFailsToFind PROPERTIES FIXTURES_REQUIRED gregfold_install_without_vulkan)
+# A shared build's soname is SOVERSION (engine/CMakeLists.txt), not the full version.
+find_program(GREGFOLD_READELF readelf)
+get_target_property(core_soversion gregfold_core SOVERSION)
+if(GREGFOLD_READELF)
+  add_test(NAME Package.SharedLibrarySonameIsTheAbiVersion
+    COMMAND ${CMAKE_COMMAND} -DMODE=shared_soname -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+            -DSOVERSION=${core_soversion} -DREADELF=${GREGFOLD_READELF}
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_shared_soname -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
+  set_tests_properties(Package.SharedLibrarySonameIsTheAbiVersion PROPERTIES TIMEOUT 900)
+endif()
 
 # The demo runs and its connected seam is G1 (< 0.01 degrees).
 if(TARGET gregfold-g1-demo)

@@ -66,3 +66,8 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(src/grid_avx2.cpp src/grid_avx512.cpp src/grid_scalar.cpp
     PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")
 endif()
+
+# gregfold/version.h from the project's VERSION, installed with the headers.
+configure_file(include/gregfold/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/gregfold/version.h @ONLY)
+target_sources(gregfold_core PUBLIC FILE_SET HEADERS BASE_DIRS ${CMAKE_CURRENT_BINARY_DIR}/include
+  FILES ${CMAKE_CURRENT_BINARY_DIR}/include/gregfold/version.h)

@@ -5,7 +5,13 @@
 #   MODE=without_vulkan / without_gltf: configure, build and install the
 #                 libraries with one of them switched off; none of its headers
 #                 may be installed (no consumer is built).
-# Inputs: MODE, SOURCE_DIR (repository root), BUILD_DIR (main build), WORK_DIR.
+#   MODE=unknown_component: find_package(Gregfold COMPONENTS core physics)
+#                 from the main build's install fails, naming 'physics'.
+#   MODE=component_not_built: COMPONENTS vulkan from PREFIX (an install
+#                 built without it) fails, saying so.
+#   MODE=shared_soname: the core built shared has the soname SOVERSION.
+# Inputs: MODE, SOURCE_DIR (repository root), BUILD_DIR (main build), WORK_DIR;
+# PREFIX (component_not_built); VERSION, SOVERSION, READELF (shared_soname).
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 
@@ -53,6 +59,54 @@ if(MODE STREQUAL "without_vulkan" OR MODE STREQUAL "without_gltf")
   run(${CMAKE_COMMAND} --build "${WORK_DIR}/lib" -j 2)
   run(${CMAKE_COMMAND} --install "${WORK_DIR}/lib" --prefix "${WORK_DIR}/prefix")
   expect_headers("${WORK_DIR}/prefix" PRESENT ${present} ABSENT ${absent})
+  return()
+endif()
+
+# find_package(Gregfold COMPONENTS ...) asking for a component the prefix
+# lacks must fail at configure time with `expected` in its message.
+function(expect_find_fails prefix components expected)
+  file(WRITE "${WORK_DIR}/probe/CMakeLists.txt"
+       "cmake_minimum_required(VERSION 3.25)\nproject(GregfoldProbe LANGUAGES CXX)\n"
+       "find_package(Gregfold CONFIG REQUIRED COMPONENTS ${components})\n")
+  execute_process(COMMAND ${CMAKE_COMMAND} -S "${WORK_DIR}/probe" -B "${WORK_DIR}/probe/build" "-DCMAKE_PREFIX_PATH=${prefix}"
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc EQUAL 0)
+    message(FATAL_ERROR "find_package(Gregfold COMPONENTS ${components}) succeeded; it should fail:\n${out}${err}")
+  endif()
+  string(FIND "${out}${err}" "${expected}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "find_package(Gregfold COMPONENTS ${components}) failed without saying '${expected}':\n${out}${err}")
+  endif()
+endfunction()
+
+if(MODE STREQUAL "unknown_component")
+  run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${WORK_DIR}/prefix")
+  expect_find_fails("${WORK_DIR}/prefix" "core physics" "Gregfold has no component 'physics'")
+  return()
+endif()
+if(MODE STREQUAL "component_not_built")
+  # PREFIX: the install of a build without gregfold::vulkan (the without_vulkan mode's).
+  expect_find_fails("${PREFIX}" "core vulkan" "Gregfold's component 'vulkan' is not in this install")
+  return()
+endif()
+if(MODE STREQUAL "shared_soname")
+  # The core alone as a shared library: its soname is SOVERSION, not the full version.
+  run(${CMAKE_COMMAND} -S "${SOURCE_DIR}" -B "${WORK_DIR}/lib" -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON
+      -DGREGFOLD_BUILD_VULKAN=OFF -DGREGFOLD_BUILD_GLTF=OFF -DGREGFOLD_BUILD_TESTS=OFF -DGREGFOLD_BUILD_SAMPLES=OFF
+      -DGREGFOLD_BUILD_BENCHMARKS=OFF -DGREGFOLD_INSTALL=ON)
+  run(${CMAKE_COMMAND} --build "${WORK_DIR}/lib" -j 2)
+  run(${CMAKE_COMMAND} --install "${WORK_DIR}/lib" --prefix "${WORK_DIR}/prefix")
+  file(GLOB_RECURSE libs "${WORK_DIR}/prefix/*/libgregfold_core.so.${VERSION}")
+  if(NOT libs)
+    message(FATAL_ERROR "no libgregfold_core.so.${VERSION} installed under ${WORK_DIR}/prefix")
+  endif()
+  list(GET libs 0 lib)
+  execute_process(COMMAND ${READELF} -d "${lib}" OUTPUT_VARIABLE dynamic RESULT_VARIABLE rc)
+  string(REGEX MATCH "Library soname: \\[([A-Za-z_]+\\.so[.0-9]*)\\]" _ "${dynamic}")
+  if(NOT CMAKE_MATCH_1 STREQUAL "libgregfold_core.so.${SOVERSION}")
+    message(FATAL_ERROR "soname of ${lib} is '${CMAKE_MATCH_1}', not libgregfold_core.so.${SOVERSION}")
+  endif()
+  message(STATUS "soname ${CMAKE_MATCH_1}")
   return()
 endif()
 
