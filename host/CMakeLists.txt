@@ -4,13 +4,14 @@
 set(spv_dir ${CMAKE_CURRENT_BINARY_DIR}/spv)
 file(MAKE_DIRECTORY ${spv_dir})
 set(host_spv)
-foreach(stage vert frag)
-  set(out ${spv_dir}/mesh.${stage}.spv.h)
+foreach(shader mesh.vert mesh.frag stroke.vert stroke.frag)
+  string(REPLACE "." "_" var "gf_spv_${shader}")
+  set(out ${spv_dir}/${shader}.spv.h)
   add_custom_command(OUTPUT ${out}
-    COMMAND ${GREGFOLD_GLSLANG_VALIDATOR} -V --target-env vulkan1.3 --vn gf_spv_mesh_${stage}
-            -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/mesh.${stage}
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mesh.${stage}
-    COMMENT "glslang: mesh.${stage}"
+    COMMAND ${GREGFOLD_GLSLANG_VALIDATOR} -V --target-env vulkan1.3 --vn ${var}
+            -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${shader}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${shader}
+    COMMENT "glslang: ${shader}"
     VERBATIM)
   list(APPEND host_spv ${out})
 endforeach()

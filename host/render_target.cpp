@@ -12,13 +12,25 @@ void begin_target_frame(VkCommandBuffer cmd, const Target& t, const glm::vec4& c
                   VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT,
                   VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
                   VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_COLOR_ATTACHMENT_READ_BIT);
-    image_barrier(cmd, t.depth, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                  VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+    if (t.msaa) {
+        image_barrier(cmd, t.msaa, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                      VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+                      VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+                      VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_COLOR_ATTACHMENT_READ_BIT);
+    }
+    const bool stencil = has_stencil(t.depth_format);
+    image_barrier(cmd, t.depth, VK_IMAGE_ASPECT_DEPTH_BIT | (stencil ? VK_IMAGE_ASPECT_STENCIL_BIT : 0u),
+                  VK_IMAGE_LAYOUT_UNDEFINED,
+                  stencil ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL : VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
                   VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT,
                   VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
                   VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT,
                   VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
-    begin_rendering(cmd, t.color_view, t.depth_view, {t.width, t.height}, clear);
+    if (t.msaa) {
+        begin_rendering(cmd, t.msaa_view, t.depth_view, {t.width, t.height}, clear, t.color_view, stencil, t.clear_depth);
+    } else {
+        begin_rendering(cmd, t.color_view, t.depth_view, {t.width, t.height}, clear, VK_NULL_HANDLE, stencil, t.clear_depth);
+    }
 }
 
 // After rendering: the frame's storage writes (captured vertices) and its
@@ -49,10 +61,17 @@ void record_readback(VkCommandBuffer cmd, const Target& t) {
 
 } // namespace
 
-Result<Target*> create_target(Device& d, std::uint32_t width, std::uint32_t height) {
+bool has_stencil(VkFormat f) {
+    return f == VK_FORMAT_D32_SFLOAT_S8_UINT || f == VK_FORMAT_D24_UNORM_S8_UINT || f == VK_FORMAT_D16_UNORM_S8_UINT;
+}
+
+Result<Target*> create_target(Device& d, std::uint32_t width, std::uint32_t height, VkSampleCountFlagBits samples,
+                              VkFormat depth_format) {
     auto* t = new Target;
+    t->depth_format = depth_format;
     t->width = width;
     t->height = height;
+    t->samples = samples;
     auto fail = [&](Error e) -> Result<Target*> {
         destroy_target(d, t);
         return e;
@@ -63,8 +82,17 @@ Result<Target*> create_target(Device& d, std::uint32_t width, std::uint32_t heig
         !s) {
         return fail(s.error());
     }
+    if (samples != VK_SAMPLE_COUNT_1_BIT) {
+        if (Status s = create_image(d, width, height, t->color_format,
+                                    VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT,
+                                    VK_IMAGE_ASPECT_COLOR_BIT, t->msaa, t->msaa_memory, t->msaa_view, samples);
+            !s) {
+            return fail(s.error());
+        }
+    }
     if (Status s = create_image(d, width, height, t->depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
-                                VK_IMAGE_ASPECT_DEPTH_BIT, t->depth, t->depth_memory, t->depth_view);
+                                VK_IMAGE_ASPECT_DEPTH_BIT | (has_stencil(depth_format) ? VK_IMAGE_ASPECT_STENCIL_BIT : 0u),
+                                t->depth, t->depth_memory, t->depth_view, samples);
         !s) {
         return fail(s.error());
     }
@@ -84,6 +112,9 @@ void destroy_target(Device& d, Target* t) {
     vkFreeMemory(d.device, t->readback_memory, nullptr);
     vkDestroyImageView(d.device, t->color_view, nullptr);
     vkDestroyImageView(d.device, t->depth_view, nullptr);
+    vkDestroyImageView(d.device, t->msaa_view, nullptr);
+    vkDestroyImage(d.device, t->msaa, nullptr);
+    vkFreeMemory(d.device, t->msaa_memory, nullptr);
     vkDestroyImage(d.device, t->color, nullptr);
     vkDestroyImage(d.device, t->depth, nullptr);
     vkFreeMemory(d.device, t->color_memory, nullptr);
@@ -92,25 +123,31 @@ void destroy_target(Device& d, Target* t) {
 }
 
 void begin_rendering(VkCommandBuffer cmd, VkImageView color_view, VkImageView depth_view, VkExtent2D extent,
-                     const glm::vec4& clear) {
+                     const glm::vec4& clear, VkImageView resolve, bool stencil, float clear_depth) {
     VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     color.imageView = color_view;
     color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    color.storeOp = resolve ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+    if (resolve) {
+        color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+        color.resolveImageView = resolve;
+        color.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    }
     color.clearValue.color = {{clear.r, clear.g, clear.b, clear.a}};
     VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     depth.imageView = depth_view;
-    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.imageLayout = stencil ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL : VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
     depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-    depth.clearValue.depthStencil = {1.0f, 0};
+    depth.clearValue.depthStencil = {clear_depth, 0};
     VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
     ri.renderArea = {{0, 0}, extent};
     ri.layerCount = 1;
     ri.colorAttachmentCount = 1;
     ri.pColorAttachments = &color;
     ri.pDepthAttachment = &depth;
+    ri.pStencilAttachment = stencil ? &depth : nullptr;
     vkCmdBeginRendering(cmd, &ri);
 }
 
@@ -144,6 +181,8 @@ Result<vulkan::Renderer*> create_renderer_for(const Device& device, const Target
     info.features = device.features;
     info.color_format = target.color_format;
     info.depth_format = target.depth_format;
+    info.samples = target.samples;
+    info.stencil_format = has_stencil(target.depth_format) ? target.depth_format : VK_FORMAT_UNDEFINED;
     return vulkan::create_renderer(info);
 }
 

@@ -51,14 +51,15 @@ void destroy_buffer(Device& d, Buffer& b) {
 }
 
 Status create_image(const Device& d, std::uint32_t w, std::uint32_t h, VkFormat format, VkImageUsageFlags usage,
-                    VkImageAspectFlags aspect, VkImage& image, VkDeviceMemory& memory, VkImageView& view) {
+                    VkImageAspectFlags aspect, VkImage& image, VkDeviceMemory& memory, VkImageView& view,
+                    VkSampleCountFlagBits samples) {
     VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     ii.imageType = VK_IMAGE_TYPE_2D;
     ii.format = format;
     ii.extent = {w, h, 1};
     ii.mipLevels = 1;
     ii.arrayLayers = 1;
-    ii.samples = VK_SAMPLE_COUNT_1_BIT;
+    ii.samples = samples;
     ii.tiling = VK_IMAGE_TILING_OPTIMAL;
     ii.usage = usage;
     ii.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;

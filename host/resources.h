@@ -27,7 +27,7 @@ void destroy_buffer(Device& device, Buffer& buffer);
 // A 2D image of one mip level and layer, device-local where possible, with a view.
 Status create_image(const Device& device, std::uint32_t width, std::uint32_t height, VkFormat format,
                     VkImageUsageFlags usage, VkImageAspectFlags aspect, VkImage& image, VkDeviceMemory& memory,
-                    VkImageView& view);
+                    VkImageView& view, VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT);
 
 // One image layout transition with its stages and accesses.
 void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,

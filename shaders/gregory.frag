@@ -1,7 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Two-tone cel shading with a rim light, the look of anime cloth; and the
-// debug views (normals, uv, patch id) and a flat colour for wireframe.
+// debug views (normals, uv, patch id), a flat colour for ink lines and the
+// cage, and the wireframe's fading lines.
 #define GF_GLSL
 #include "gregfold/gpu/layout.h"
 
@@ -9,6 +10,7 @@ layout(location = 0) in vec3 t_world;
 layout(location = 1) in vec3 t_normal;
 layout(location = 2) in vec2 t_uv;
 layout(location = 3) flat in uint t_patch;
+layout(location = 4) in float t_segment_px;
 layout(location = 0) out vec4 out_color;
 
 vec3 patch_color(uint id) {
@@ -20,6 +22,14 @@ void main() {
     uint mode = gf_shading_mode(pc.misc.z);
     if (mode == GF_SHADE_FLAT) {
         out_color = vec4(pc.base_color.rgb, 1.0);
+        return;
+    }
+    if (mode == GF_SHADE_WIRE) {
+        // Full strength at 8 pixels a segment and more; at 1.5 and less a
+        // faint 8% (a pixel there is crossed by three or four edges, which
+        // blend over each other: about 30% in all), so a dense level reads
+        // as a veil over the cloth, not solid ink.
+        out_color = vec4(pc.base_color.rgb, mix(0.08, 1.0, smoothstep(1.5, 8.0, t_segment_px)));
         return;
     }
     // Cloth is seen from both sides (the inside of a sleeve): light the side facing us.
@@ -45,6 +55,7 @@ void main() {
     vec3 color = ndl > 0.15 ? base : shadow;
     // Rim: a thin bright band where the surface turns away, on the lit side.
     float rim = 1.0 - max(dot(n, to_eye), 0.0);
-    if (rim > 0.72 && ndl > -0.2) color = mix(color, vec3(1.0), 0.45);
+    bool inked = (pc.misc.z & GF_SHADE_INKED) != 0u;
+    if (!inked && rim > 0.72 && ndl > -0.2) color = mix(color, vec3(1.0), 0.45);
     out_color = vec4(color, 1.0);
 }

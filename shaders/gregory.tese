@@ -24,6 +24,7 @@ layout(location = 0) out vec3 t_world;
 layout(location = 1) out vec3 t_normal;
 layout(location = 2) out vec2 t_uv;
 layout(location = 3) flat out uint t_patch;
+layout(location = 4) out float t_segment_px; // on screen, the shorter of a tessellated segment's two sides
 
 #ifdef GF_CAPTURE
 layout(std430, set = GF_CAPTURE_SET, binding = GF_CAPTURE_BINDING) buffer Capture {
@@ -74,6 +75,16 @@ void main() {
     t_uv = vec2(u, v);
     t_patch = pc.misc.w + uint(gl_PrimitiveID);
     gl_Position = pc.view_proj * vec4(position, 1.0);
+    {
+        // The segments' size, for the wireframe's fade at dense levels.
+        vec4 cu = pc.view_proj * vec4(position + du / max(gl_TessLevelInner[0], 1.0), 1.0);
+        vec4 cv = pc.view_proj * vec4(position + dv / max(gl_TessLevelInner[1], 1.0), 1.0);
+        vec2 half_px = 0.5 * vec2(pc.misc.xy);
+        vec2 s0 = gl_Position.xy / gl_Position.w;
+        float lu = length((cu.xy / cu.w - s0) * half_px);
+        float lv = length((cv.xy / cv.w - s0) * half_px);
+        t_segment_px = (gl_Position.w > 0.0 && cu.w > 0.0 && cv.w > 0.0) ? min(lu, lv) : 0.0;
+    }
 
 #ifdef GF_OUTLINE
     vec3 away = dot(n, pc.camera.xyz - position) < 0.0 ? n : -n;
@@ -83,7 +94,8 @@ void main() {
     dir = dir_len > 0.0 ? dir / dir_len : vec2(0.0);
     float pixels = gf_outline_pixels(pc.misc.z);
     gl_Position.xy += dir * (2.0 * pixels / vec2(pc.misc.xy)) * gl_Position.w;
-    gl_Position.z += 4e-4 * gl_Position.w;
+    // Back in depth, behind the surface it outlines (reverse-Z: down).
+    gl_Position.z += ((pc.misc.z & GF_SHADE_REVERSE_Z) != 0u ? -4e-4 : 4e-4) * gl_Position.w;
 #endif
 
 #ifdef GF_CAPTURE

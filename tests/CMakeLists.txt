@@ -147,6 +147,15 @@ if(TARGET shoulder)
             --out ${CMAKE_CURRENT_BINARY_DIR}/shoulder_garment_out)
   set_tests_properties(Samples.ShoulderWearsAnImportedGarment PROPERTIES
     PASS_REGULAR_EXPRESSION "6 seam edges from _FOLD, 2 skin joints drive the cage.*over the motion: max G1 error 0\\.00")
+  # The window's overlay text and status line, on the CPU.
+  add_executable(gregfold_shoulder_overlay_tests test_shoulder_overlay.cpp
+    ${PROJECT_SOURCE_DIR}/samples/shoulder/bitmap_font.cpp ${PROJECT_SOURCE_DIR}/samples/shoulder/overlay.cpp)
+  target_include_directories(gregfold_shoulder_overlay_tests PRIVATE ${PROJECT_SOURCE_DIR}/samples/shoulder)
+  target_link_libraries(gregfold_shoulder_overlay_tests PRIVATE gregfold_headless gregfold_warnings GTest::gtest_main)
+  gtest_discover_tests(gregfold_shoulder_overlay_tests DISCOVERY_TIMEOUT 60)
+  # --help: exit 0, the usage and every window key on stdout.
+  add_test(NAME Samples.ShoulderHelpExitsZeroAndListsEveryKey
+    COMMAND ${CMAKE_COMMAND} -DSHOULDER=$<TARGET_FILE:shoulder> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_shoulder_help.cmake)
   # The window mode, presenting through a swapchain to a virtual X server,
   # validation on (any message fails it), every toggle pressed once.
   find_program(GREGFOLD_XVFB_RUN xvfb-run)
@@ -154,8 +163,32 @@ if(TARGET shoulder)
     add_test(NAME Samples.ShoulderWindowUnderXvfb
       COMMAND ${CMAKE_COMMAND} -E env ${vulkan_env}
               ${GREGFOLD_XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:shoulder> --window --exit-after 20 --validate
-              --keys "WCOS++--S")
+              --keys "WCO++--")
     set_tests_properties(Samples.ShoulderWindowUnderXvfb PROPERTIES PASS_REGULAR_EXPRESSION "20 frames, closed cleanly"
+      FAIL_REGULAR_EXPRESSION "validation" TIMEOUT 300)
+    # Every key of --help pressed once, a frame each (window_keys.h; ^ v < >
+    # the arrows), Q last: it closes the window at the 22nd of up to 40 frames.
+    add_test(NAME Samples.ShoulderWindowTakesEveryKeyUnderXvfb
+      COMMAND ${CMAKE_COMMAND} -E env ${vulkan_env}
+              ${GREGFOLD_XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:shoulder> --window --exit-after 40 --validate
+              --keys "H2341WCOF+-<>IKJLR^v Q")
+    set_tests_properties(Samples.ShoulderWindowTakesEveryKeyUnderXvfb PROPERTIES
+      PASS_REGULAR_EXPRESSION "shoulder --window: 22 frames, closed cleanly" FAIL_REGULAR_EXPRESSION "validation" TIMEOUT 300)
+    # --window --garment: the imported garment through the core's runtime, in the window.
+    add_test(NAME Samples.ShoulderWindowWearsAnImportedGarmentUnderXvfb
+      COMMAND ${CMAKE_COMMAND} -E env ${vulkan_env}
+              ${GREGFOLD_XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:shoulder> --window --exit-after 8 --validate
+              --garment ${PROJECT_SOURCE_DIR}/samples/shoulder/sleeve.gltf)
+    set_tests_properties(Samples.ShoulderWindowWearsAnImportedGarmentUnderXvfb PROPERTIES
+      PASS_REGULAR_EXPRESSION "sleeve.gltf, 24 patches, 6 seam edges from _FOLD, 2 skin joints drive the cage.*8 frames, closed cleanly"
+      FAIL_REGULAR_EXPRESSION "validation" TIMEOUT 300)
+    # --screenshot writes the last frame's swapchain image (copied before it is presented).
+    add_test(NAME Samples.ShoulderWindowWritesAScreenshotUnderXvfb
+      COMMAND ${CMAKE_COMMAND} -E env ${vulkan_env}
+              ${GREGFOLD_XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:shoulder> --window --exit-after 2 --validate
+              --screenshot ${CMAKE_CURRENT_BINARY_DIR}/shoulder_window/screenshot.png)
+    set_tests_properties(Samples.ShoulderWindowWritesAScreenshotUnderXvfb PROPERTIES
+      PASS_REGULAR_EXPRESSION "wrote [^\n]*shoulder_window/screenshot.png.*2 frames, closed cleanly"
       FAIL_REGULAR_EXPRESSION "validation" TIMEOUT 300)
   else()
     message(STATUS "Gregfold: xvfb-run not found; the window mode test is skipped")

@@ -12,7 +12,8 @@
 //
 //   shoulder [--out DIR] [--frames N] [--size WxH] [--write-every N] [--level L] [--dump-patches DIR]
 //            [--garment FILE] [--trim-heap]
-//   shoulder --window [--exit-after N] [--validate]      (see window.cpp)
+//   shoulder --window [--garment FILE] [--exit-after N] [--validate] [--keys KEYS] [--screenshot FILE]
+//   shoulder --help    (the options and the window's keys: options.cpp, window_keys.h)
 //
 // Writes DIR/frames/frame_NNN.png, DIR/contact_sheet.png (the fold forming
 // over the motion, the seed's fig. 5.1, and seen along the seam, fig. 2.3),
@@ -51,6 +52,7 @@
 #include "device.h"
 #include "image_io.h"
 #include "mesh_renderer.h"
+#include "options.h"
 #include "render_target.h"
 #include "scene.h"
 #include "shapes.h"
@@ -63,71 +65,6 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr double kLargestFold = 2.0; // fold amount t at a fully raised arm (180 degrees)
-struct Options {
-    bool window = false;
-    int exit_after = 0; // window mode: close after this many frames (0: when the user does)
-    bool validate = false;
-    bool keep_heap = true; // --trim-heap: let glibc return lavapipe's buffers each frame (to measure what keeping saves)
-    std::string keys; // window mode: keys to press, one a frame (tests)
-    std::filesystem::path out = "out/shoulder";
-    std::filesystem::path dump;
-    std::filesystem::path garment; // --garment: a glTF garment instead of the built-in sleeve
-    int frames = 24;
-    int write_every = 1; // --write-every: write every Nth frame's picture (and the last)
-    float level = 0.0f;  // --level: a fixed tessellation level in [1, 64]; 0, the default, adapts to the screen
-    std::uint32_t width = 640, height = 400;
-};
-
-Error usage_error(const std::string& message) { return Error{ErrorCode::invalid_argument, message}; }
-
-// One option that takes a value; `value` is null when the command line ended.
-Status set_option(Options& o, const std::string& name, const char* value) {
-    const bool known = name == "--keys" || name == "--exit-after" || name == "--out" || name == "--garment" ||
-                       name == "--dump-patches" || name == "--frames" || name == "--size" || name == "--write-every" ||
-                       name == "--level";
-    if (!known) return usage_error("unknown option " + name);
-    if (!value) return usage_error(name + " needs a value");
-    if (name == "--keys") o.keys = value;
-    else if (name == "--out") o.out = value;
-    else if (name == "--garment") o.garment = value;
-    else if (name == "--dump-patches") o.dump = value;
-    else if (name == "--exit-after") {
-        if ((o.exit_after = std::atoi(value)) < 1) return usage_error("--exit-after needs N >= 1");
-    } else if (name == "--level") {
-        o.level = float(std::atof(value));
-        if (!(o.level == 0.0f || (o.level >= 1.0f && o.level <= 64.0f))) return usage_error("--level needs 0 or 1..64");
-    } else if (name == "--write-every") {
-        if ((o.write_every = std::atoi(value)) < 1) return usage_error("--write-every needs N >= 1");
-    } else if (name == "--frames") {
-        if ((o.frames = std::atoi(value)) < 2 || o.frames > 10000) return usage_error("--frames needs 2 <= N <= 10000");
-    } else {
-        unsigned w = 0, h = 0;
-        if (std::sscanf(value, "%ux%u", &w, &h) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192) {
-            return usage_error("--size needs WxH, each from 16 to 8192");
-        }
-        o.width = w;
-        o.height = h;
-    }
-    return {};
-}
-
-Result<Options> parse_args(int argc, char** argv) {
-    Options o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--window") {
-            o.window = true;
-        } else if (a == "--validate") {
-            o.validate = true;
-        } else if (a == "--trim-heap") {
-            o.keep_heap = false;
-        } else {
-            const char* value = i + 1 < argc ? argv[++i] : nullptr;
-            HOST_TRY(set_option(o, a, value));
-        }
-    }
-    return o;
-}
 
 Result<PatchNetwork> fold_network(const TwoPatchFold& rest, double t, const SeedFoldOptions& opts) {
     Result<SeedFoldResult> f = apply_seed_fold(rest, t, opts);
@@ -163,19 +100,35 @@ headless::Image contact_sheet(const std::vector<headless::Image>& tiles, int col
 
 // What the headless run draws with: the host's device and offscreen target,
 // gregfold's renderer and cages, and the body as the host's own mesh.
-struct Gpu {
-    headless::Device* device = nullptr;
+// One offscreen target and the pipelines made for its sample count.
+struct TargetPass {
     headless::Target* target = nullptr;
     vulkan::Renderer* renderer = nullptr;
-    vulkan::PatchBuffer* cages = nullptr;
     headless::MeshRenderer host;
+};
+
+struct Gpu {
+    headless::Device* device = nullptr;
+    // MSAA costs lavapipe about 3.5x a frame at 1280x720 (13 -> 50 ms, at
+    // 2 samples as at 4), so only the pictures written are antialiased
+    // (kSamples); the frames that are only timed draw single-sampled.
+    TargetPass aliased, antialiased;
+    vulkan::PatchBuffer* cages = nullptr;
     headless::Mesh body;   // the skin-coloured parts, rewritten for each pose
     headless::Mesh bodice; // on the torso joint: made once
+    headless::Mesh hair;   // hair and eyes, on the torso joint: made once
+    headless::Buffer strokes; // the fold lip's ink and shadow triangles, rewritten for each picture
+    std::vector<headless::StrokeVertex> stroke_vertices;
+    const Garment* garment = nullptr; // the built-in sleeve (its seam is inked); null for an imported garment
     std::uint64_t frame_index = 0; // one a picture: the cages' frame slot
     headless::Image picture;       // the motion's frames, read back into one image (no allocation a frame)
     float level = 0.0f;            // tessellation level; 0: adaptive, kPixelsPerSegment on screen
     float low_level = 0.0f, high_level = 0.0f; // the last picture's edge levels, fewest and most
 };
+
+// MSAA: the samples of the pictures written.
+constexpr VkSampleCountFlagBits kSamples = VK_SAMPLE_COUNT_4_BIT;
+constexpr std::size_t kMaxStrokeVertices = 3 * 6000; // whole triangles; a frame needs about 3,900
 
 // Adaptive tessellation: about this many pixels a segment along every edge.
 constexpr float kPixelsPerSegment = 6.0f;
@@ -216,6 +169,28 @@ void note_levels(Gpu& g, const PatchNetwork& net, const vulkan::DrawSettings& s)
     }
 }
 
+Status create_pass(headless::Device& d, std::uint32_t width, std::uint32_t height, VkSampleCountFlagBits samples,
+                   TargetPass& p) {
+    Result<headless::Target*> target = headless::create_target(d, width, height, samples);
+    if (!target) return target.error();
+    p.target = target.value();
+    Result<vulkan::Renderer*> renderer = headless::create_renderer_for(d, *p.target);
+    if (!renderer) return renderer.error();
+    p.renderer = renderer.value();
+    Result<headless::MeshRenderer> host =
+        headless::create_mesh_renderer(d, p.target->color_format, p.target->depth_format, true, samples);
+    if (!host) return host.error();
+    p.host = host.value();
+    return {};
+}
+
+void destroy_pass(headless::Device& d, TargetPass& p) {
+    headless::destroy_mesh_renderer(d, p.host);
+    vulkan::destroy_renderer(p.renderer);
+    headless::destroy_target(d, p.target);
+    p = TargetPass{};
+}
+
 Status create_gpu(Gpu& g, const Options& opt) {
     const std::uint32_t width = opt.width, height = opt.height;
     g.level = opt.level;
@@ -226,19 +201,11 @@ Status create_gpu(Gpu& g, const Options& opt) {
     if (!device) return device.error();
     g.device = device.value();
     headless::Device& d = *g.device;
-    Result<headless::Target*> target = headless::create_target(d, width, height);
-    if (!target) return target.error();
-    g.target = target.value();
-    Result<vulkan::Renderer*> renderer = headless::create_renderer_for(d, *g.target);
-    if (!renderer) return renderer.error();
-    g.renderer = renderer.value();
+    HOST_TRY(create_pass(d, width, height, VK_SAMPLE_COUNT_1_BIT, g.aliased));
+    HOST_TRY(create_pass(d, width, height, kSamples, g.antialiased));
     Result<vulkan::PatchBuffer*> cages = vulkan::create_patch_buffer(d.context(), {64, 2});
     if (!cages) return cages.error();
     g.cages = cages.value();
-    Result<headless::MeshRenderer> host =
-        headless::create_mesh_renderer(d, g.target->color_format, g.target->depth_format, true);
-    if (!host) return host.error();
-    g.host = host.value();
     const headless::MeshData body = body_mesh(0.0);
     Result<headless::Mesh> body_gpu = headless::create_mesh(d, body.vertices, body.indices);
     if (!body_gpu) return body_gpu.error();
@@ -247,6 +214,15 @@ Status create_gpu(Gpu& g, const Options& opt) {
     Result<headless::Mesh> bodice_gpu = headless::create_mesh(d, bodice.vertices, bodice.indices);
     if (!bodice_gpu) return bodice_gpu.error();
     g.bodice = bodice_gpu.value();
+    const headless::MeshData hair = hair_mesh();
+    Result<headless::Mesh> hair_gpu = headless::create_mesh(d, hair.vertices, hair.indices);
+    if (!hair_gpu) return hair_gpu.error();
+    g.hair = hair_gpu.value();
+    Result<headless::Buffer> strokes =
+        headless::create_buffer(d, kMaxStrokeVertices * sizeof(headless::StrokeVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    if (!strokes) return strokes.error();
+    g.strokes = strokes.value();
+    g.stroke_vertices.reserve(kMaxStrokeVertices);
     return {};
 }
 
@@ -255,10 +231,11 @@ void destroy_gpu(Gpu& g) {
     headless::Device& d = *g.device;
     headless::destroy_mesh(d, g.body);
     headless::destroy_mesh(d, g.bodice);
-    headless::destroy_mesh_renderer(d, g.host);
+    headless::destroy_mesh(d, g.hair);
+    headless::destroy_buffer(d, g.strokes);
     vulkan::destroy_patch_buffer(d.context(), g.cages);
-    vulkan::destroy_renderer(g.renderer);
-    headless::destroy_target(d, g.target);
+    destroy_pass(d, g.aliased);
+    destroy_pass(d, g.antialiased);
     headless::destroy_device(g.device);
     g = Gpu{};
 }
@@ -281,21 +258,22 @@ View orbit_view(const glm::vec3& look, float distance, float azimuth, float elev
 // The motion's frames and the contact sheet: three-quarter from the front
 // and the body's other side (so the fold, deepest on the arm's outer side,
 // which faces up and then towards the head as the arm rises, faces the
-// camera where it is largest), a little above the shoulder, one camera for
-// every raise. The sleeve sweeps a half disc of radius 5.6 about the joint
-// (down, out, up); 24.5 units at 28 degrees frame about 12 units top to
-// bottom about the joint, so no raise crops it; the head stays in view.
-const View kThreeQuarterView = orbit_view(kShoulderJoint + glm::vec3(0.6f, -0.5f, 0.0f), 24.5f, -28.0f, 12.0f);
-// Along the seam where the fold is deepest (the lateral side, whose ring
-// tangent is the z axis): straight from the front, so the lateral
-// silhouette is the fold's cross-section, the seed's fig. 2.3.
-const View kSideView = orbit_view(kShoulderJoint + glm::vec3(0.8f, -0.5f, 0.0f), 25.5f, 0.0f, 0.0f);
+// camera where it is largest), 12 degrees above the shoulder's height, one
+// camera for every raise, a 28-degree lens. The arm and hand sweep a half
+// disc of radius 9.6 about the joint (down, out, up): 39 units away, looking
+// 0.55 above the joint and 0.5 towards the head, the hand's farthest points
+// at 0 and 180 degrees stay 4-5% inside the picture's top and bottom edges
+// (computed from the projection), so no raise crops the arm or the sleeve.
+const View kThreeQuarterView = orbit_view(kShoulderJoint + glm::vec3(-0.5f, 0.55f, 0.0f), 39.0f, -28.0f, 12.0f);
 const View kSeamView{{4.6f, 4.2f, 3.5f}, {3.2f, 0.0f, -1.5f}, vulkan::Shading::cel, 40.0f, false}; // the seed's two patches
 
 // Renders one picture of the scene into `out`; returns the frame time in ms.
-Result<double> render_picture(Gpu& g, const PatchNetwork& net, double raise_deg, const View& view, headless::Image& out) {
+// Antialiased (MSAA) unless `aliased`: the motion's frames that are timed but not written.
+Result<double> render_picture(Gpu& g, const PatchNetwork& net, double raise_deg, const View& view, headless::Image& out,
+                              bool aliased = false) {
+    const TargetPass& pass = aliased ? g.aliased : g.antialiased;
     const Clock::time_point t0 = Clock::now();
-    headless::Target& t = *g.target;
+    headless::Target& t = *pass.target;
     headless::update_mesh(g.body, body_mesh(raise_deg).vertices);
     HOST_TRY(vulkan::upload(*g.cages, g.frame_index, net.patches));
     vulkan::DrawSettings s = view_settings(view.eye, view.look, t.width, t.height, view.fov_deg);
@@ -304,9 +282,22 @@ Result<double> render_picture(Gpu& g, const PatchNetwork& net, double raise_deg,
     s.shading = view.shading;
     note_levels(g, net, s);
     s.outline = view.shading == vulkan::Shading::cel; // ink lines on silhouettes and the fold's lip
+    g.stroke_vertices.clear();
+    if (view.body && s.outline && g.garment && net.patches.size() == g.garment->network.patches.size()) {
+        const LipStrokeView lip{view.eye, 2.0f * std::tan(glm::radians(0.5f * view.fov_deg)) / float(t.height),
+                                1.6f * s.outline_pixels};
+        append_lip_strokes(*g.garment, net, lip, g.stroke_vertices);
+        g.stroke_vertices.resize(std::min(g.stroke_vertices.size(), kMaxStrokeVertices));
+        std::memcpy(g.strokes.mapped, g.stroke_vertices.data(), g.stroke_vertices.size() * sizeof(headless::StrokeVertex));
+    }
+    const auto stroke_count = std::uint32_t(g.stroke_vertices.size());
     const Status ok = headless::render(*g.device, t, kBackground, [&](VkCommandBuffer cmd) -> Status {
-        if (view.body) return draw_scene(cmd, g.host, g.body, g.bodice, *g.renderer, *g.cages, g.frame_index, s);
-        Result<vulkan::DrawStats> drawn = vulkan::record_draw(*g.renderer, cmd, *g.cages, g.frame_index, s);
+        if (view.body) {
+            HOST_TRY(draw_scene(cmd, pass.host, g.body, g.bodice, *pass.renderer, *g.cages, g.frame_index, s, &g.hair));
+            headless::draw_strokes(cmd, pass.host, g.strokes, stroke_count, s.view_proj, t.width, t.height);
+            return Status{};
+        }
+        Result<vulkan::DrawStats> drawn = vulkan::record_draw(*pass.renderer, cmd, *g.cages, g.frame_index, s);
         return drawn ? Status{} : Status{drawn.error()};
     });
     ++g.frame_index;
@@ -493,10 +484,11 @@ Status play_frame(Gpu& gpu, WornGarment& g, const Options& opt, int f, Motion& m
     m.nearest_point = std::min(m.nearest_point, st.point_clearance);
     m.nearest_surface = std::min(m.nearest_surface, st.surface_clearance);
     m.worst_penetration = std::max(m.worst_penetration, st.penetration);
-    Result<double> frame_ms = render_picture(gpu, net, raise, kThreeQuarterView, gpu.picture);
+    const bool written = f % opt.write_every == 0 || f == opt.frames - 1;
+    Result<double> frame_ms = render_picture(gpu, net, raise, kThreeQuarterView, gpu.picture, !written);
     if (!frame_ms) return frame_ms.error();
     char name[64];
-    if (f % opt.write_every == 0 || f == opt.frames - 1) {
+    if (written) {
         std::snprintf(name, sizeof(name), "frame_%03d.png", f);
         HOST_TRY(headless::write_png(opt.out / "frames" / name, gpu.picture));
     }
@@ -530,6 +522,25 @@ Result<Motion> play_motion(Gpu& gpu, WornGarment& g, const Options& opt) {
     return m;
 }
 
+// The centre of the sleeve's two rows about the seam, this frame: where the
+// close-up looks (the rows lag the arm, so the joint alone is not it).
+glm::vec3 seam_centre(const PatchNetwork& net, std::size_t rows_patches) {
+    glm::vec3 c(0.0f);
+    for (std::size_t p = 0; p < rows_patches; ++p) {
+        for (const glm::vec3& q : net.patches[p].points) c += q;
+    }
+    return c / float(rows_patches * kPatchPoints);
+}
+
+// Along the seam where the fold is deepest (the lateral side, whose ring
+// tangent is the z axis): straight from the front at the shoulder's height,
+// framed on the seam, so the arm's outer silhouette is the fold's
+// cross-section (the seed's fig. 2.3) and the whole sleeve is in the picture.
+View side_view(const PatchNetwork& net) {
+    const std::size_t rows = std::min<std::size_t>(net.patches.size(), 2 * std::size_t(sleeve_desc().around));
+    return orbit_view(seam_centre(net, rows), 18.0f, 0.0f, 0.0f);
+}
+
 // The fold forming over the motion (fig. 5.1): rows 1-2 the eight raises
 // 0..180 from the motion's three-quarter camera, row 3 four of them (0, 60,
 // 120, 180) seen along the seam, the fold's cross-section on the silhouette.
@@ -546,18 +557,13 @@ Status write_contact_sheet(Gpu& gpu, WornGarment& g, const Options& opt) {
         return {};
     };
     for (int i = 0; i < 8; ++i) HOST_TRY(shoot(180.0 * i / 7.0, kThreeQuarterView));
-    for (int i = 0; i < 4; ++i) HOST_TRY(shoot(60.0 * i, kSideView));
-    return headless::write_png(opt.out / "contact_sheet.png", contact_sheet(tiles, 4));
-}
-
-// The centre of the sleeve's two rows about the seam, this frame: where the
-// close-up looks (the rows lag the arm, so the joint alone is not it).
-glm::vec3 seam_centre(const PatchNetwork& net, std::size_t rows_patches) {
-    glm::vec3 c(0.0f);
-    for (std::size_t p = 0; p < rows_patches; ++p) {
-        for (const glm::vec3& q : net.patches[p].points) c += q;
+    for (int i = 0; i < 4; ++i) {
+        double us = 0.0;
+        Result<Step> u = step_garment(g, 60.0 * i, us);
+        if (!u) return u.error();
+        HOST_TRY(shoot(60.0 * i, side_view(g.network())));
     }
-    return c / float(rows_patches * kPatchPoints);
+    return headless::write_png(opt.out / "contact_sheet.png", contact_sheet(tiles, 4));
 }
 
 // The shoulder close up at 0, 90, 135 and 180 degrees, three-quarter from
@@ -632,6 +638,14 @@ Status run_headless(Gpu& gpu, const Options& opt) {
     const TwoPatchFold rest = seed_rest_pair(3.0f, 3.0f);
     WornGarment garment;
     HOST_TRY(set_up_garment(opt, garment));
+    gpu.garment = garment.use_import ? nullptr : &garment.sleeve;
+    // Lavapipe compiles a pipeline's code at its first draw: one untimed
+    // picture with each target's pipelines, as an engine warms its pipelines
+    // at load, so neither set's compile lands in the motion's frame times.
+    for (bool aliased : {true, false}) {
+        Result<double> warm = render_picture(gpu, garment.network(), 0.0, kThreeQuarterView, gpu.picture, aliased);
+        if (!warm) return warm.error();
+    }
     Result<Motion> motion = play_motion(gpu, garment, opt);
     if (!motion) return motion.error();
     HOST_TRY(write_contact_sheet(gpu, garment, opt));
@@ -646,12 +660,14 @@ int main(int argc, char** argv) {
     Result<Options> opt = parse_args(argc, argv);
     if (!opt) {
         std::fprintf(stderr, "shoulder: %s\n", opt.error().message.c_str());
-        std::fprintf(stderr, "usage: %s [--out DIR] [--frames N>=2] [--size WxH] [--write-every N] [--dump-patches DIR]\n"
-                             "          [--level 0|1..64] [--garment FILE.gltf|.glb] [--trim-heap]\n"
-                             "       %s --window [--exit-after N] [--validate] [--keys KEYS]\n", argv[0], argv[0]);
+        print_usage(stderr, argv[0]);
         return 2;
     }
-    if (opt.value().window) return shoulder::run_window(opt.value().exit_after, opt.value().validate, opt.value().keys);
+    if (opt.value().help) {
+        print_usage(stdout, argv[0]);
+        return 0;
+    }
+    if (opt.value().window) return shoulder::run_window(opt.value());
     Gpu gpu;
     const Status ran = run_headless(gpu, opt.value());
     destroy_gpu(gpu);

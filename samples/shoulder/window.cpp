@@ -1,18 +1,18 @@
-// shoulder --window: the scene in a GLFW window, drawn through a swapchain.
-//
-//   drag with the left button   orbit          scroll   zoom
-//   Up / Down                   raise / lower the arm   Space    animate
-//   W  wireframe   C  control cage   O  ink lines   S  seam correction
-//   + / -  tessellation level (0 = adaptive)           Esc      quit
+// shoulder --window: the scene in a GLFW window, drawn through a swapchain,
+// the keys (window_keys.h) listed in a help overlay drawn with the host's
+// mesh renderer and a built-in bitmap font (bitmap_font.h), over a status line.
 //
 // Here the sample is the host: it owns the instance, device, swapchain and
 // frame loop, and hands gregfold::vulkan the borrowed handles, exactly as an
 // engine would. The instance and device are the host's (host/device.h),
 // asked for the window's surface and the swapchain extension.
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -22,12 +22,18 @@
 #include <gregfold/network.h>
 #include <gregfold/vulkan/renderer.h>
 
+#include "bitmap_font.h"
 #include "device.h"
+#include "image_io.h"
 #include "mesh_renderer.h"
+#include "options.h"
+#include "overlay.h"
 #include "render_target.h"
 #include "resources.h"
 #include "scene.h"
 #include "vk_check.h"
+#include "window_garment.h"
+#include "window_keys.h"
 
 namespace shoulder {
 namespace {
@@ -36,28 +42,58 @@ using Clock = std::chrono::steady_clock;
 
 constexpr std::uint32_t kFrames = 2; // frames in flight
 
+// Where the orbit camera is: R returns it here. The headless run's
+// three-quarter view (main.cpp, kThreeQuarterView: 28 degrees from the
+// front towards the body's other side, 12 up, a 28 degree lens), from 32
+// away so the raised hand stays in the 16:9 window, panned so the figure
+// stands clear of the help panel on the left.
+struct Camera {
+    double yaw = -0.489, pitch = 0.209, distance = 32.0;
+    double pan_x = -4.0, pan_y = 0.0; // the target moved along the view's right and up, world units
+};
+constexpr float kFieldOfViewDeg = 28.0f;
+
 struct Input {
-    double yaw = 0.35, pitch = 0.25, distance = 16.0;
+    Camera camera;
     double raise = 60.0;
-    bool animate = true, wireframe = false, cage = false, outline = true, seam_correction = true;
+    bool animate = true, fold = true, wireframe = false, cage = false, outline = true;
+    bool help = true; // the overlay of keys, shown at start
+    vulkan::Shading shading = vulkan::Shading::cel;
     float level = 16.0f;
-    bool dragging = false;
+    bool orbiting = false, panning = false;
     double last_x = 0.0, last_y = 0.0;
-    bool rebuild_sleeve = false;
 };
 
+// A pan step of the keys: this share of the camera's distance.
+constexpr double kPanStep = 0.04;
+
+// The keys that change the view, the camera and the arm (window_keys.h lists them).
 void on_key(GLFWwindow* w, int key, int, int action, int) {
     if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
     auto* in = static_cast<Input*>(glfwGetWindowUserPointer(w));
+    Camera& cam = in->camera;
+    const double pan = kPanStep * cam.distance;
     switch (key) {
-    case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(w, GLFW_TRUE); break;
+    case GLFW_KEY_ESCAPE: case GLFW_KEY_Q: glfwSetWindowShouldClose(w, GLFW_TRUE); break;
+    case GLFW_KEY_H: in->help = !in->help; break;
+    case GLFW_KEY_R: cam = Camera{}; break;
+    case GLFW_KEY_LEFT: cam.yaw += 0.1; break;
+    case GLFW_KEY_RIGHT: cam.yaw -= 0.1; break;
+    case GLFW_KEY_I: cam.pan_y += pan; break;
+    case GLFW_KEY_K: cam.pan_y -= pan; break;
+    case GLFW_KEY_J: cam.pan_x -= pan; break;
+    case GLFW_KEY_L: cam.pan_x += pan; break;
     case GLFW_KEY_UP: in->raise = std::min(180.0, in->raise + 5.0); in->animate = false; break;
     case GLFW_KEY_DOWN: in->raise = std::max(0.0, in->raise - 5.0); in->animate = false; break;
     case GLFW_KEY_SPACE: in->animate = !in->animate; break;
+    case GLFW_KEY_F: in->fold = !in->fold; break;
+    case GLFW_KEY_1: in->shading = vulkan::Shading::cel; break;
+    case GLFW_KEY_2: in->shading = vulkan::Shading::normals; break;
+    case GLFW_KEY_3: in->shading = vulkan::Shading::uv; break;
+    case GLFW_KEY_4: in->shading = vulkan::Shading::patch_id; break;
     case GLFW_KEY_W: in->wireframe = !in->wireframe; break;
     case GLFW_KEY_C: in->cage = !in->cage; break;
     case GLFW_KEY_O: in->outline = !in->outline; break;
-    case GLFW_KEY_S: in->seam_correction = !in->seam_correction; in->rebuild_sleeve = true; break;
     case GLFW_KEY_EQUAL: case GLFW_KEY_KP_ADD: in->level = std::min(64.0f, in->level == 0.0f ? 4.0f : in->level * 2.0f); break;
     case GLFW_KEY_MINUS: case GLFW_KEY_KP_SUBTRACT: in->level = in->level <= 4.0f ? 0.0f : in->level * 0.5f; break;
     default: break;
@@ -66,31 +102,49 @@ void on_key(GLFWwindow* w, int key, int, int action, int) {
 
 void on_button(GLFWwindow* w, int button, int action, int) {
     auto* in = static_cast<Input*>(glfwGetWindowUserPointer(w));
-    if (button == GLFW_MOUSE_BUTTON_LEFT) {
-        in->dragging = action == GLFW_PRESS;
-        glfwGetCursorPos(w, &in->last_x, &in->last_y);
-    }
+    if (button == GLFW_MOUSE_BUTTON_LEFT) in->orbiting = action == GLFW_PRESS;
+    if (button == GLFW_MOUSE_BUTTON_RIGHT || button == GLFW_MOUSE_BUTTON_MIDDLE) in->panning = action == GLFW_PRESS;
+    glfwGetCursorPos(w, &in->last_x, &in->last_y);
 }
 
 void on_cursor(GLFWwindow* w, double x, double y) {
     auto* in = static_cast<Input*>(glfwGetWindowUserPointer(w));
-    if (!in->dragging) return;
-    in->yaw -= 0.008 * (x - in->last_x);
-    in->pitch = std::clamp(in->pitch + 0.008 * (y - in->last_y), -1.4, 1.4);
+    Camera& cam = in->camera;
+    if (in->orbiting) {
+        cam.yaw -= 0.008 * (x - in->last_x);
+        cam.pitch = std::clamp(cam.pitch + 0.008 * (y - in->last_y), -1.4, 1.4);
+    } else if (in->panning) {
+        // About as far as the cursor moved on the plane through the target (40 degrees over 720 pixels).
+        const double per_pixel = cam.distance * 0.001;
+        cam.pan_x -= per_pixel * (x - in->last_x);
+        cam.pan_y += per_pixel * (y - in->last_y);
+    }
     in->last_x = x;
     in->last_y = y;
 }
 
 void on_scroll(GLFWwindow* w, double, double dy) {
     auto* in = static_cast<Input*>(glfwGetWindowUserPointer(w));
-    in->distance = std::clamp(in->distance * std::pow(0.9, dy), 4.0, 60.0);
+    in->camera.distance = std::clamp(in->camera.distance * std::pow(0.9, dy), 4.0, 60.0);
+}
+
+// --keys: one character a frame, as if typed (options.cpp's usage lists them).
+int scripted_key(char c) {
+    switch (c) {
+    case '+': return GLFW_KEY_EQUAL;
+    case '-': return GLFW_KEY_MINUS;
+    case ' ': return GLFW_KEY_SPACE;
+    case '^': return GLFW_KEY_UP;
+    case 'v': return GLFW_KEY_DOWN;
+    case '<': return GLFW_KEY_LEFT;
+    case '>': return GLFW_KEY_RIGHT;
+    default: return std::toupper(static_cast<unsigned char>(c)); // GLFW's letter and digit keys are their ASCII codes
+    }
 }
 
 void press_scripted_key(GLFWwindow* w, const std::string& keys, std::uint64_t frame) {
     if (frame >= keys.size()) return;
-    const char c = keys[frame];
-    const int key = c == '+' ? GLFW_KEY_EQUAL : c == '-' ? GLFW_KEY_MINUS : c == ' ' ? GLFW_KEY_SPACE : int(c);
-    on_key(w, key, 0, GLFW_PRESS, 0); // scripted, as if typed
+    on_key(w, scripted_key(keys[frame]), 0, GLFW_PRESS, 0);
 }
 
 struct Swapchain {
@@ -103,6 +157,7 @@ struct Swapchain {
     VkImage depth = VK_NULL_HANDLE;
     VkDeviceMemory depth_memory = VK_NULL_HANDLE;
     VkImageView depth_view = VK_NULL_HANDLE;
+    bool readable = false; // its images can be copied out (--screenshot)
 };
 
 void destroy_swapchain(VkDevice device, Swapchain& sc) {
@@ -111,9 +166,11 @@ void destroy_swapchain(VkDevice device, Swapchain& sc) {
     if (sc.depth_view) vkDestroyImageView(device, sc.depth_view, nullptr);
     if (sc.depth) vkDestroyImage(device, sc.depth, nullptr);
     if (sc.depth_memory) vkFreeMemory(device, sc.depth_memory, nullptr);
-    VkSwapchainKHR old = sc.handle;
+    const VkSwapchainKHR old = sc.handle;
+    const bool readable = sc.readable;
     sc = Swapchain{};
     sc.handle = old; // kept for oldSwapchain; destroyed by the caller
+    sc.readable = readable;
 }
 
 Result<VkSurfaceFormatKHR> choose_surface_format(const headless::Device& host) {
@@ -182,6 +239,12 @@ Status create_swapchain(const headless::Device& host, GLFWwindow* window, Swapch
     ci.imageExtent = swapchain_extent(caps, window);
     ci.imageArrayLayers = 1;
     ci.imageUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+    if (sc.readable) {
+        if (!(caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_SRC_BIT)) {
+            return Error{ErrorCode::unsupported, "--screenshot: this surface's images cannot be copied from"};
+        }
+        ci.imageUsage |= VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    }
     ci.preTransform = caps.currentTransform;
     ci.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
     ci.presentMode = VK_PRESENT_MODE_FIFO_KHR; // always supported
@@ -236,17 +299,39 @@ void destroy_frame_slots(VkDevice device, FrameSlots& slots) {
 }
 
 // What the frames draw with: gregfold on the borrowed handles, and the host's
-// own mesh drawing for the body (one mesh per frame in flight, rewritten
-// while the other may still be drawn).
+// own mesh drawing for the body and the overlay (the meshes rewritten each
+// frame, one per frame in flight, while the other may still be drawn).
 struct SceneGpu {
     vulkan::Renderer* renderer = nullptr;
     vulkan::PatchBuffer* cages = nullptr;
     headless::MeshRenderer host;
     headless::Mesh body[kFrames];
     headless::Mesh bodice; // on the torso: never rewritten
+    headless::Mesh hair;   // hair and eyes, on the torso: never rewritten
+    headless::Mesh status_backdrop, help_backdrop, help_text;
+    headless::Mesh status[kFrames];
+    headless::MeshData status_cpu; // the status line being written (its storage reused)
 };
 
-Status create_scene_gpu(headless::Device& d, VkFormat color_format, SceneGpu& g) {
+Status create_host_mesh(headless::Device& d, const headless::MeshData& data, headless::Mesh& into) {
+    Result<headless::Mesh> mesh = headless::create_mesh(d, data.vertices, data.indices);
+    if (!mesh) return mesh.error();
+    into = mesh.value();
+    return {};
+}
+
+Status create_overlay_gpu(headless::Device& d, SceneGpu& g) {
+    const OverlayMeshes overlay = overlay_meshes();
+    HOST_TRY(create_host_mesh(d, overlay.status_backdrop, g.status_backdrop));
+    HOST_TRY(create_host_mesh(d, overlay.help_backdrop, g.help_backdrop));
+    HOST_TRY(create_host_mesh(d, overlay.help_text, g.help_text));
+    status_text("", g.status_cpu);
+    for (headless::Mesh& m : g.status) HOST_TRY(create_host_mesh(d, g.status_cpu, m));
+    return {};
+}
+
+// `patches`: the most the garment uploads a frame.
+Status create_scene_gpu(headless::Device& d, VkFormat color_format, std::uint32_t patches, SceneGpu& g) {
     vulkan::RendererCreateInfo ri;
     ri.context = d.context();
     ri.features = d.features;
@@ -255,33 +340,36 @@ Status create_scene_gpu(headless::Device& d, VkFormat color_format, SceneGpu& g)
     Result<vulkan::Renderer*> renderer = vulkan::create_renderer(ri);
     if (!renderer) return renderer.error();
     g.renderer = renderer.value();
-    Result<vulkan::PatchBuffer*> cages = vulkan::create_patch_buffer(d.context(), {64, kFrames});
+    Result<vulkan::PatchBuffer*> cages = vulkan::create_patch_buffer(d.context(), {patches, kFrames});
     if (!cages) return cages.error();
     g.cages = cages.value();
     Result<headless::MeshRenderer> host = headless::create_mesh_renderer(d, color_format, VK_FORMAT_D32_SFLOAT, true);
     if (!host) return host.error();
     g.host = host.value();
-    const headless::MeshData body = body_mesh(0.0);
-    for (headless::Mesh& m : g.body) {
-        Result<headless::Mesh> mesh = headless::create_mesh(d, body.vertices, body.indices);
-        if (!mesh) return mesh.error();
-        m = mesh.value();
-    }
-    const headless::MeshData bodice = bodice_mesh();
-    Result<headless::Mesh> bodice_gpu = headless::create_mesh(d, bodice.vertices, bodice.indices);
-    if (!bodice_gpu) return bodice_gpu.error();
-    g.bodice = bodice_gpu.value();
-    return {};
+    for (headless::Mesh& m : g.body) HOST_TRY(create_host_mesh(d, body_mesh(0.0), m));
+    HOST_TRY(create_host_mesh(d, bodice_mesh(), g.bodice));
+    HOST_TRY(create_host_mesh(d, hair_mesh(), g.hair));
+    return create_overlay_gpu(d, g);
 }
 
 void destroy_scene_gpu(headless::Device& d, SceneGpu& g) {
     for (headless::Mesh& m : g.body) headless::destroy_mesh(d, m);
-    headless::destroy_mesh(d, g.bodice);
+    for (headless::Mesh& m : g.status) headless::destroy_mesh(d, m);
+    for (headless::Mesh* m : {&g.bodice, &g.hair, &g.status_backdrop, &g.help_backdrop, &g.help_text}) headless::destroy_mesh(d, *m);
     headless::destroy_mesh_renderer(d, g.host);
     vulkan::destroy_patch_buffer(d.context(), g.cages);
     vulkan::destroy_renderer(g.renderer);
     g = SceneGpu{};
 }
+
+// --screenshot: the last frame's swapchain image, copied into a host buffer.
+struct Screenshot {
+    std::filesystem::path path;
+    std::uint64_t frame = 0; // the frame whose image is copied
+    headless::Buffer pixels;
+    VkExtent2D extent{};
+    bool taken = false;
+};
 
 // Everything the window mode holds, created by set_up and released by tear_down.
 struct App {
@@ -292,7 +380,8 @@ struct App {
     Swapchain swapchain;
     FrameSlots slots;
     SceneGpu gpu;
-    Sleeve sleeve;
+    WindowGarment garment;
+    Screenshot screenshot;
 };
 
 Status open_window(App& app) {
@@ -303,7 +392,7 @@ Status open_window(App& app) {
     app.glfw = true;
     if (!glfwVulkanSupported()) return Error{ErrorCode::unsupported, "GLFW finds no Vulkan loader"};
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
-    app.window = glfwCreateWindow(1280, 720, "Gregfold: shoulder", nullptr, nullptr);
+    app.window = glfwCreateWindow(1280, 720, "Gregfold: shoulder (H: keys)", nullptr, nullptr);
     if (!app.window) return Error{ErrorCode::unsupported, "cannot open a window"};
     glfwSetWindowUserPointer(app.window, &app.input);
     glfwSetKeyCallback(app.window, on_key);
@@ -332,25 +421,32 @@ Result<headless::Device*> create_window_device(GLFWwindow* window, bool validate
     return headless::create_device(options);
 }
 
-Status set_up(App& app, bool validate) {
+Status set_up(App& app, const Options& opt) {
+    Result<WindowGarment> garment = opt.garment.empty() ? make_sleeve_garment() : import_window_garment(opt.garment);
+    if (!garment) return garment.error();
+    app.garment = std::move(garment.value());
     HOST_TRY(open_window(app));
-    Result<headless::Device*> device = create_window_device(app.window, validate);
+    Result<headless::Device*> device = create_window_device(app.window, opt.validate);
     if (!device) return device.error();
     app.device = device.value();
+    app.swapchain.readable = !opt.screenshot.empty();
     HOST_TRY(create_swapchain(*app.device, app.window, app.swapchain));
     HOST_TRY(create_frame_slots(*app.device, app.slots));
-    HOST_TRY(create_scene_gpu(*app.device, app.swapchain.format, app.gpu));
-    Result<Sleeve> sleeve = make_sleeve(sleeve_desc());
-    if (!sleeve) return sleeve.error();
-    app.sleeve = std::move(sleeve.value());
-    std::printf("shoulder --window on %s: drag to orbit, Up/Down the arm, Space animate, W C O S, +/- level, Esc\n",
-                app.device->name.c_str());
+    const auto patches = std::uint32_t(app.garment.garment.rest.patches.size());
+    HOST_TRY(create_scene_gpu(*app.device, app.swapchain.format, patches, app.gpu));
+    if (!opt.screenshot.empty()) {
+        app.screenshot.path = opt.screenshot;
+        app.screenshot.frame = std::uint64_t(opt.exit_after - 1);
+    }
+    std::printf("shoulder --window on %s: %s; H lists the keys\n", app.device->name.c_str(),
+                app.garment.description.c_str());
     return {};
 }
 
 void tear_down(App& app) {
     if (app.device) {
         vkDeviceWaitIdle(app.device->device);
+        headless::destroy_buffer(*app.device, app.screenshot.pixels);
         destroy_scene_gpu(*app.device, app.gpu);
         destroy_frame_slots(app.device->device, app.slots);
         destroy_swapchain(app.device->device, app.swapchain);
@@ -377,42 +473,125 @@ Result<bool> acquire_image(App& app, std::uint32_t slot, std::uint32_t& image) {
     return true;
 }
 
-// The per-frame CPU module: the arm, the fold, the upload, the body.
-Result<SleeveUpdate> update_scene(App& app, double seconds, std::uint64_t frame, std::uint32_t slot, double& update_us) {
+const char* shading_name(vulkan::Shading s) {
+    switch (s) {
+    case vulkan::Shading::normals: return "normals";
+    case vulkan::Shading::uv: return "uv";
+    case vulkan::Shading::patch_id: return "patch id";
+    default: return "cel";
+    }
+}
+
+// The status line: the arm, the views, and this frame's figures.
+void write_status(App& app, std::uint32_t slot, const GarmentFrame& f, double update_us) {
+    const Input& in = app.input;
+    char line[kStatusChars + 1];
+    std::snprintf(line, sizeof(line), "raise %3.0f deg  fold %s  level %s  %s  G1 %.1e deg  area %+.2f%%  update %.0f us",
+                  in.raise, in.fold ? "on" : "off", in.level == 0.0f ? "adapt" : std::to_string(int(in.level)).c_str(),
+                  shading_name(in.shading), f.max_g1_error_degrees, f.area_drift_percent, update_us);
+    status_text(line, app.gpu.status_cpu);
+    headless::update_mesh(app.gpu.status[slot], app.gpu.status_cpu.vertices);
+}
+
+// The per-frame CPU module: the arm, the garment, the upload, the body, the status line.
+Result<GarmentFrame> update_scene(App& app, double seconds, std::uint64_t frame, std::uint32_t slot, double& update_us) {
     Input& in = app.input;
     if (in.animate) in.raise = 90.0 * (1.0 - std::cos(0.6 * seconds));
-    if (in.rebuild_sleeve) {
-        SleeveDesc d = sleeve_desc();
-        d.seam_correction = in.seam_correction;
-        Result<Sleeve> rebuilt = make_sleeve(d);
-        if (!rebuilt) return rebuilt.error();
-        app.sleeve = std::move(rebuilt.value());
-        in.rebuild_sleeve = false;
-    }
     const auto u0 = Clock::now();
-    Result<SleeveUpdate> u = update_sleeve(app.sleeve, pose_of(in.raise), in.raise / 180.0);
+    Result<GarmentFrame> u = update_window_garment(app.garment, in.raise, in.fold);
     update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
     if (!u) return u.error();
-    HOST_TRY(vulkan::upload(*app.gpu.cages, frame, app.sleeve.network.patches));
+    HOST_TRY(vulkan::upload(*app.gpu.cages, frame, app.garment.garment.network.patches));
     headless::update_mesh(app.gpu.body[slot], body_mesh(in.raise).vertices);
+    write_status(app, slot, u.value(), update_us);
     return u;
 }
 
-// The orbit camera about the shoulder, and the views the keys toggle.
+// The orbit camera about the shoulder (moved by the pan along the view's
+// right and up), and the views the keys toggle.
 vulkan::DrawSettings draw_settings(const Input& in, VkExtent2D extent, bool wireframe_supported) {
-    const glm::vec3 target = kShoulderJoint + glm::vec3(-1.0f, -0.5f, 0.0f);
-    const glm::vec3 eye = target + float(in.distance) * glm::vec3(std::sin(in.yaw) * std::cos(in.pitch), std::sin(in.pitch),
-                                                                 std::cos(in.yaw) * std::cos(in.pitch));
-    vulkan::DrawSettings s = view_settings(eye, target, extent.width, extent.height);
+    const Camera& c = in.camera;
+    const glm::vec3 toward_eye(std::sin(c.yaw) * std::cos(c.pitch), std::sin(c.pitch), std::cos(c.yaw) * std::cos(c.pitch));
+    const glm::vec3 right = glm::normalize(glm::cross(glm::vec3(0.0f, 1.0f, 0.0f), toward_eye));
+    const glm::vec3 up = glm::cross(toward_eye, right);
+    const glm::vec3 target = kShoulderJoint + glm::vec3(0.6f, -0.5f, 0.0f) + float(c.pan_x) * right + float(c.pan_y) * up;
+    vulkan::DrawSettings s =
+        view_settings(target + float(c.distance) * toward_eye, target, extent.width, extent.height, kFieldOfViewDeg);
     s.tess_level = in.level;
-    s.outline = in.outline;
+    s.shading = in.shading;
+    s.outline = in.outline && in.shading == vulkan::Shading::cel;
     s.wireframe = in.wireframe && wireframe_supported;
     s.cage = in.cage;
     return s;
 }
 
+// Over the scene, in pixels: the status line, and the help when shown.
+void draw_overlay(VkCommandBuffer cmd, const App& app, std::uint32_t slot) {
+    const SceneGpu& g = app.gpu;
+    const VkExtent2D e = app.swapchain.extent;
+    const glm::mat4 pixels = pixel_projection(e.width, e.height);
+    const glm::vec3 facing{0.0f, 0.0f, 1.0f}, ink{0.10f, 0.10f, 0.13f}, paper{0.96f, 0.95f, 0.90f};
+    headless::draw_mesh(cmd, g.host, g.status_backdrop, pixels, ink, facing, e.width, e.height);
+    headless::draw_mesh(cmd, g.host, g.status[slot], pixels, paper, facing, e.width, e.height);
+    if (!app.input.help) return;
+    headless::draw_mesh(cmd, g.host, g.help_backdrop, pixels, ink, facing, e.width, e.height);
+    headless::draw_mesh(cmd, g.host, g.help_text, pixels, paper, facing, e.width, e.height);
+}
+
+// After the frame is drawn (the image in the colour attachment layout): the
+// image into `shot`'s buffer, left in the transfer source layout.
+Status copy_for_screenshot(App& app, VkCommandBuffer cmd, VkImage image) {
+    Screenshot& shot = app.screenshot;
+    const VkExtent2D e = app.swapchain.extent;
+    if (!shot.pixels.buffer) {
+        Result<headless::Buffer> b = headless::create_buffer(*app.device, VkDeviceSize(e.width) * e.height * 4,
+                                                             VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+        if (!b) return b.error();
+        shot.pixels = b.value();
+    }
+    headless::image_barrier(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+                            VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {e.width, e.height, 1};
+    vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, shot.pixels.buffer, 1, &region);
+    VkMemoryBarrier to_host{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    to_host.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    to_host.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &to_host, 0, nullptr, 0,
+                         nullptr);
+    shot.extent = e;
+    shot.taken = true;
+    return {};
+}
+
+// The copied image as RGBA PNG (the swapchain's B8G8R8A8 swizzled), once the GPU is idle.
+Status write_screenshot(const App& app) {
+    const Screenshot& shot = app.screenshot;
+    if (shot.path.empty()) return {};
+    if (!shot.taken) {
+        return Error{ErrorCode::invalid_argument,
+                     "--screenshot: the window closed before frame " + std::to_string(shot.frame + 1)};
+    }
+    headless::Image img;
+    img.width = shot.extent.width;
+    img.height = shot.extent.height;
+    img.rgba.resize(std::size_t(img.width) * img.height * 4);
+    std::memcpy(img.rgba.data(), shot.pixels.mapped, img.rgba.size());
+    const bool bgra = app.swapchain.format == VK_FORMAT_B8G8R8A8_UNORM || app.swapchain.format == VK_FORMAT_B8G8R8A8_SRGB;
+    for (std::size_t i = 0; i < img.rgba.size(); i += 4) {
+        if (bgra) std::swap(img.rgba[i], img.rgba[i + 2]);
+        img.rgba[i + 3] = 255;
+    }
+    HOST_TRY(headless::write_png(shot.path, img));
+    std::printf("shoulder --window: wrote %s\n", shot.path.string().c_str());
+    return {};
+}
+
 // Into the slot's command buffer: the swapchain image and depth into their
-// attachment layouts, the scene, the image to presentation.
+// attachment layouts, the scene, the overlay, the image to presentation
+// (through a copy for --screenshot on its frame).
 Status record_frame(App& app, std::uint32_t slot, std::uint32_t image, std::uint64_t frame, const vulkan::DrawSettings& s) {
     const Swapchain& sc = app.swapchain;
     VkCommandBuffer cmd = app.slots.cmds[slot];
@@ -430,12 +609,21 @@ Status record_frame(App& app, std::uint32_t slot, std::uint32_t image, std::uint
                             VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
     headless::begin_rendering(cmd, sc.views[image], sc.depth_view, sc.extent, kBackground);
     const Status drawn =
-        draw_scene(cmd, app.gpu.host, app.gpu.body[slot], app.gpu.bodice, *app.gpu.renderer, *app.gpu.cages, frame, s);
+        draw_scene(cmd, app.gpu.host, app.gpu.body[slot], app.gpu.bodice, *app.gpu.renderer, *app.gpu.cages, frame, s, &app.gpu.hair);
+    if (drawn) draw_overlay(cmd, app, slot);
     vkCmdEndRendering(cmd);
     if (!drawn) return drawn;
-    headless::image_barrier(cmd, sc.images[image], VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                            VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
-                            VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 0);
+    VkImageLayout layout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    VkPipelineStageFlags stage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+    VkAccessFlags access = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+    if (!app.screenshot.path.empty() && frame == app.screenshot.frame) {
+        HOST_TRY(copy_for_screenshot(app, cmd, sc.images[image]));
+        layout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+        stage = VK_PIPELINE_STAGE_TRANSFER_BIT;
+        access = 0; // a read: nothing to make available
+    }
+    headless::image_barrier(cmd, sc.images[image], VK_IMAGE_ASPECT_COLOR_BIT, layout, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, stage,
+                            access, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 0);
     HOST_VK_TRY(vkEndCommandBuffer(cmd));
     return {};
 }
@@ -468,21 +656,22 @@ Status submit_and_present(App& app, std::uint32_t slot, std::uint32_t image) {
     return {};
 }
 
-Status report_frame(const App& app, std::uint64_t frame, double update_us, const SleeveUpdate& u) {
-    Result<double> g1 = max_g1_error_degrees(app.sleeve.network);
-    if (!g1) return g1.error();
+void report_frame(const App& app, std::uint64_t frame, double update_us, const GarmentFrame& u) {
     const Input& in = app.input;
-    std::printf("frame %llu: raise %.0f deg, level %s, CPU update %.0f us, G1 %.2e deg, area drift %.3f%%%s\n",
+    // The runtime samples only patches whose hull comes within the clearance of the body.
+    char nearest[48] = "no patch near the body";
+    if (std::isfinite(u.min_surface_clearance)) std::snprintf(nearest, sizeof(nearest), "%.4f", u.min_surface_clearance);
+    std::printf("frame %llu: raise %.0f deg, level %s, %s, CPU update %.0f us, G1 %.2e deg, area drift %.3f%%, nearest "
+                "surface sample %s%s\n",
                 static_cast<unsigned long long>(frame), in.raise,
-                in.level == 0.0f ? "adaptive" : std::to_string(int(in.level)).c_str(), update_us, g1.value(),
-                100.0 * u.area_drift, in.seam_correction ? "" : " (seam correction off)");
+                in.level == 0.0f ? "adaptive" : std::to_string(int(in.level)).c_str(), shading_name(in.shading), update_us,
+                u.max_g1_error_degrees, u.area_drift_percent, nearest, in.fold ? "" : " (fold off)");
     std::fflush(stdout);
-    return {};
 }
 
 // One frame: wait for its slot, acquire, update, record, submit, present.
 // Returns false when it started again on a recreated swapchain (no frame).
-Result<bool> play_frame(App& app, Clock::time_point start, std::uint64_t frame, double& update_us, SleeveUpdate& u) {
+Result<bool> play_frame(App& app, Clock::time_point start, std::uint64_t frame, double& update_us, GarmentFrame& u) {
     const std::uint32_t slot = std::uint32_t(frame % kFrames);
     HOST_VK_TRY(vkWaitForFences(app.device->device, 1, &app.slots.fences[slot], VK_TRUE, UINT64_MAX));
     std::uint32_t image = 0;
@@ -490,7 +679,7 @@ Result<bool> play_frame(App& app, Clock::time_point start, std::uint64_t frame, 
     if (!acquired || !acquired.value()) return acquired;
     HOST_VK_TRY(vkResetFences(app.device->device, 1, &app.slots.fences[slot]));
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    Result<SleeveUpdate> updated = update_scene(app, seconds, frame, slot, update_us);
+    Result<GarmentFrame> updated = update_scene(app, seconds, frame, slot, update_us);
     if (!updated) return updated.error();
     u = updated.value();
     const vulkan::DrawSettings s = draw_settings(app.input, app.swapchain.extent, app.device->features.fill_mode_non_solid);
@@ -508,14 +697,14 @@ Status run_frames(App& app, int exit_after, const std::string& keys, std::uint64
         glfwPollEvents();
         press_scripted_key(app.window, keys, frame);
         double update_us = 0.0;
-        SleeveUpdate u;
+        GarmentFrame u;
         Result<bool> played = play_frame(app, start, frame, update_us, u);
         if (!played) return played.error();
         if (!played.value()) continue;
         ++frame;
         const Clock::time_point now = Clock::now();
         if (std::chrono::duration<double>(now - last_report).count() > 1.0 || (exit_after && int(frame) == exit_after)) {
-            HOST_TRY(report_frame(app, frame, update_us, u));
+            report_frame(app, frame, update_us, u);
             last_report = now;
         }
         if (exit_after && int(frame) >= exit_after) break;
@@ -525,15 +714,16 @@ Status run_frames(App& app, int exit_after, const std::string& keys, std::uint64
 
 } // namespace
 
-int run_window(int exit_after, bool validate, const std::string& keys) {
+int run_window(const Options& opt) {
     App app;
     std::uint64_t frame = 0;
-    Status ran = set_up(app, validate);
-    if (ran) ran = run_frames(app, exit_after, keys, frame);
+    Status ran = set_up(app, opt);
+    if (ran) ran = run_frames(app, opt.exit_after, opt.keys, frame);
     if (app.device) vkDeviceWaitIdle(app.device->device);
+    if (ran) ran = write_screenshot(app);
     int status = ran ? 0 : 1;
     if (!ran) std::fprintf(stderr, "shoulder --window: %s\n", ran.error().message.c_str());
-    if (ran && validate && !app.device->messages.empty()) {
+    if (ran && opt.validate && !app.device->messages.empty()) {
         std::fprintf(stderr, "shoulder --window: %zu validation messages\n", app.device->messages.size());
         status = 1;
     }

@@ -206,8 +206,11 @@ TEST_F(Golden, OutlinedSleeveFold) {
     vulkan::DrawSettings s = camera(eye);
     s.view_proj = test::view_projection(eye, centre, 45.0f, float(kW) / float(kH));
     s.tess_level = 12.0f;
-    const headless::Image plain = render_scene(sleeve.network.patches, s);
+    // Inked, the cel shading drops its rim band (it would double the line):
+    // the plain picture is the inked one with lines of no width.
     s.outline = true;
+    s.outline_pixels = 0.0f;
+    const headless::Image plain = render_scene(sleeve.network.patches, s);
     s.outline_pixels = 2.0f;
     const headless::Image inked = render_scene(sleeve.network.patches, s);
     // The lines add dark pixels, and only dark ones, around what was drawn.

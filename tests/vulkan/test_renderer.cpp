@@ -739,3 +739,246 @@ TEST_F(Renderer, AdaptiveLevelIsTheLargestWhereAnEdgeProjectsToNoFiniteLength) {
     vulkan::destroy_patch_buffer(device().context(), pb);
     vulkan::destroy_renderer(r);
 }
+
+// ---- The pipeline state a host engine sets (issue 12, items 3 and 4):
+// sample count, depth-stencil format, depth compare and write, and whose
+// viewport a draw uses; and the wireframe's fade at dense levels.
+#include <array>
+
+namespace pipeline_state {
+
+constexpr std::uint32_t kW = 192, kH = 192;
+
+// A flat 4 x 4 square at depth z facing +z (du x dv = +z).
+Patch flat_square(float z, float half = 2.0f) {
+    std::array<glm::vec3, 16> grid;
+    for (int k = 0; k < 16; ++k) {
+        grid[std::size_t(k)] = glm::vec3(-half + 2.0f * half / 3.0f * float(k % 4), -half + 2.0f * half / 3.0f * float(k / 4), z);
+    }
+    return make_bezier_patch(grid);
+}
+
+vulkan::DrawSettings front_view() {
+    vulkan::DrawSettings s;
+    s.view_proj = test::view_projection({0, 0, 8}, {0, 0, 0}, 45.0f, 1.0f);
+    s.camera_position = {0, 0, 8};
+    s.light_direction = {0, 0, 1};
+    s.width = kW;
+    s.height = kH;
+    s.tess_level = 4.0f;
+    return s;
+}
+
+glm::ivec3 pixel(const headless::Target& t, std::uint32_t x, std::uint32_t y) {
+    const std::uint8_t* p = t.pixels + 4 * (std::size_t(y) * t.width + x);
+    return {p[0], p[1], p[2]};
+}
+
+// Reverse-Z: depth 1 at the near plane, 0 at the far one (z' = w - z).
+glm::mat4 reversed_depth(const glm::mat4& view_proj) {
+    glm::mat4 flip(1.0f);
+    flip[2][2] = -1.0f;
+    flip[3][2] = 1.0f;
+    return flip * view_proj;
+}
+
+class PipelineState : public test::VulkanTest {
+protected:
+    vulkan::Renderer* renderer_for(const headless::Target& t, VkCompareOp compare = VK_COMPARE_OP_LESS_OR_EQUAL,
+                                   bool depth_write = true) {
+        vulkan::RendererCreateInfo info;
+        info.context = device().context();
+        info.features = device().features;
+        info.color_format = t.color_format;
+        info.depth_format = t.depth_format;
+        info.stencil_format = headless::has_stencil(t.depth_format) ? t.depth_format : VK_FORMAT_UNDEFINED;
+        info.samples = t.samples;
+        info.depth_compare_op = compare;
+        info.depth_write = depth_write;
+        Result<vulkan::Renderer*> r = vulkan::create_renderer(info);
+        EXPECT_TRUE(r) << r.error().message;
+        return r ? r.value() : nullptr;
+    }
+    // Draws `patches` one record_draw each (base colours in turn) into t.
+    void draw(headless::Target& t, const vulkan::Renderer& r, std::span<const Patch> patches,
+              std::span<const vulkan::DrawSettings> settings) {
+        vulkan::PatchBuffer* pb = make_patch_buffer(patches);
+        ASSERT_TRUE(headless::render(device(), t, glm::vec4(1.0f), [&](VkCommandBuffer cmd) -> Status {
+            for (const vulkan::DrawSettings& s : settings) {
+                Result<vulkan::DrawStats> st = vulkan::record_draw(r, cmd, *pb, 0, s);
+                if (!st) return st.error();
+            }
+            return {};
+        }));
+        vulkan::destroy_patch_buffer(device().context(), pb);
+    }
+};
+
+// Edge pixels of a 4x target are blends of the surface and the background;
+// a 1x target has only the colours it drew.
+TEST_F(PipelineState, FourSamplesResolveIntoBlendedEdgePixels) {
+    Patch tilted = flat_square(0.0f);
+    for (glm::vec3& q : tilted.points) q = glm::vec3(0.8f * q.x + 0.5f * q.y, 0.8f * q.y - 0.5f * q.x, q.z);
+    std::map<std::uint32_t, int> blends; // samples -> pixels neither the background nor the square's colour
+    for (VkSampleCountFlagBits samples : {VK_SAMPLE_COUNT_1_BIT, VK_SAMPLE_COUNT_4_BIT}) {
+        headless::Target* t = headless::create_target(device(), kW, kH, samples).value();
+        vulkan::Renderer* r = renderer_for(*t);
+        vulkan::DrawSettings s = front_view();
+        s.shading = vulkan::Shading::patch_id; // one flat colour
+        draw(*t, *r, std::span<const Patch>(&tilted, 1), std::span<const vulkan::DrawSettings>(&s, 1));
+        std::map<std::uint32_t, int> count;
+        for (std::uint32_t y = 0; y < kH; ++y) {
+            for (std::uint32_t x = 0; x < kW; ++x) {
+                const glm::ivec3 c = pixel(*t, x, y);
+                ++count[std::uint32_t(c.r) << 16 | std::uint32_t(c.g) << 8 | std::uint32_t(c.b)];
+            }
+        }
+        const std::uint32_t square = [&] {
+            const glm::ivec3 c = pixel(*t, kW / 2, kH / 2);
+            return std::uint32_t(c.r) << 16 | std::uint32_t(c.g) << 8 | std::uint32_t(c.b);
+        }();
+        for (const auto& [colour, n] : count) blends[samples] += colour != square && colour != 0xffffffu ? n : 0;
+        vulkan::destroy_renderer(r);
+        headless::destroy_target(device(), t);
+    }
+    EXPECT_LT(blends[1], 10);
+    EXPECT_GT(blends[4], 200) << "the square's edges, about 4 x 180 pixels, resolve to blends";
+}
+
+// A D32_SFLOAT_S8_UINT target with both aspects attached: the pipelines
+// name its stencil format (without it: VUID-vkCmdDraw-pStencilAttachment-06182).
+TEST_F(PipelineState, DrawsIntoADepthStencilTarget) {
+    VkFormatProperties props;
+    vkGetPhysicalDeviceFormatProperties(device().physical_device, VK_FORMAT_D32_SFLOAT_S8_UINT, &props);
+    if (!(props.optimalTilingFeatures & VK_FORMAT_FEATURE_DEPTH_STENCIL_ATTACHMENT_BIT)) GTEST_SKIP() << "no D32S8";
+    headless::Target* t = headless::create_target(device(), kW, kH, VK_SAMPLE_COUNT_1_BIT, VK_FORMAT_D32_SFLOAT_S8_UINT).value();
+    vulkan::Renderer* r = renderer_for(*t);
+    const Patch p = flat_square(0.0f);
+    const vulkan::DrawSettings s = front_view();
+    draw(*t, *r, std::span<const Patch>(&p, 1), std::span<const vulkan::DrawSettings>(&s, 1));
+    EXPECT_NE(pixel(*t, kW / 2, kH / 2), glm::ivec3(255)) << "the square is drawn";
+    vulkan::destroy_renderer(r);
+    headless::destroy_target(device(), t);
+}
+
+// Reverse-Z (depth cleared to 0, GREATER_OR_EQUAL): the nearer of two
+// squares wins and its ink lines are pushed behind it, so the picture is
+// forward-Z's.
+TEST_F(PipelineState, ReverseZDrawsWhatForwardZDraws) {
+    const std::array<Patch, 2> squares = {flat_square(1.0f, 1.2f), flat_square(-1.0f, 2.0f)}; // near, far
+    std::array<headless::Image, 2> pictures;
+    for (int reverse = 0; reverse < 2; ++reverse) {
+        headless::Target* t = headless::create_target(device(), kW, kH).value();
+        t->clear_depth = reverse ? 0.0f : 1.0f;
+        vulkan::Renderer* r = renderer_for(*t, reverse ? VK_COMPARE_OP_GREATER_OR_EQUAL : VK_COMPARE_OP_LESS_OR_EQUAL);
+        std::array<vulkan::DrawSettings, 2> s = {front_view(), front_view()};
+        for (vulkan::DrawSettings& d : s) {
+            if (reverse) d.view_proj = reversed_depth(d.view_proj);
+            d.outline = true;
+        }
+        s[0].base_color = {0.2f, 0.3f, 0.9f}; // the near square first, then the far one: depth decides
+        s[1].base_color = {0.9f, 0.3f, 0.2f};
+        std::array<vulkan::PatchBuffer*, 2> pb = {make_patch_buffer(std::span<const Patch>(&squares[0], 1)),
+                                                  make_patch_buffer(std::span<const Patch>(&squares[1], 1))};
+        ASSERT_TRUE(headless::render(device(), *t, glm::vec4(1.0f), [&](VkCommandBuffer cmd) -> Status {
+            for (std::size_t i = 0; i < 2; ++i) {
+                Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb[i], 0, s[i]);
+                if (!st) return st.error();
+            }
+            return {};
+        }));
+        for (vulkan::PatchBuffer* b : pb) vulkan::destroy_patch_buffer(device().context(), b);
+        pictures[std::size_t(reverse)] = headless::copy_pixels(*t);
+        EXPECT_GT(pixel(*t, kW / 2, kH / 2).b, 200) << "reverse " << reverse << ": the first draw's near square stays";
+        vulkan::destroy_renderer(r);
+        headless::destroy_target(device(), t);
+    }
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < pictures[0].rgba.size(); i += 4) {
+        for (int c = 0; c < 3; ++c) {
+            if (std::abs(int(pictures[0].rgba[i + std::size_t(c)]) - int(pictures[1].rgba[i + std::size_t(c)])) > 16) {
+                ++differing;
+                break;
+            }
+        }
+    }
+    EXPECT_LT(double(differing), 0.005 * kW * kH) << "reverse-Z's picture is forward-Z's";
+}
+
+// With depth writes off the cloth is tested but leaves the depth buffer as
+// it was: a farther square drawn after it covers it.
+TEST_F(PipelineState, DepthWriteOffLetsALaterFartherDrawCoverTheCloth) {
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    vulkan::Renderer* r = renderer_for(*t, VK_COMPARE_OP_LESS_OR_EQUAL, false);
+    const std::array<Patch, 1> near = {flat_square(1.0f, 1.2f)};
+    headless::MeshRenderer host = headless::create_mesh_renderer(device(), t->color_format, t->depth_format).value();
+    const glm::vec3 n(0, 0, 1);
+    headless::Mesh far = headless::create_mesh(device(), {{{-3, -3, -1}, n}, {{3, -3, -1}, n}, {{3, 3, -1}, n}, {{-3, 3, -1}, n}},
+                                               {0, 1, 2, 0, 2, 3})
+                             .value();
+    vulkan::PatchBuffer* pb = make_patch_buffer(near);
+    const vulkan::DrawSettings s = front_view();
+    ASSERT_TRUE(headless::render(device(), *t, glm::vec4(1.0f), [&](VkCommandBuffer cmd) -> Status {
+        Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, 0, s);
+        if (!st) return st.error();
+        headless::draw_mesh(cmd, host, far, s.view_proj, {0, 1, 0}, {0, 0, 1}, kW, kH);
+        return {};
+    }));
+    EXPECT_EQ(pixel(*t, kW / 2, kH / 2), glm::ivec3(0, 255, 0)) << "the far quad covers the cloth that wrote no depth";
+    vulkan::destroy_patch_buffer(device().context(), pb);
+    headless::destroy_mesh(device(), far);
+    headless::destroy_mesh_renderer(device(), host);
+    vulkan::destroy_renderer(r);
+    headless::destroy_target(device(), t);
+}
+
+// set_viewport = false: the draw keeps the host's viewport and scissor (the
+// right half of a split screen), so nothing lands in the left half.
+TEST_F(PipelineState, KeepsTheHostsViewportWhenAsked) {
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    vulkan::Renderer* r = renderer_for(*t);
+    const std::array<Patch, 1> p = {flat_square(0.0f, 3.0f)};
+    vulkan::PatchBuffer* pb = make_patch_buffer(p);
+    vulkan::DrawSettings s = front_view();
+    s.set_viewport = false;
+    s.width = kW / 2;
+    s.view_proj = test::view_projection({0, 0, 8}, {0, 0, 0}, 45.0f, 0.5f);
+    ASSERT_TRUE(headless::render(device(), *t, glm::vec4(1.0f), [&](VkCommandBuffer cmd) -> Status {
+        const VkViewport right{float(kW / 2), 0.0f, float(kW / 2), float(kH), 0.0f, 1.0f};
+        const VkRect2D scissor{{std::int32_t(kW / 2), 0}, {kW / 2, kH}};
+        vkCmdSetViewport(cmd, 0, 1, &right);
+        vkCmdSetScissor(cmd, 0, 1, &scissor);
+        Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, 0, s);
+        return st ? Status{} : Status{st.error()};
+    }));
+    EXPECT_EQ(pixel(*t, kW / 4, kH / 2), glm::ivec3(255)) << "the left half is untouched";
+    EXPECT_NE(pixel(*t, 3 * kW / 4, kH / 2), glm::ivec3(255)) << "the right half has the cloth";
+    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_renderer(r);
+    headless::destroy_target(device(), t);
+}
+
+// At a level whose segments are under 1.5 pixels the wireframe is a faint
+// veil (8% of its colour a line), not solid ink; at a coarse level it is solid.
+TEST_F(PipelineState, DenseWireframeFadesIntoTheSurface) {
+    if (!device().features.fill_mode_non_solid) GTEST_SKIP() << "device lacks fillModeNonSolid";
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    vulkan::Renderer* r = renderer_for(*t);
+    const Patch p = flat_square(0.0f, 1.0f); // about 80 pixels across
+    std::map<int, int> dark;                  // level -> pixels whose green is under 50 (the wire's is 25, the cloth's 89)
+    for (int level : {4, 64}) {
+        vulkan::DrawSettings s = front_view();
+        s.tess_level = float(level);
+        s.wireframe = true;
+        draw(*t, *r, std::span<const Patch>(&p, 1), std::span<const vulkan::DrawSettings>(&s, 1));
+        for (std::uint32_t y = 0; y < kH; ++y) {
+            for (std::uint32_t x = 0; x < kW; ++x) dark[level] += pixel(*t, x, y).g < 50 ? 1 : 0;
+        }
+    }
+    EXPECT_GT(dark[4], 200) << "coarse segments: solid lines";
+    EXPECT_EQ(dark[64], 0) << "segments of about 1.3 pixels: no solid ink";
+    vulkan::destroy_renderer(r);
+    headless::destroy_target(device(), t);
+}
+
+} // namespace pipeline_state

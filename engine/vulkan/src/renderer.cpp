@@ -40,6 +40,7 @@ struct Renderer {
     VkPipeline capture = VK_NULL_HANDLE;
     VkPipeline outline = VK_NULL_HANDLE;
     VkPipeline cage = VK_NULL_HANDLE;
+    bool reverse_z = false; // near is the larger depth: lines are pulled forward by raising it
 };
 
 namespace {
@@ -80,7 +81,10 @@ struct PipelineDesc {
     VkPolygonMode polygon_mode;
     VkCullModeFlags cull;
     bool pull_forward; // depth bias towards the viewer (lines drawn over their own surface)
+    bool blend = false; // alpha blending (the wireframe fades into the surface below)
 };
+
+bool is_reverse_z(VkCompareOp op) { return op == VK_COMPARE_OP_GREATER || op == VK_COMPARE_OP_GREATER_OR_EQUAL; }
 
 Status make_pipeline(const RendererCreateInfo& info, VkPipelineLayout layout, const PipelineDesc& d, VkPipeline& out) {
     VkPipelineShaderStageCreateInfo stages[4];
@@ -127,8 +131,9 @@ Status make_pipeline(const RendererCreateInfo& info, VkPipelineLayout layout, co
     rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
     rs.lineWidth = 1.0f;
     rs.depthBiasEnable = d.pull_forward ? VK_TRUE : VK_FALSE;
-    rs.depthBiasConstantFactor = -1.0f;
-    rs.depthBiasSlopeFactor = -1.0f;
+    const float towards_viewer = is_reverse_z(info.depth_compare_op) ? 1.0f : -1.0f;
+    rs.depthBiasConstantFactor = towards_viewer;
+    rs.depthBiasSlopeFactor = towards_viewer;
 
     VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
     ms.rasterizationSamples = info.samples;
@@ -136,10 +141,17 @@ Status make_pipeline(const RendererCreateInfo& info, VkPipelineLayout layout, co
     const bool depth = info.depth_format != VK_FORMAT_UNDEFINED || info.render_pass != VK_NULL_HANDLE;
     VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
     ds.depthTestEnable = depth ? VK_TRUE : VK_FALSE;
-    ds.depthWriteEnable = depth ? VK_TRUE : VK_FALSE;
-    ds.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+    ds.depthWriteEnable = depth && info.depth_write ? VK_TRUE : VK_FALSE;
+    ds.depthCompareOp = info.depth_compare_op;
 
     VkPipelineColorBlendAttachmentState blend{};
+    blend.blendEnable = d.blend ? VK_TRUE : VK_FALSE;
+    blend.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+    blend.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+    blend.colorBlendOp = VK_BLEND_OP_ADD;
+    blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;
+    blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+    blend.alphaBlendOp = VK_BLEND_OP_ADD;
     blend.colorWriteMask =
         VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
     VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
@@ -155,6 +167,7 @@ Status make_pipeline(const RendererCreateInfo& info, VkPipelineLayout layout, co
     rendering.colorAttachmentCount = 1;
     rendering.pColorAttachmentFormats = &info.color_format;
     rendering.depthAttachmentFormat = info.depth_format;
+    rendering.stencilAttachmentFormat = info.stencil_format;
 
     VkGraphicsPipelineCreateInfo pi{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
     pi.pNext = info.render_pass == VK_NULL_HANDLE ? &rendering : nullptr;
@@ -194,6 +207,7 @@ Status init(Renderer& r, const RendererCreateInfo& info) {
     }
     r.max_level = std::clamp<std::uint32_t>(info.max_tess_level, 1, props.limits.maxTessellationGenerationLevel);
     r.max_vertices_per_draw = std::max<std::uint32_t>(info.max_vertices_per_draw, 4);
+    r.reverse_z = is_reverse_z(info.depth_compare_op);
 
     VkDescriptorSetLayoutBinding binding{};
     binding.binding = GF_CAPTURE_BINDING;
@@ -230,7 +244,7 @@ Status init(Renderer& r, const RendererCreateInfo& info) {
         GF_TRY(make_pipeline(info, r.layout, {m.vert, m.tesc, m.tese, m.frag, patches, VK_POLYGON_MODE_FILL, mode, false},
                              r.surface[cull]));
         if (info.features.fill_mode_non_solid) {
-            GF_TRY(make_pipeline(info, r.layout, {m.vert, m.tesc, m.tese, m.frag, patches, VK_POLYGON_MODE_LINE, mode, true},
+            GF_TRY(make_pipeline(info, r.layout, {m.vert, m.tesc, m.tese, m.frag, patches, VK_POLYGON_MODE_LINE, mode, true, true},
                                  r.wireframe[cull]));
         }
     }
@@ -319,7 +333,7 @@ Status set_capture_buffer(Renderer& r, VkBuffer buffer, VkDeviceSize offset, VkD
     return {};
 }
 
-Result<DrawStats> record_draw(Renderer& r, VkCommandBuffer cmd, const PatchBuffer& pb, std::uint64_t frame,
+Result<DrawStats> record_draw(const Renderer& r, VkCommandBuffer cmd, const PatchBuffer& pb, std::uint64_t frame,
                               const DrawSettings& s) {
     const std::uint32_t slot = std::uint32_t(frame % pb.frames_in_flight);
     if (!pb.uploaded[slot]) {
@@ -348,10 +362,14 @@ Result<DrawStats> record_draw(Renderer& r, VkCommandBuffer cmd, const PatchBuffe
     stats.patches = count;
     if (count == 0) return stats;
 
-    const VkViewport viewport{0.0f, 0.0f, float(s.width), float(s.height), 0.0f, 1.0f};
-    const VkRect2D scissor{{0, 0}, {s.width, s.height}};
-    vkCmdSetViewport(cmd, 0, 1, &viewport);
-    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    if (s.set_viewport) {
+        const bool whole = s.viewport.width == 0.0f || s.viewport.height == 0.0f;
+        const VkViewport viewport = whole ? VkViewport{0.0f, 0.0f, float(s.width), float(s.height), 0.0f, 1.0f} : s.viewport;
+        const VkRect2D scissor{{std::max(0, std::int32_t(viewport.x)), std::max(0, std::int32_t(viewport.y))},
+                               {std::uint32_t(viewport.width), std::uint32_t(viewport.height)}};
+        vkCmdSetViewport(cmd, 0, 1, &viewport);
+        vkCmdSetScissor(cmd, 0, 1, &scissor);
+    }
     const VkDeviceSize offset = slot * pb.region_bytes;
     vkCmdBindVertexBuffers(cmd, 0, 1, &pb.buffer, &offset);
 
@@ -361,7 +379,8 @@ Result<DrawStats> record_draw(Renderer& r, VkCommandBuffer cmd, const PatchBuffe
     pc.base_color = glm::vec4(s.base_color, s.pixels_per_segment);
     const float light_len = glm::length(s.light_direction);
     pc.light = glm::vec4(light_len > 0.0f ? s.light_direction / light_len : glm::vec3(0, 1, 0), float(r.max_level));
-    pc.misc = glm::uvec4(s.width, s.height, std::uint32_t(s.shading), 0u);
+    const bool inked = s.outline && s.shading == Shading::cel;
+    pc.misc = glm::uvec4(s.width, s.height, std::uint32_t(s.shading) | (inked ? gpu::GF_SHADE_INKED : 0u), 0u);
 
     const std::uint32_t per_draw = patches_per_draw(r, s.tess_level == 0.0f ? float(r.max_level) : s.tess_level);
     auto draw_patches = [&](VkPipeline pipeline) {
@@ -383,12 +402,13 @@ Result<DrawStats> record_draw(Renderer& r, VkCommandBuffer cmd, const PatchBuffe
     }
     if (s.outline) {
         pc.base_color = glm::vec4(s.outline_color, s.pixels_per_segment);
-        pc.misc.z = gpu::gf_pack_shading(gpu::GF_SHADE_FLAT, std::uint32_t(std::lround(s.outline_pixels * 16.0f)));
+        pc.misc.z = gpu::gf_pack_shading(gpu::GF_SHADE_FLAT, std::uint32_t(std::lround(s.outline_pixels * 16.0f))) |
+                    (r.reverse_z ? gpu::GF_SHADE_REVERSE_Z : 0u);
         draw_patches(r.outline);
     }
     if (s.wireframe) {
         pc.base_color = glm::vec4(s.wire_color, s.pixels_per_segment);
-        pc.misc.z = gpu::GF_SHADE_FLAT;
+        pc.misc.z = gpu::GF_SHADE_WIRE;
         draw_patches(r.wireframe[cull]);
     }
     if (s.cage) {

@@ -69,16 +69,24 @@ static_assert(offsetof(PushConstants, misc) == GF_PUSH_MISC);
 GF_LAYOUT_CONST uint GF_PUSH_PATCH_BASE = uint(GF_PUSH_MISC + 12);
 
 // ---- Shading modes, in the low 8 bits of misc.z; the ink-line width, in
-// 1/16 pixel, above them.
+// 1/16 pixel, in the next 8; flags above them.
 GF_LAYOUT_CONST uint GF_SHADE_CEL = 0u;
 GF_LAYOUT_CONST uint GF_SHADE_NORMALS = 1u;
 GF_LAYOUT_CONST uint GF_SHADE_UV = 2u;
 GF_LAYOUT_CONST uint GF_SHADE_PATCH_ID = 3u;
-GF_LAYOUT_CONST uint GF_SHADE_FLAT = 4u; // one colour: ink lines, wireframe, cage
+GF_LAYOUT_CONST uint GF_SHADE_FLAT = 4u; // one colour: ink lines, cage
+// The wireframe: base_color's lines over the cel tone, fading into it where
+// the tessellated segments get shorter than a few pixels (dense levels).
+GF_LAYOUT_CONST uint GF_SHADE_WIRE = 5u;
+// Flags: the depth convention is reverse-Z (the ink pass pushes its lines
+// back by lowering depth); the surface is inked (cel shading leaves out its
+// rim band, which would run beside the ink line as a second, light rim).
+GF_LAYOUT_CONST uint GF_SHADE_REVERSE_Z = 1u << 24u;
+GF_LAYOUT_CONST uint GF_SHADE_INKED = 1u << 25u;
 
 GF_LAYOUT_FN uint gf_pack_shading(uint mode, uint outline_sixteenths) { return mode | (outline_sixteenths << 8u); }
 GF_LAYOUT_FN uint gf_shading_mode(uint packed) { return packed & 255u; }
-GF_LAYOUT_FN float gf_outline_pixels(uint packed) { return float(packed >> 8u) / 16.0f; }
+GF_LAYOUT_FN float gf_outline_pixels(uint packed) { return float((packed >> 8u) & 255u) / 16.0f; }
 
 // ---- The capture buffer (set GF_CAPTURE_SET, binding GF_CAPTURE_BINDING):
 // a 16-byte header (count, capacity, two pad words), then one record per

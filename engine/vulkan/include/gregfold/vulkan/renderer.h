@@ -7,9 +7,11 @@
 // begins, ends, submits or waits.
 //
 // State left behind: record_draw() binds its own graphics pipelines, vertex
-// and index buffers, descriptor set 0 and push constants, and sets the
-// viewport and scissor (dynamic state) to the settings' size. Afterwards the
-// host rebinds whatever it draws next with; nothing else is changed.
+// and index buffers, descriptor set 0 and push constants; it sets the
+// viewport and scissor (dynamic state) only when the settings ask
+// (DrawSettings::set_viewport, on by default), otherwise it draws with the
+// host's. Afterwards the host rebinds whatever it draws next with; nothing
+// else is changed.
 //
 // Winding: the front face is the side du x dv points to (the tessellation
 // domain origin is set to lower-left and triangles wind counter-clockwise in
@@ -32,6 +34,17 @@ struct RendererCreateInfo {
     Features features;
     VkFormat color_format = VK_FORMAT_UNDEFINED;
     VkFormat depth_format = VK_FORMAT_UNDEFINED; // VK_FORMAT_UNDEFINED: no depth test
+    // The rendering's stencil attachment format (dynamic rendering only;
+    // VK_FORMAT_UNDEFINED: none attached). A host that attaches both aspects
+    // of a D32_SFLOAT_S8_UINT image gives that format here and as
+    // depth_format. The pipelines never test or write stencil.
+    VkFormat stencil_format = VK_FORMAT_UNDEFINED;
+    // The host's depth convention: VK_COMPARE_OP_GREATER_OR_EQUAL (or
+    // GREATER) for reverse-Z, where near is 1. The ink lines and wireframe
+    // are pushed towards the viewer the matching way.
+    VkCompareOp depth_compare_op = VK_COMPARE_OP_LESS_OR_EQUAL;
+    bool depth_write = true; // false: test only (e.g. after a depth pre-pass)
+    // The target's samples: every pipeline is made for this count (MSAA).
     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
     // VK_NULL_HANDLE: dynamic rendering with the formats above. Otherwise the
     // pipelines are made for this render pass and subpass.
@@ -58,7 +71,13 @@ struct DrawSettings {
     glm::vec3 camera_position{0.0f, 0.0f, 5.0f}; // world, for the rim light
     glm::vec3 light_direction{0.3f, 0.8f, 0.5f}; // towards the light, world (normalised here)
     glm::vec3 base_color{0.85f, 0.35f, 0.40f};
-    std::uint32_t width = 0, height = 0; // target size in pixels: viewport and scissor
+    std::uint32_t width = 0, height = 0; // target size in pixels: the adaptive levels' and ink lines' pixels
+    // Viewport and scissor: with set_viewport record_draw sets them to
+    // `viewport` (or, when its size is 0, to the whole width x height);
+    // without, it keeps the ones the host set (e.g. one half of a split
+    // screen, whose size should then be width x height).
+    bool set_viewport = true;
+    VkViewport viewport{0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f};
 
     // Tessellation: a fixed level in [1, max_tess_level], or 0 for adaptive
     // levels of about `pixels_per_segment` pixels per segment on each edge.
@@ -89,7 +108,9 @@ struct DrawStats {
 // Records the patches uploaded for `frame` (see upload()). The command
 // buffer must be inside the target's rendering (vkCmdBeginRendering or the
 // render pass and subpass given at creation).
-Result<DrawStats> record_draw(Renderer& renderer, VkCommandBuffer cmd, const PatchBuffer& patches,
+// It only reads the renderer: several threads may record with one renderer
+// at once, into different command buffers.
+Result<DrawStats> record_draw(const Renderer& renderer, VkCommandBuffer cmd, const PatchBuffer& patches,
                               std::uint64_t frame, const DrawSettings& settings);
 
 // Where capturing draws append their vertices: a storage buffer of a 16-byte

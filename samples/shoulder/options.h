@@ -1,0 +1,40 @@
+// The shoulder sample's command line: the options of the headless run and of
+// the window mode, their parsing, and the usage `--help` prints.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <gregfold/result.h>
+
+namespace shoulder {
+
+struct Options {
+    bool help = false;   // --help: usage and the window's keys on stdout, exit 0
+    bool window = false;
+    int exit_after = 0; // window mode: close after this many frames (0: when the user does)
+    bool validate = false;
+    bool keep_heap = true; // --trim-heap: let glibc return lavapipe's buffers each frame (to measure what keeping saves)
+    std::string keys; // window mode: keys to press, one a frame (tests); see window_keys.h and run_window
+    std::filesystem::path screenshot; // window mode: the last frame (--exit-after) as PNG
+    std::filesystem::path out = "out/shoulder";
+    std::filesystem::path dump;
+    std::filesystem::path garment; // --garment: a glTF garment instead of the built-in sleeve (both modes)
+    int frames = 24;
+    int write_every = 1; // --write-every: write every Nth frame's picture (and the last)
+    float level = 0.0f;  // --level: a fixed tessellation level in [1, 64]; 0, the default, adapts to the screen
+    std::uint32_t width = 640, height = 400;
+};
+
+// Errors name the option and what it needs; --screenshot without --exit-after is one.
+gregfold::Result<Options> parse_args(int argc, char** argv);
+
+// The usage lines and the window's keys.
+void print_usage(std::FILE* to, const char* program);
+
+// The window mode (window.cpp).
+int run_window(const Options& options);
+
+} // namespace shoulder
