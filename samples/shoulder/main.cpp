@@ -40,6 +40,7 @@
 
 #include <gregfold/body.h>
 #include <gregfold/fold.h>
+#include <gregfold/fold_measure.h>
 #include <gregfold/garment.h>
 #include <gregfold/measure.h>
 #include <gregfold/network.h>
@@ -351,6 +352,7 @@ struct WornGarment {
     std::vector<Capsule> proxy;      // body_proxy(), for the figures of either garment
     std::vector<PosedCapsule> posed; // this frame's
     SurfaceSampler sampler;          // level 16: 17 x 17 samples a patch
+    FoldMeasure fold_measure;        // the built-in sleeve's: overhang and layered share (docs/fold.md#the-fold-on-a-body)
 
     PatchNetwork& network() { return use_import ? imported.network : sleeve.network; }
 };
@@ -374,6 +376,11 @@ Status set_up_garment(const Options& opt, WornGarment& g) {
     Result<SurfaceSampler> sampler = make_surface_sampler(g.network().patches.size(), 17);
     if (!sampler) return sampler.error();
     g.sampler = std::move(sampler.value());
+    if (!g.use_import) {
+        Result<FoldMeasure> fold = make_fold_measure(g.sleeve, 17);
+        if (!fold) return fold.error();
+        g.fold_measure = std::move(fold.value());
+    }
     return {};
 }
 
@@ -384,6 +391,11 @@ struct Step {
     double point_clearance = 0.0;   // nearest control point to the proxy
     double surface_clearance = 0.0; // nearest tessellated sample (17 x 17 a patch)
     double penetration = 0.0;       // deepest sample inside, % of that capsule's radius
+    // The built-in sleeve's fold on the tessellated surface (NaN for an
+    // imported garment): the largest overhang (docs/fold.md#overhang) and the
+    // layered share (docs/fold.md#layered-share).
+    double overhang = std::numeric_limits<double>::quiet_NaN();
+    double layered_share = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The imported garment has no body step; its control points are measured alone.
@@ -457,7 +469,10 @@ struct Motion {
     double worst_g1 = 0.0, worst_drift = 0.0;
     double nearest_point = std::numeric_limits<double>::infinity(), nearest_surface = nearest_point;
     double worst_penetration = 0.0;
-    std::vector<double> render_ms, loop_ms; // render: upload, draw, read back; loop: the whole frame
+    double max_overhang = 0.0, overhang_raise = 0.0, max_layered_share = 0.0; // the built-in sleeve's
+    // render: upload, draw, read back; loop: the whole frame; figures: the
+    // part of the loop that measured the printed figures
+    std::vector<double> render_ms, loop_ms, figures_ms;
 };
 
 double median(std::vector<double> v) {
@@ -474,11 +489,23 @@ Status play_frame(Gpu& gpu, WornGarment& g, const Options& opt, int f, Motion& m
     double update_us = 0.0;
     Result<Step> u = step_garment(g, raise, update_us);
     if (!u) return u.error();
-    const Step& st = u.value();
+    Step& st = u.value();
     const PatchNetwork& net = g.network();
     Result<double> g1 = max_g1_error_degrees(net);
     if (!g1) return g1.error();
     const double drift = 100.0 * (total_area(net) - g.rest_area) / g.rest_area;
+    if (!g.use_import) {
+        Result<FoldFigures> fold = measure_fold(g.fold_measure, g.sleeve);
+        if (!fold) return fold.error();
+        st.overhang = fold.value().max_overhang;
+        st.layered_share = fold.value().layers.share;
+        if (st.overhang > m.max_overhang) m.max_overhang = st.overhang, m.overhang_raise = raise;
+        m.max_layered_share = std::max(m.max_layered_share, st.layered_share);
+    }
+    // What the frame spent measuring the figures printed (penetration, G1,
+    // area, the fold's): a host running the garment would not pay it.
+    const double figures_ms =
+        std::chrono::duration<double, std::milli>(Clock::now() - start).count() - update_us / 1000.0;
     m.worst_g1 = std::max(m.worst_g1, g1.value());
     m.worst_drift = std::max(m.worst_drift, std::abs(drift));
     m.nearest_point = std::min(m.nearest_point, st.point_clearance);
@@ -499,9 +526,12 @@ Status play_frame(Gpu& gpu, WornGarment& g, const Options& opt, int f, Motion& m
     const double loop_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     m.render_ms.push_back(frame_ms.value());
     m.loop_ms.push_back(loop_ms);
-    std::printf("%6d %7.1f° %8.3f %14.6f %11.3f%% %11.4f %11.4f %9.2f%% %16.1f %5.0f-%-5.0f %12.2f %10.2f\n", f,
-                raise, st.fold_amount, g1.value(), drift, st.point_clearance, st.surface_clearance, st.penetration,
-                update_us, gpu.low_level, gpu.high_level, frame_ms.value(), loop_ms);
+    m.figures_ms.push_back(figures_ms);
+    std::printf("%6d %7.1f° %8.3f %14.6f %11.3f%% %11.4f %11.4f %9.2f%% %9.3f %8.3f %16.1f %5.0f-%-5.0f %12.2f %10.2f "
+                "%12.2f\n",
+                f, raise, st.fold_amount, g1.value(), drift, st.point_clearance, st.surface_clearance, st.penetration,
+                st.overhang, st.layered_share, update_us, gpu.low_level, gpu.high_level, frame_ms.value(), loop_ms,
+                figures_ms);
     return {};
 }
 
@@ -512,12 +542,13 @@ Result<Motion> play_motion(Gpu& gpu, WornGarment& g, const Options& opt) {
     if (!opt.dump.empty()) std::filesystem::create_directories(opt.dump, ec);
     std::printf("shoulder: %s, %ux%u, %d frames, writing to %s\n", gpu.device->name.c_str(), opt.width, opt.height,
                 opt.frames, opt.out.string().c_str());
-    std::printf("%6s %8s %8s %14s %12s %11s %11s %10s %16s %11s %12s %10s\n", "frame", "raise", "fold", "max G1 (deg)",
-                "area drift", "pt clear", "surf clear", "penetr.", "CPU update (us)", "levels", "render (ms)",
-                "loop (ms)");
+    std::printf("%6s %8s %8s %14s %12s %11s %11s %10s %9s %8s %16s %11s %12s %10s %12s\n", "frame", "raise", "fold",
+                "max G1 (deg)", "area drift", "pt clear", "surf clear", "penetr.", "overhang", "layered",
+                "CPU update (us)", "levels", "render (ms)", "loop (ms)", "figures (ms)");
     Motion m;
     m.render_ms.reserve(std::size_t(opt.frames));
     m.loop_ms.reserve(std::size_t(opt.frames));
+    m.figures_ms.reserve(std::size_t(opt.frames));
     for (int f = 0; f < opt.frames; ++f) HOST_TRY(play_frame(gpu, g, opt, f, m));
     return m;
 }
@@ -618,13 +649,21 @@ Status print_summary(const Motion& m, const TwoPatchFold& rest, const Options& o
     std::printf("over the motion: nearest control point %.4f, nearest surface sample %.4f outside the body; worst "
                 "penetration %.2f%% of a capsule's radius\n",
                 m.nearest_point, m.nearest_surface, m.worst_penetration);
-    double total_ms = 0.0;
+    if (opt.garment.empty()) {
+        const double radius = sleeve_desc().radius;
+        std::printf("over the motion: largest overhang %.3f (%.0f%% of the sleeve's radius) at %.0f deg, largest "
+                    "layered share %.3f\n",
+                    m.max_overhang, 100.0 * m.max_overhang / radius, m.overhang_raise, m.max_layered_share);
+    }
+    double total_ms = 0.0, figures_ms = 0.0;
     for (double ms : m.loop_ms) total_ms += ms;
-    const double mean_loop = m.loop_ms.empty() ? 0.0 : total_ms / double(m.loop_ms.size());
-    std::printf("render frame %.2f ms (median); loop %.2f ms (median), %.2f ms (mean: %.1f frames/s), a picture "
-                "written every %d frames\n",
+    for (double ms : m.figures_ms) figures_ms += ms;
+    const double frames = double(std::max<std::size_t>(m.loop_ms.size(), 1));
+    const double mean_loop = total_ms / frames, mean_bare = (total_ms - figures_ms) / frames;
+    std::printf("render frame %.2f ms (median); loop %.2f ms (median), %.2f ms (mean: %.1f frames/s; %.1f frames/s "
+                "without the %.2f ms of measuring the figures), a picture written every %d frames\n",
                 median(m.render_ms), median(m.loop_ms), mean_loop, mean_loop > 0.0 ? 1000.0 / mean_loop : 0.0,
-                opt.write_every);
+                mean_bare > 0.0 ? 1000.0 / mean_bare : 0.0, figures_ms / frames, opt.write_every);
     std::printf("seam at t = %.1f without the correction: G1 error %.2f deg\n", kLargestFold, crease_g1.value());
     std::printf("wrote %s/frames/frame_*.png, %s/contact_sheet.png, %s/closeup_sheet.png, %s/seam_correction.png\n",
                 out.c_str(), out.c_str(), out.c_str(), out.c_str());
