@@ -207,7 +207,14 @@ gtest_discover_tests(gregfold_fold_measure_allocation_tests DISCOVERY_TIMEOUT 60
 if(TARGET gregfold_gltf)
   add_executable(gregfold_gltf_tests test_gltf.cpp gltf/test_gltf_hostile.cpp)
   target_link_libraries(gregfold_gltf_tests PRIVATE gregfold::gltf gregfold_warnings GTest::gtest_main)
+  target_sources(gregfold_gltf_tests PRIVATE gltf/test_gltf_animation.cpp)
+  target_compile_definitions(gregfold_gltf_tests PRIVATE GREGFOLD_SAMPLE_SLEEVE="${PROJECT_SOURCE_DIR}/samples/shoulder/sleeve.gltf")
   gtest_discover_tests(gregfold_gltf_tests DISCOVERY_TIMEOUT 60)
+  # Posing a skin allocates nothing with a reused scratch (every operator new counted).
+  add_executable(gregfold_gltf_allocation_tests gltf/test_gltf_animation_allocations.cpp)
+  target_link_libraries(gregfold_gltf_allocation_tests PRIVATE gregfold::gltf gregfold_warnings GTest::gtest_main)
+  target_compile_definitions(gregfold_gltf_allocation_tests PRIVATE GREGFOLD_SAMPLE_SLEEVE="${PROJECT_SOURCE_DIR}/samples/shoulder/sleeve.gltf")
+  gtest_discover_tests(gregfold_gltf_allocation_tests DISCOVERY_TIMEOUT 60)
   # Every glTF test again (each hostile file is written by its test) in a
   # process limited to 3 GB of address space: each ends, within the timeout,
   # with the error it expects, never a signal or bad_alloc. Not under the

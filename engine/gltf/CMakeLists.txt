@@ -5,11 +5,13 @@ find_package(TinyGLTF CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 add_library(gregfold_gltf
   src/accessor.cpp
+  src/animation.cpp
   src/glb.cpp
   src/gltf.cpp
   src/json_check.cpp
   src/parse.cpp
   src/scene.cpp
+  src/skeleton.cpp
 )
 target_sources(gregfold_gltf PUBLIC FILE_SET HEADERS BASE_DIRS include FILES include/gregfold/gltf.h)
 add_library(gregfold::gltf ALIAS gregfold_gltf)

@@ -3,11 +3,14 @@
 // build_garment. Invariants (tests/fuzz/README.md):
 // - nothing crashes, leaks or trips AddressSanitizer or UBSan;
 // - a load error names the input file; a build error has a message;
-// - a built garment has no non-finite control point, skin weight or G1 figure.
+// - a built garment has no non-finite control point, skin weight or G1 figure;
+// - a loaded skin poses, at rest and with each of its clips at times before,
+//   inside and after its keys, without an error (docs/gltf.md#joint-matrices).
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include <gregfold/garment_builder.h>
 #include <gregfold/gltf.h>
@@ -35,6 +38,20 @@ void check_garment(const GarmentBuild& g) {
                             "skin weight of control point " + std::to_string(i) + " is non-finite");
     }
     GREGFOLD_FUZZ_CHECK(std::isfinite(g.report.max_g1_error_degrees), "max_g1_error_degrees is non-finite");
+}
+
+void check_poses(const GltfMesh& m) {
+    GltfPoseScratch scratch;
+    std::vector<glm::mat4> joints(m.skin.joint_nodes.size());
+    const Status rest = rest_joint_matrices(m.skin, scratch, joints);
+    GREGFOLD_FUZZ_CHECK(rest.ok(), "rest_joint_matrices failed on a loaded skin: " + (rest ? std::string() : rest.error().message));
+    for (const GltfAnimation& clip : m.animations) {
+        const double span = double(clip.end) - double(clip.start);
+        for (double time : {double(clip.start) - 1.0, double(clip.start) + 0.37 * span, double(clip.end) + 1.0}) {
+            const Status s = animated_joint_matrices(m.skin, clip, time, scratch, joints);
+            GREGFOLD_FUZZ_CHECK(s.ok(), "animated_joint_matrices failed on a loaded clip: " + (s ? std::string() : s.error().message));
+        }
+    }
 }
 
 } // namespace
@@ -66,6 +83,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         GREGFOLD_FUZZ_CHECK(m.size() > path.string().size() + 2, "load error says nothing: " + m);
         return 0;
     }
+    check_poses(loaded.value());
     GarmentBuildOptions build_options;
     build_options.measure_g1 = loaded.value().mesh.indices.size() <= 3 * 256; // measuring is slow on large meshes
     Result<GarmentBuild> built = build_garment(loaded.value().mesh, build_options);

@@ -8,7 +8,8 @@ asset:
 - gltf/: tests/data/curved_grid.gltf and samples/shoulder/sleeve.gltf
   minified, and two small hand-made assets that reach what those two do not
   (sparse accessors, byte strides, normalized and uint32 components, TEXCOORD_0,
-  node matrices, TRS and children, inverse bind matrices, no indices).
+  node matrices, TRS and children, inverse bind matrices, STEP, CUBICSPLINE and
+  LINEAR animation channels, no indices).
 - glb/: the same assets as GLB (buffer 0 in the BIN chunk), each behind the
   harness's flag byte (bit 0: the harness fixes the header's total length).
 - network_json/: the two examples of docs/network-json.md, a file using what
@@ -49,7 +50,12 @@ def features_asset():
     ibm = struct.pack("<16f", *[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]) * 2
     sparse_idx = struct.pack("<H", 2) + b"\0\0"
     sparse_val = struct.pack("<3f", 1, 1, 0.5)
-    parts = [inter, uvs, fold, joints, weights, indices, ibm, sparse_idx, sparse_val]
+    # An animation on "joint": STEP translation, CUBICSPLINE scale, LINEAR rotation as normalized shorts.
+    times = struct.pack("<2f", 0, 1)
+    steps = struct.pack("<6f", 0, 0, 0, 0.5, 0, 0)
+    cubic = struct.pack("<18f", 0, 0, 0, 1, 1, 1, 0.5, 0, 0, 0, 0.5, 0, 2, 2, 2, 0, 0, 0)
+    quats = struct.pack("<8h", 0, 0, 0, 32767, 0, 0, 23170, 23170)
+    parts = [inter, uvs, fold, joints, weights, indices, ibm, sparse_idx, sparse_val, times, steps, cubic, quats]
     views, blob = [], b""
     for i, p in enumerate(parts):
         view = {"buffer": 0, "byteOffset": len(blob), "byteLength": len(p)}
@@ -90,7 +96,18 @@ def features_asset():
             {"bufferView": 4, "componentType": 5126, "count": 4, "type": "VEC4"},
             {"bufferView": 5, "componentType": 5125, "count": 6, "type": "SCALAR"},
             {"bufferView": 6, "componentType": 5126, "count": 2, "type": "MAT4"},
+            {"bufferView": 9, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]},
+            {"bufferView": 10, "componentType": 5126, "count": 2, "type": "VEC3"},
+            {"bufferView": 11, "componentType": 5126, "count": 6, "type": "VEC3"},
+            {"bufferView": 12, "componentType": 5122, "normalized": True, "count": 2, "type": "VEC4"},
         ],
+        "animations": [{"name": "wave", "channels": [
+            {"sampler": 0, "target": {"node": 2, "path": "translation"}},
+            {"sampler": 1, "target": {"node": 2, "path": "scale"}},
+            {"sampler": 2, "target": {"node": 2, "path": "rotation"}}],
+            "samplers": [{"input": 8, "output": 9, "interpolation": "STEP"},
+                         {"input": 8, "output": 10, "interpolation": "CUBICSPLINE"},
+                         {"input": 8, "output": 11}]}],
     }
     return doc, blob
 

@@ -12,6 +12,7 @@
 #include <gregfold/gltf.h>
 
 #include "assets.h"
+#include "rig.h"
 
 using namespace gregfold;
 using namespace gregfold_test;
@@ -399,4 +400,134 @@ TEST(Gltf, PrimitiveRestartIndicesAndUnsupportedRequiredExtensionsAreRefused) {
     replace_once(d, "\"asset\":{\"version\":\"2.0\"},", "\"asset\":{\"version\":\"2.0\"},\"extensionsRequired\":[\"KHR_draco_mesh_compression\"],");
     e = error_of("h_draco", d);
     EXPECT_NE(e.find("requires the extension KHR_draco_mesh_compression"), npos) << e;
+}
+
+// Skeletons and animations (docs/gltf.md#skeleton, docs/gltf.md#animations):
+// everything posing reads is checked when the file loads, so posing never
+// meets a bad index, a bad count or a non-finite value.
+namespace {
+
+// A one-joint rig (node 1) with one translation channel of these keys.
+Rig translation_rig(const std::vector<float>& times, const std::vector<float>& values, const char* interpolation = "LINEAR") {
+    Rig rig;
+    rig.nodes = {R"({"name":"bone"})"};
+    rig.animate(1, "translation", times, values, "VEC3", interpolation);
+    return rig;
+}
+
+std::string rig_error(const std::string& name, const Rig& rig) { return error_of(name, rig.asset(name + ".bin")); }
+
+} // namespace
+
+TEST(Gltf, JointIndicesPastTheSkinsJointsAreErrors) {
+    Rig rig(glm::uvec4(0, 3, 0, 0));
+    rig.nodes = {R"({"name":"bone"})"};
+    const std::string e = rig_error("h_joint_index", rig);
+    EXPECT_NE(e.find("mesh 'quad' primitive 0 JOINTS_0: accessor 1 element 0 joint 1 = 3 is out of range (skin 0 has 1 joints)"), npos) << e;
+}
+
+TEST(Gltf, ACycleAmongSkeletonNodesIsAnError) {
+    Rig rig;
+    rig.nodes = {R"({"name":"a","children":[2]})", R"({"name":"b","children":[1]})"};
+    rig.skin = R"({"joints":[1,2]})";
+    const std::string e = rig_error("h_joint_cycle", rig);
+    EXPECT_NE(e.find("is part of a cycle"), npos) << e;
+}
+
+TEST(Gltf, SamplerOutputCountsThatDisagreeWithTheKeyTimesAreErrors) {
+    std::string e = rig_error("h_keys_count", translation_rig({0, 1, 2}, {0, 0, 0, 1, 0, 0}));
+    EXPECT_NE(e.find("animation 0 channel 0 sampler 0 output: accessor 5 has 2 elements for 3 key times"), npos) << e;
+    e = rig_error("h_keys_cubic", translation_rig({0, 1}, {0, 0, 0, 1, 0, 0}, "CUBICSPLINE"));
+    EXPECT_NE(e.find("has 2 elements for 2 key times (CUBICSPLINE needs 3 a key: in-tangent, value, out-tangent)"), npos) << e;
+}
+
+TEST(Gltf, KeyTimesThatDoNotStrictlyIncreaseAreErrors) {
+    const std::string e = rig_error("h_keys_order", translation_rig({0, 1, 1}, {0, 0, 0, 1, 0, 0, 2, 0, 0}));
+    EXPECT_NE(e.find("animation 0 channel 0 sampler 0 input: accessor 4 key time 2 = 1 is not after key time 1 = 1"), npos) << e;
+}
+
+TEST(Gltf, NonFiniteKeyTimesValuesAndInverseBindsAreErrors) {
+    const float inf = INFINITY;
+    std::string e = rig_error("h_keys_nan", translation_rig({0, std::nanf("")}, {0, 0, 0, 1, 0, 0}));
+    EXPECT_NE(e.find("input: accessor 4 key time 1 is not finite"), npos) << e;
+    e = rig_error("h_values_inf", translation_rig({0, 1}, {0, 0, 0, inf, 0, 0}));
+    EXPECT_NE(e.find("output: accessor 5 element 1 is not finite"), npos) << e;
+    Rig rig;
+    rig.nodes = {R"({"name":"bone"})"};
+    const int ibm = rig.add({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, inf, 0, 0, 1}, 1, "MAT4");
+    rig.skin = "{\"joints\":[1],\"inverseBindMatrices\":" + std::to_string(ibm) + "}";
+    e = rig_error("h_ibm_inf", rig);
+    EXPECT_NE(e.find("skin 0 inverseBindMatrices: accessor 4 matrix 0 is not finite"), npos) << e;
+}
+
+TEST(Gltf, SamplerAccessorsOfTheWrongTypeAreErrors) {
+    Rig input;
+    input.nodes = {R"({"name":"bone"})"};
+    input.animate(1, "translation", {0, 1, 2, 3}, {0, 0, 0, 1, 0, 0}, "VEC3");
+    Asset a = input.asset("h_type_input.bin");
+    replace_once(a, "\"count\":4,\"type\":\"SCALAR\"", "\"count\":2,\"type\":\"VEC2\"");
+    std::string e = error_of("h_type_input", a);
+    EXPECT_NE(e.find("sampler 0 input: accessor 4 is not SCALAR"), npos) << e;
+    Rig rotation;
+    rotation.nodes = {R"({"name":"bone"})"};
+    rotation.animate(1, "rotation", {0, 1}, {0, 0, 0, 1, 0, 0}, "VEC3");
+    e = rig_error("h_type_rotation", rotation);
+    EXPECT_NE(e.find("sampler 0 output: accessor 5 is not VEC4"), npos) << e;
+    Asset b = translation_rig({0, 1}, {0, 0, 0, 1, 0, 0}).asset("h_type_component.bin");
+    replace_once(b, "{\"componentType\":5126,\"count\":2,\"type\":\"VEC3\"", "{\"componentType\":5121,\"count\":2,\"type\":\"VEC3\"");
+    e = error_of("h_type_component", b);
+    EXPECT_NE(e.find("output: accessor 5 is unsigned byte, but translation must be float"), npos) << e;
+}
+
+TEST(Gltf, ChannelsNamingMissingSamplersNodesOrPathsAreErrors) {
+    Asset a = translation_rig({0, 1}, {0, 0, 0, 1, 0, 0}).asset("h_channel_sampler.bin");
+    replace_once(a, "\"sampler\":0", "\"sampler\":3");
+    std::string e = error_of("h_channel_sampler", a);
+    EXPECT_NE(e.find("animation 0 channel 0: sampler 3 does not exist (the animation has 1)"), npos) << e;
+    Asset b = translation_rig({0, 1}, {0, 0, 0, 1, 0, 0}).asset("h_channel_node.bin");
+    replace_once(b, "\"node\":1,", "\"node\":9,");
+    e = error_of("h_channel_node", b);
+    EXPECT_NE(e.find("animation 0 channel 0: target node 9 does not exist"), npos) << e;
+    Asset c = translation_rig({0, 1}, {0, 0, 0, 1, 0, 0}).asset("h_channel_path.bin");
+    replace_once(c, "\"path\":\"translation\"", "\"path\":\"colour\"");
+    e = error_of("h_channel_path", c);
+    EXPECT_NE(e.find("target path 'colour' is not translation, rotation, scale or weights"), npos) << e;
+    Asset d = translation_rig({0, 1}, {0, 0, 0, 1, 0, 0}).asset("h_channel_negative.bin");
+    replace_once(d, "\"sampler\":0", "\"sampler\":-1");
+    e = error_of("h_channel_negative", d);
+    EXPECT_NE(e.find("animation 0 channel 0 sampler is -1, not an index"), npos) << e;
+}
+
+TEST(Gltf, TwoChannelsOnOneNodeAndPathAreAnError) {
+    Asset a = translation_rig({0, 1}, {0, 0, 0, 1, 0, 0}).asset("h_channel_twice.bin");
+    replace_once(a, "\"channels\":[{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"translation\"}}]",
+                 "\"channels\":[{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"translation\"}},"
+                 "{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"translation\"}}]");
+    const std::string e = error_of("h_channel_twice", a);
+    EXPECT_NE(e.find("animation 0 channel 1 targets node 1 translation again"), npos) << e;
+}
+
+TEST(Gltf, AnimatingANodeGivenByAMatrixIsAnError) {
+    Rig rig = translation_rig({0, 1}, {0, 0, 0, 1, 0, 0});
+    rig.nodes = {R"({"name":"bone","matrix":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1]})"};
+    const std::string e = rig_error("h_channel_matrix", rig);
+    EXPECT_NE(e.find("target node 1 has a matrix, and glTF forbids animating a node given by a matrix"), npos) << e;
+}
+
+TEST(Gltf, UnknownInterpolationsAndZeroQuaternionsAreErrors) {
+    std::string e = rig_error("h_interpolation", translation_rig({0, 1}, {0, 0, 0, 1, 0, 0}, "BEZIER"));
+    EXPECT_NE(e.find("animation 0 channel 0 sampler 0 interpolation 'BEZIER' is not LINEAR, STEP or CUBICSPLINE"), npos) << e;
+    Rig rig;
+    rig.nodes = {R"({"name":"bone"})"};
+    rig.animate(1, "rotation", {0, 1}, {0, 0, 0, 1, 0, 0, 0, 0}, "VEC4");
+    e = rig_error("h_zero_quaternion", rig);
+    EXPECT_NE(e.find("output: accessor 5 element 1 is a zero quaternion, not a rotation"), npos) << e;
+}
+
+TEST(Gltf, ASingularSkinnedMeshTransformIsAnError) {
+    Rig rig;
+    rig.nodes = {R"({"name":"bone"})"};
+    rig.mesh_node = R"({"mesh":0,"skin":0,"scale":[0,0,0]})";
+    const std::string e = rig_error("h_singular", rig);
+    EXPECT_NE(e.find("node 0 (skinned by skin 0) has a singular world transform"), npos) << e;
 }

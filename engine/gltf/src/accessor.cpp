@@ -76,6 +76,13 @@ const std::map<std::string, AccessorRule>& rules(bool quantized) {
         {"indices", {"indices", {{kUByte, Norm::plain}, {kUShort, Norm::plain}, {kUInt, Norm::plain}},
                      "unsigned byte, unsigned short or unsigned int"}},
         {"inverseBindMatrices", {"inverseBindMatrices", {{kFloat, Norm::plain}}, "float"}},
+        // Animation samplers (docs/gltf.md#animations): key times are floats,
+        // and so are translations and scales; rotations may be normalized integers.
+        {"input", {"input", {{kFloat, Norm::plain}}, "float"}},
+        {"translation", {"translation", {{kFloat, Norm::plain}}, "float"}},
+        {"scale", {"scale", {{kFloat, Norm::plain}}, "float"}},
+        {"rotation", {"rotation", {{kFloat, Norm::plain}, {kByte, Norm::normalized}, {kUByte, Norm::normalized}, {kShort, Norm::normalized},
+                                   {kUShort, Norm::normalized}}, "float, or a normalized byte or short"}},
     };
     static const std::map<std::string, AccessorRule> with_quantization = [] {
         std::map<std::string, AccessorRule> q = base;

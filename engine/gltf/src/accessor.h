@@ -33,7 +33,8 @@ struct AccessorRule {
 int component_count(int type);
 
 // The rule for POSITION, NORMAL, TEXCOORD_0, JOINTS_0, WEIGHTS_0, _FOLD,
-// indices, sparse indices or inverseBindMatrices; `quantized` when the file
+// indices, sparse indices, inverseBindMatrices, or an animation sampler's
+// input or translation, rotation or scale output; `quantized` when the file
 // uses KHR_mesh_quantization.
 const AccessorRule& accessor_rule(const std::string& use, bool quantized = false);
 

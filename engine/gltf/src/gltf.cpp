@@ -10,6 +10,7 @@
 #include "accessor.h"
 #include "parse.h"
 #include "scene.h"
+#include "skeleton.h"
 
 namespace gregfold {
 namespace {
@@ -52,6 +53,8 @@ struct Import {
     std::vector<glm::vec4> weights;
     std::vector<float> fold;
     int skin_used = -1;
+    int skin_node = -1;       // the first node the skin is used by
+    glm::mat4 skin_world{1.0f}; // and its world transform, which the import applied
     std::string skipped; // the first primitive skipped for having no POSITION
 };
 
@@ -148,10 +151,23 @@ Status add_surface_attributes(Import& im, const tinygltf::Primitive& prim, const
     return {};
 }
 
-// JOINTS_0 (unsigned, so the cast is exact) and WEIGHTS_0, or zeros.
-Status add_skin_attributes(Import& im, const tinygltf::Primitive& prim, const std::string& where, std::size_t n) {
+// JOINTS_0 (unsigned, so the cast is exact) and WEIGHTS_0, or zeros. With
+// the node's skin (skin >= 0), every joint index must name one of its joints.
+Status add_skin_attributes(Import& im, const tinygltf::Primitive& prim, const std::string& where, std::size_t n, int skin) {
+    const std::size_t first = im.joints.size();
     Result<bool> has_j = read_attribute(im, prim, where, "JOINTS_0", 4, n, [&](const glm::dvec4& v) { im.joints.push_back(glm::uvec4(v)); });
     if (!has_j) return has_j.error();
+    if (has_j.value() && skin >= 0) {
+        const std::size_t joints = im.model.skins[std::size_t(skin)].joints.size();
+        for (std::size_t i = first; i < im.joints.size(); ++i) {
+            for (int c = 0; c < 4; ++c) {
+                if (im.joints[i][c] < joints) continue;
+                return fail(im.path, where + " JOINTS_0: accessor " + std::to_string(prim.attributes.at("JOINTS_0")) + " element " +
+                                         std::to_string(i - first) + " joint " + std::to_string(c) + " = " + std::to_string(im.joints[i][c]) +
+                                         " is out of range (skin " + std::to_string(skin) + " has " + std::to_string(joints) + " joints)");
+            }
+        }
+    }
     Result<bool> has_w = read_attribute(im, prim, where, "WEIGHTS_0", 4, n, [&](const glm::dvec4& v) { im.weights.push_back(glm::vec4(v)); });
     if (!has_w) return has_w.error();
     const std::size_t count = im.out.mesh.positions.size();
@@ -212,7 +228,7 @@ Status add_indices(Import& im, const tinygltf::Primitive& prim, const std::strin
 
 std::string primitive_name(const tinygltf::Mesh& m, std::size_t pi) { return "mesh '" + m.name + "' primitive " + std::to_string(pi); }
 
-Status add_primitive(Import& im, const tinygltf::Mesh& m, std::size_t pi, const glm::mat4& world) {
+Status add_primitive(Import& im, const tinygltf::Mesh& m, std::size_t pi, const glm::mat4& world, int skin) {
     const tinygltf::Primitive& prim = m.primitives[pi];
     const std::string where = primitive_name(m, pi);
     const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
@@ -226,7 +242,7 @@ Status add_primitive(Import& im, const tinygltf::Mesh& m, std::size_t pi, const 
     Result<std::size_t> n = add_positions(im, prim, where, world);
     if (!n) return n.error();
     if (Status s = add_surface_attributes(im, prim, where, n.value(), world); !s) return s;
-    if (Status s = add_skin_attributes(im, prim, where, n.value()); !s) return s;
+    if (Status s = add_skin_attributes(im, prim, where, n.value(), skin); !s) return s;
     if (Status s = add_indices(im, prim, where, base, n.value()); !s) return s;
     ++im.out.primitives;
     return {};
@@ -283,17 +299,10 @@ void keep_attributes(Import& im) {
     }
 }
 
-// The joints of the first skin an imported node uses, and their inverse binds.
-Status read_skin(Import& im) {
-    const tinygltf::Model& model = im.model;
-    if (im.skin_used < 0 || std::size_t(im.skin_used) >= model.skins.size()) return {};
-    const tinygltf::Skin& skin = model.skins[std::size_t(im.skin_used)];
+// The inverse bind matrices of the skin's joints (identity when absent, as glTF says).
+Status read_inverse_binds(Import& im, const tinygltf::Skin& skin, const std::string& where) {
     GltfSkinInfo& out = im.out.skin;
-    const std::string where = "skin " + std::to_string(im.skin_used);
-    for (int j : skin.joints) {
-        if (j < 0 || std::size_t(j) >= model.nodes.size()) return fail(im.path, where + " joint " + std::to_string(j) + " does not exist");
-        out.joint_names.push_back(model.nodes[std::size_t(j)].name);
-    }
+    const tinygltf::Model& model = im.model;
     out.inverse_bind.assign(skin.joints.size(), glm::mat4(1.0f));
     if (skin.inverseBindMatrices < 0) return {};
     const std::string ibm_where = where + " inverseBindMatrices";
@@ -309,9 +318,34 @@ Status read_skin(Import& im) {
                                  std::to_string(skin.joints.size()) + " joints");
     }
     for (std::size_t j = 0; j < skin.joints.size(); ++j) {
-        for (int c = 0; c < 4; ++c) out.inverse_bind[j][c] = glm::vec4(ibm.value()[4 * j + std::size_t(c)]);
+        for (int c = 0; c < 4; ++c) {
+            const glm::dvec4& column = ibm.value()[4 * j + std::size_t(c)];
+            if (!std::isfinite(column.x) || !std::isfinite(column.y) || !std::isfinite(column.z) || !std::isfinite(column.w)) {
+                return fail(im.path, ibm_where + ": accessor " + std::to_string(skin.inverseBindMatrices) + " matrix " + std::to_string(j) +
+                                         " is not finite");
+            }
+            out.inverse_bind[j][c] = glm::vec4(column);
+        }
     }
     return {};
+}
+
+// The first skin an imported node uses: its joints, their inverse binds,
+// the skeleton and the animations that move it.
+Status read_skin(Import& im) {
+    const tinygltf::Model& model = im.model;
+    if (im.skin_used < 0 || std::size_t(im.skin_used) >= model.skins.size()) return {};
+    const tinygltf::Skin& skin = model.skins[std::size_t(im.skin_used)];
+    GltfSkinInfo& out = im.out.skin;
+    const std::string where = "skin " + std::to_string(im.skin_used);
+    for (int j : skin.joints) {
+        if (j < 0 || std::size_t(j) >= model.nodes.size()) return fail(im.path, where + " joint " + std::to_string(j) + " does not exist");
+        out.joint_names.push_back(model.nodes[std::size_t(j)].name);
+    }
+    out.skin = im.skin_used;
+    if (Status s = read_inverse_binds(im, skin, where); !s) return s;
+    if (Status s = read_skeleton(model, im.path, im.skin_node, im.skin_world, out); !s) return s;
+    return read_animations(im.reader, out, im.out.animations, im.out.warnings);
 }
 
 // A required extension that changes where the geometry is cannot be ignored.
@@ -337,9 +371,13 @@ Result<GltfMesh> load(const fs::path& path, const GltfOptions& options) {
     for (const MeshInstance& inst : instances.value()) {
         const tinygltf::Mesh& m = im.model.meshes[std::size_t(inst.mesh)];
         for (std::size_t pi = 0; pi < m.primitives.size(); ++pi) {
-            if (Status s = add_primitive(im, m, pi, inst.world); !s) return s.error();
+            if (Status s = add_primitive(im, m, pi, inst.world, inst.skin); !s) return s.error();
         }
-        if (inst.skin >= 0 && im.skin_used < 0) im.skin_used = inst.skin;
+        if (inst.skin >= 0 && im.skin_used < 0) {
+            im.skin_used = inst.skin;
+            im.skin_node = inst.node;
+            im.skin_world = inst.world;
+        }
     }
     if (im.out.primitives == 0 && !im.skipped.empty()) return fail(path, im.skipped);
     if (im.out.primitives == 0) {

@@ -254,6 +254,35 @@ Status check_nodes_scenes_skins(const fs::path& file, const json& root) {
     return {};
 }
 
+// Animation channels' sampler and target node, samplers' input and output
+// (docs/gltf.md#animations): tinygltf reads them as int.
+Status check_animations(const fs::path& file, const json& root) {
+    return each(file, root, "animations", "animation", [&](const json& o, std::size_t, const std::string& what) -> Status {
+        for (const char* key : {"channels", "samplers"}) {
+            const json* a = member(o, key);
+            if (a && !a->is_array()) return fail(file, what + " " + key + " is not an array");
+        }
+        const json* channels = member(o, "channels");
+        for (std::size_t c = 0; channels && c < channels->size(); ++c) {
+            const std::string where = what + " channel " + std::to_string(c);
+            const json& ch = (*channels)[c];
+            if (!ch.is_object()) return fail(file, where + " is not a JSON object");
+            if (Status s = required_index(file, ch, "sampler", where); !s) return s;
+            const json* target = member(ch, "target");
+            if (!target || !target->is_object()) return fail(file, where + " target is missing or not a JSON object");
+            if (Status s = optional_index(file, *target, "node", where + " target"); !s) return s;
+        }
+        const json* samplers = member(o, "samplers");
+        for (std::size_t k = 0; samplers && k < samplers->size(); ++k) {
+            const std::string where = what + " sampler " + std::to_string(k);
+            if (!(*samplers)[k].is_object()) return fail(file, where + " is not a JSON object");
+            if (Status s = required_index(file, (*samplers)[k], "input", where); !s) return s;
+            if (Status s = required_index(file, (*samplers)[k], "output", where); !s) return s;
+        }
+        return {};
+    });
+}
+
 // Indices accessors without a bufferView, taken out of their primitives.
 void hide_indices_without_view(json& root, PreparedJson& prepared) {
     const json* accessors = member(root, "accessors");
@@ -307,6 +336,7 @@ Result<PreparedJson> prepare_json(const fs::path& file, std::string_view text, b
     if (Status s = check_accessors(file, root); !s) return s.error();
     if (Status s = check_meshes(file, root); !s) return s.error();
     if (Status s = check_nodes_scenes_skins(file, root); !s) return s.error();
+    if (Status s = check_animations(file, root); !s) return s.error();
     out.text = for_tinygltf(root, out);
     return out;
 }

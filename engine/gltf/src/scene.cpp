@@ -24,25 +24,49 @@ Status check_floats(const fs::path& path, const std::vector<double>& values, int
     return {};
 }
 
-Result<glm::mat4> local_transform(const fs::path& path, const tinygltf::Node& node, int ni) {
+} // namespace
+
+glm::mat4 trs_matrix(const GltfTrs& t) {
+    glm::mat4 m = glm::mat4_cast(t.rotation);
+    m[0] *= t.scale.x;
+    m[1] *= t.scale.y;
+    m[2] *= t.scale.z;
+    m[3] = glm::vec4(t.translation, 1.0f);
+    return m;
+}
+
+Result<GltfSkeletonNode> node_transform(const fs::path& path, const tinygltf::Node& node, int ni) {
     for (auto [values, name] : {std::pair{&node.matrix, "matrix"}, {&node.translation, "translation"}, {&node.rotation, "rotation"},
                                 {&node.scale, "scale"}}) {
         if (Status s = check_floats(path, *values, ni, name); !s) return s.error();
     }
+    GltfSkeletonNode out;
+    out.name = node.name;
+    out.node = std::uint32_t(ni);
     if (node.matrix.size() == 16) {
-        glm::mat4 m;
-        for (int k = 0; k < 16; ++k) glm::value_ptr(m)[k] = float(node.matrix[std::size_t(k)]);
-        return m;
+        out.has_matrix = true;
+        for (int k = 0; k < 16; ++k) glm::value_ptr(out.local)[k] = float(node.matrix[std::size_t(k)]);
+        return out;
     }
-    glm::mat4 m(1.0f);
-    if (node.translation.size() == 3) {
-        m = glm::translate(m, glm::vec3(float(node.translation[0]), float(node.translation[1]), float(node.translation[2])));
-    }
+    if (node.translation.size() == 3) out.rest.translation = glm::vec3(float(node.translation[0]), float(node.translation[1]), float(node.translation[2]));
     if (node.rotation.size() == 4) {
-        m *= glm::mat4_cast(glm::quat(float(node.rotation[3]), float(node.rotation[0]), float(node.rotation[1]), float(node.rotation[2])));
+        // glTF requires a unit quaternion; in floats a written one is only
+        // nearly unit. Normalised in double, so large finite values do not overflow.
+        const glm::dvec4 q(node.rotation[0], node.rotation[1], node.rotation[2], node.rotation[3]);
+        const double len = glm::length(q);
+        if (len > 0.0 && std::isfinite(len)) out.rest.rotation = glm::quat(float(q.w / len), float(q.x / len), float(q.y / len), float(q.z / len));
     }
-    if (node.scale.size() == 3) m = glm::scale(m, glm::vec3(float(node.scale[0]), float(node.scale[1]), float(node.scale[2])));
-    return m;
+    if (node.scale.size() == 3) out.rest.scale = glm::vec3(float(node.scale[0]), float(node.scale[1]), float(node.scale[2]));
+    out.local = trs_matrix(out.rest);
+    return out;
+}
+
+namespace {
+
+Result<glm::mat4> local_transform(const fs::path& path, const tinygltf::Node& node, int ni) {
+    Result<GltfSkeletonNode> t = node_transform(path, node, ni);
+    if (!t) return t.error();
+    return t.value().local;
 }
 
 // Following parents from each node (at most one each) must end at a root.
@@ -61,25 +85,6 @@ Status check_acyclic(const fs::path& path, const std::vector<int>& parent) {
         walk.clear();
     }
     return {};
-}
-
-// Each node's parent (-1 for none), every child checked to exist and to
-// have no other parent.
-Result<std::vector<int>> node_parents(const tinygltf::Model& model, const fs::path& path) {
-    std::vector<int> parent(model.nodes.size(), -1);
-    for (std::size_t p = 0; p < model.nodes.size(); ++p) {
-        for (int c : model.nodes[p].children) {
-            const std::string child = "node " + std::to_string(c);
-            if (c < 0 || std::size_t(c) >= model.nodes.size()) return fail(path, child + " does not exist (a child of node " + std::to_string(p) + ")");
-            if (std::size_t(c) == p) return fail(path, child + " is part of a cycle (it is its own child)");
-            int& pc = parent[std::size_t(c)];
-            if (pc == int(p)) return fail(path, child + " is listed twice among the children of node " + std::to_string(p) + kTreeRule);
-            if (pc >= 0) return fail(path, child + " has two parents, nodes " + std::to_string(pc) + " and " + std::to_string(p) + kTreeRule);
-            pc = int(p);
-        }
-    }
-    if (Status s = check_acyclic(path, parent); !s) return s.error();
-    return parent;
 }
 
 // The default scene's roots, each a root and listed once; without scenes,
@@ -126,6 +131,25 @@ Status add_instance(const tinygltf::Model& model, const fs::path& path, int ni, 
 }
 
 } // namespace
+
+// Each node's parent (-1 for none), every child checked to exist and to
+// have no other parent.
+Result<std::vector<int>> node_parents(const tinygltf::Model& model, const fs::path& path) {
+    std::vector<int> parent(model.nodes.size(), -1);
+    for (std::size_t p = 0; p < model.nodes.size(); ++p) {
+        for (int c : model.nodes[p].children) {
+            const std::string child = "node " + std::to_string(c);
+            if (c < 0 || std::size_t(c) >= model.nodes.size()) return fail(path, child + " does not exist (a child of node " + std::to_string(p) + ")");
+            if (std::size_t(c) == p) return fail(path, child + " is part of a cycle (it is its own child)");
+            int& pc = parent[std::size_t(c)];
+            if (pc == int(p)) return fail(path, child + " is listed twice among the children of node " + std::to_string(p) + kTreeRule);
+            if (pc >= 0) return fail(path, child + " has two parents, nodes " + std::to_string(pc) + " and " + std::to_string(p) + kTreeRule);
+            pc = int(p);
+        }
+    }
+    if (Status s = check_acyclic(path, parent); !s) return s.error();
+    return parent;
+}
 
 Result<std::vector<MeshInstance>> mesh_instances(const tinygltf::Model& model, const fs::path& path, const std::string& only) {
     Result<std::vector<int>> parent = node_parents(model, path);

@@ -12,6 +12,7 @@
 
 #include <glm/mat4x4.hpp>
 
+#include "gregfold/gltf.h"
 #include "import_detail.h"
 #include "tinygltf_include.h"
 
@@ -23,6 +24,18 @@ struct MeshInstance {
     int skin = -1;
     glm::mat4 world{1.0f};
 };
+
+// Each node's parent (-1 for none), the nodes checked to form strict trees
+// (docs/gltf.md#node-trees).
+Result<std::vector<int>> node_parents(const tinygltf::Model& model, const fs::path& path);
+
+// A node's local transform: its TRS (rotation normalised; a zero quaternion
+// is the identity) and its local matrix, every value checked to be a finite
+// float.
+Result<GltfSkeletonNode> node_transform(const fs::path& path, const tinygltf::Node& node, int ni);
+
+// T * R * S (docs/gltf.md#skeleton).
+glm::mat4 trs_matrix(const GltfTrs& t);
 
 // The meshes (all, or those named `only`) of the default scene, depth first,
 // node transforms composed. Without scenes: the nodes that have no parent;

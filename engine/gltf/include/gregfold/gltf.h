@@ -9,10 +9,14 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
+#include <glm/gtc/quaternion.hpp>
 #include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "gregfold/mesh.h"
 #include "gregfold/result.h"
@@ -35,15 +39,63 @@ struct GltfOptions {
     std::uint64_t max_memory_bytes = std::uint64_t(1) << 30;
 };
 
+// A node's local transform, glTF's T * R * S (docs/gltf.md#skeleton).
+struct GltfTrs {
+    glm::vec3 translation{0.0f};
+    glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f}; // unit (glm's constructor takes w first)
+    glm::vec3 scale{1.0f};
+};
+
+// One node of a skin's skeleton: a joint, or an ancestor of one.
+struct GltfSkeletonNode {
+    std::string name;
+    std::uint32_t node = 0;  // index in the file's nodes
+    std::int32_t parent = -1; // index in GltfSkinInfo::nodes; -1: a root of the file's node tree
+    GltfTrs rest;             // the file's translation, rotation and scale (identity where absent)
+    bool has_matrix = false;  // the file gives `matrix` instead: never animated (glTF forbids it)
+    glm::mat4 local{1.0f};    // the local transform at rest: the matrix, or rest as T * R * S
+};
+
 struct GltfSkinInfo {
     std::vector<std::string> joint_names;   // of the first skin used by an imported node
     std::vector<glm::mat4> inverse_bind;    // one per joint (identity when the file gives none)
+    // The skeleton (docs/gltf.md#skeleton): every joint and every ancestor
+    // of one, parents before children, and each joint's place among them.
+    std::vector<GltfSkeletonNode> nodes;
+    std::vector<std::uint32_t> joint_nodes; // one per joint, an index in nodes
+    // The inverse of the transform the import applied to the skinned mesh
+    // (its node's world transform), so joint matrices act on the imported
+    // positions (docs/gltf.md#joint-matrices).
+    glm::mat4 world_to_mesh{1.0f};
+    int skin = -1; // the skin's index in the file; -1 when there is none
+};
+
+enum class GltfInterpolation : std::uint8_t { linear, step, cubic_spline };
+enum class GltfChannelPath : std::uint8_t { translation, rotation, scale };
+
+// One animated property of one skeleton node (docs/gltf.md#animations).
+struct GltfChannel {
+    std::uint32_t node = 0; // index in GltfSkinInfo::nodes
+    GltfChannelPath path = GltfChannelPath::translation;
+    GltfInterpolation interpolation = GltfInterpolation::linear;
+    std::vector<float> times; // seconds, finite, strictly increasing, at least one
+    // One value per key (xyz; a rotation is a unit quaternion x, y, z, w),
+    // or for cubic_spline three per key: in-tangent, value, out-tangent.
+    std::vector<glm::vec4> values;
+};
+
+struct GltfAnimation {
+    std::string name;
+    std::uint32_t index = 0;     // in the file's animations
+    float start = 0.0f, end = 0.0f; // the first and last key time over its channels
+    std::vector<GltfChannel> channels;
 };
 
 struct GltfMesh {
     TriangleMesh mesh;       // all imported primitives, node transforms applied, world space
     std::size_t primitives = 0;
     GltfSkinInfo skin;       // empty when no imported node is skinned
+    std::vector<GltfAnimation> animations; // every clip that moves skin.nodes (none without a skin)
     std::vector<std::string> warnings;
 };
 
@@ -74,6 +126,40 @@ struct GltfMesh {
 // accessors without a bufferView (zeros). Primitive modes other than
 // triangles are errors. External URIs must stay inside the file's folder;
 // images are never read.
+//
+// Skins and animations (docs/gltf.md#skins, docs/gltf.md#animations): the
+// first skin an imported node uses, with its skeleton, and every animation
+// channel that targets a node of that skeleton. JOINTS_0 values must be
+// below the skin's joint count; animation samplers are checked whole (key
+// times finite and strictly increasing, outputs of the right type and
+// count, finite, quaternions not zero).
 Result<GltfMesh> load_gltf(const std::filesystem::path& path, const GltfOptions& options = {});
+
+// What posing a skeleton works in: one entry per skeleton node. Sized on
+// first use; reused, it makes the functions below allocate nothing.
+struct GltfPoseScratch {
+    std::vector<GltfTrs> local;
+    std::vector<glm::mat4> world;
+};
+
+// A channel's value at `time` (docs/gltf.md#sampling): clamped to the first
+// and last keys, LINEAR interpolated (rotations by shortest-path slerp),
+// STEP held, CUBICSPLINE by its Hermite tangents; a rotation comes out a
+// unit quaternion (x, y, z, w). A channel without keys, or with fewer
+// values than its keys need, gives (0, 0, 0, 0).
+glm::vec4 channel_value_at(const GltfChannel& channel, double time);
+
+// The skin's joint matrices with every node at rest: joint_matrices[j] =
+// world(joint j) * inverse_bind[j] * world_to_mesh (docs/gltf.md#joint-matrices),
+// what skin_points and update_garment take. Errors when joint_matrices
+// does not hold one matrix per joint.
+Status rest_joint_matrices(const GltfSkinInfo& skin, GltfPoseScratch& scratch, std::span<glm::mat4> joint_matrices);
+
+// The same with `clip` evaluated at `time` (seconds; clamped to each
+// channel's keys): animated nodes take their channels' values, the rest
+// their rest transforms. Errors for a non-finite time, a clip whose
+// channels name nodes the skin lacks, or a joint_matrices size mismatch.
+Status animated_joint_matrices(const GltfSkinInfo& skin, const GltfAnimation& clip, double time, GltfPoseScratch& scratch,
+                               std::span<glm::mat4> joint_matrices);
 
 } // namespace gregfold
