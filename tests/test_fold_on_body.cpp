@@ -30,6 +30,11 @@ constexpr int kLevel = 16; // tessellation level of every surface figure: 17 x 1
 SleeveDesc sample_sleeve() {
     SleeveDesc d;
     d.skin_top_weight = 1.0f;
+    d.row_lengths = {0.9f, 1.9f, 1.4f};
+    d.lift_ratio = 0.22f;
+    d.max_fold = 5.2f;
+    d.drive_curve = DriveCurve::ease_out;
+    d.drive_from = glm::radians(30.0f);
     return d;
 }
 
@@ -106,6 +111,28 @@ std::size_t medial_vertex(const Garment& g) {
     return best;
 }
 
+// The lateral overhang with the arm raised to `degrees` along the motion's way up.
+double lateral_overhang_at(double degrees) {
+    Garment g = sample_garment();
+    raise_to(g, degrees);
+    FoldMeasure m = make_fold_measure(g, kLevel + 1).value();
+    return measure_fold(m, g).value().overhang[lateral_vertex(g)];
+}
+
+// How far the lifted row reaches past its seam vertex along the arm, in
+// column `column`'s u = 0 line (the seam vertex 360 / around * column
+// degrees round from the lateral side): where the lip's edge lies.
+double lip_reach(const Garment& g, int column, double degrees) {
+    const SleeveDesc d = sample_sleeve();
+    const Patch& lifted = g.network.patches[std::size_t((d.fold_row - 1) * d.around + column)];
+    const double a = degrees * std::numbers::pi / 180.0;
+    const glm::vec3 down(float(std::sin(a)), float(-std::cos(a)), 0.0f); // the arm's axis, shoulder to elbow
+    const glm::vec3 seam_vertex = evaluate(lifted, 0.0f, 1.0f).position;
+    float reach = 0.0f;
+    for (int i = 0; i <= 400; ++i) reach = std::max(reach, glm::dot(evaluate(lifted, 0.0f, float(i) / 400.0f).position - seam_vertex, down));
+    return double(reach);
+}
+
 } // namespace
 
 TEST(FoldOnBody, TessellatedClothNeverEntersTheBodyOverTheMotion) {
@@ -169,6 +196,79 @@ TEST(FoldOnBody, LipOverhangsAThirdOfTheRadiusOnTheLateralSideAtFullRaise) {
     EXPECT_EQ(f.max_overhang, lateral) << "the deepest fold is the lateral one";
     std::printf("  overhang at 180 deg, lateral: %.3f (%.0f%% of the sleeve's radius %.2f)\n", lateral, 100.0 * lateral / radius,
                 radius);
+}
+
+TEST(FoldOnBody, LipOverhangsAQuarterOfTheRadiusAtHalfRaise) {
+    Garment g = sample_garment();
+    raise_to(g, 90.0);
+    FoldMeasure m = make_fold_measure(g, kLevel + 1).value();
+    const double lateral = measure_fold(m, g).value().overhang[lateral_vertex(g)];
+    const double radius = double(sample_sleeve().radius);
+    EXPECT_GE(lateral, radius / 4.0);
+    std::printf("  overhang at 90 deg, lateral: %.3f (%.0f%% of the radius)\n", lateral, 100.0 * lateral / radius);
+}
+
+TEST(FoldOnBody, OverhangGrowsSteadilyFromSixtyDegrees) {
+    double previous = 0.0;
+    std::printf("  lateral overhang:");
+    for (double deg : {60.0, 75.0, 90.0, 120.0, 135.0, 180.0}) {
+        const double o = lateral_overhang_at(deg);
+        EXPECT_GT(o, previous + 0.02) << "larger at " << deg << " degrees than before";
+        std::printf(" %.0f deg %.3f,", deg, o);
+        previous = o;
+    }
+    std::printf("\n");
+}
+
+TEST(FoldOnBody, LipEdgeReachesFurthestOnTheOuterSideAndRisesWhereTheFoldFades) {
+    // Along the seam the lip's edge is a curve, not a ring: furthest down the
+    // arm on the lateral side, back at the seam on the medial side.
+    Garment g = sample_garment();
+    raise_to(g, 180.0);
+    const int around = sample_sleeve().around;
+    std::vector<double> reach;
+    for (int c = 0; c <= around / 2; ++c) reach.push_back(lip_reach(g, c, 180.0));
+    for (std::size_t c = 1; c < reach.size(); ++c) {
+        EXPECT_LE(reach[c], reach[c - 1] + 1e-3) << "no further away from the lateral side, column " << c;
+    }
+    EXPECT_GE(reach[0] - reach[std::size_t(around / 4)], double(sample_sleeve().radius) / 4.0) << "lateral against 90 degrees round";
+    EXPECT_LT(reach.back(), 0.02) << "medial: no lip";
+    std::printf("  lip edge past the seam at 180 deg, lateral to medial:");
+    for (double r : reach) std::printf(" %.3f", r);
+    std::printf("\n");
+}
+
+TEST(FoldOnBody, LipLiesInTheUpperArmsTopTwoFifths) {
+    // The fold at the shoulder, not mid-arm: the lip's edge on the lateral
+    // side, from the shoulder joint along the upper arm (4.4 long).
+    Garment g = sample_garment();
+    raise_to(g, 180.0);
+    const Patch& lifted = g.network.patches[std::size_t((sample_sleeve().fold_row - 1) * sample_sleeve().around)];
+    float furthest = 0.0f;
+    for (int i = 0; i <= 400; ++i) furthest = std::max(furthest, evaluate(lifted, 0.0f, float(i) / 400.0f).position.y);
+    EXPECT_LE(furthest, 0.4f * 4.4f);
+    std::printf("  lateral lip edge at 180 deg: %.3f from the shoulder joint (%.0f%% of the upper arm)\n", double(furthest),
+                100.0 * double(furthest) / 4.4);
+}
+
+TEST(FoldOnBody, GarmentDrivesTheFoldAlongTheSleevesCurve) {
+    // Halfway from drive_from (30 degrees) to 180: ease_out gives 3/4.
+    Garment g = sample_garment();
+    EXPECT_EQ(g.seams[0].driver.curve, DriveCurve::ease_out);
+    const GarmentFrame f = update_garment(g, joints_at(105.0)).value();
+    EXPECT_NEAR(f.drives[0], 0.75, 1e-5);
+}
+
+TEST(FoldDriver, EaseOutIsFrontLoadedAndEndsAtTheSameValues) {
+    JointAngleDriver d;
+    d.curve = DriveCurve::ease_out;
+    d.angle_from = 0.5f;
+    d.angle_to = 2.5f;
+    EXPECT_EQ(drive_of_angle(d, 0.2), 0.0);
+    EXPECT_NEAR(drive_of_angle(d, 1.0), 0.4375, 1e-6); // x = 1/4: 1 - (3/4)^2
+    EXPECT_NEAR(drive_of_angle(d, 1.5), 0.75, 1e-6);
+    EXPECT_EQ(drive_of_angle(d, 2.5), 1.0);
+    EXPECT_TRUE(validate_driver(d));
 }
 
 TEST(FoldOnBody, OverlapFadesAroundTheArmToNothingOnTheMedialSide) {

@@ -213,3 +213,35 @@ TEST(Sleeve, WithoutTheSeamCorrectionNothingTucksUnder) {
     for (int i = 0; i <= 200; ++i) trough = std::min(trough, glm::dot(evaluate(p1, 0.0f, float(i) / 200.0f).position, arm));
     EXPECT_GE(trough, seam_x - 1e-4f);
 }
+
+TEST(Sleeve, RowLengthsPlaceTheSeamRingWhereTheFirstRowsEnd) {
+    // A shorter first row moves the seam, and so the fold, towards the shoulder.
+    SleeveDesc d = sample_desc();
+    d.row_lengths = {0.9f, 1.9f, 1.4f};
+    Sleeve s = make_sleeve(d).value();
+    const auto ring_along = [&](int ring) {
+        return glm::dot(s.rest[std::size_t(ring) * std::size_t(s.columns)] - d.top_center, d.axis);
+    };
+    EXPECT_NEAR(ring_along(3 * d.fold_row), 0.9f, 1e-5f);
+    EXPECT_NEAR(ring_along(2), 0.6f, 1e-5f) << "A, a third of the first row from the seam";
+    EXPECT_NEAR(ring_along(4), 0.9f + 1.9f / 3.0f, 1e-5f) << "B, a third of the second row from the seam";
+    EXPECT_NEAR(ring_along(s.rings - 1), d.length, 1e-5f);
+    EXPECT_LT(max_g1_error_degrees(s.network).value(), 0.01);
+}
+
+TEST(Sleeve, EvenRowLengthsAreTheDefaultsSleeve) {
+    SleeveDesc d = sample_desc();
+    d.row_lengths.assign(std::size_t(d.along), d.length / float(d.along));
+    const Sleeve even = make_sleeve(d).value(), plain = make_sleeve(sample_desc()).value();
+    for (std::size_t i = 0; i < plain.rest.size(); ++i) EXPECT_NEAR(glm::length(even.rest[i] - plain.rest[i]), 0.0f, 1e-5f) << i;
+}
+
+TEST(Sleeve, RowLengthsOfTheWrongCountOrSumAreErrors) {
+    SleeveDesc d = sample_desc();
+    d.row_lengths = {1.0f, 3.2f};
+    EXPECT_NE(make_sleeve(d).error().message.find("row_lengths has 2 entries"), std::string::npos);
+    d.row_lengths = {1.0f, 1.0f, 1.0f};
+    EXPECT_NE(make_sleeve(d).error().message.find("row_lengths sum"), std::string::npos);
+    d.row_lengths = {-1.0f, 3.0f, 2.2f};
+    EXPECT_NE(make_sleeve(d).error().message.find("row_lengths[0]"), std::string::npos);
+}

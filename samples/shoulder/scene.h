@@ -157,6 +157,13 @@ inline SleeveDesc sleeve_desc() {
     SleeveDesc d; // the defaults, hung from the body's shoulder; lateral +x faces up once raised
     d.top_center += kShoulderJoint;
     d.skin_top_weight = 1.0f; // the top ring follows the shoulder fully, so the fold is made square to the arm (docs/fold.md#the-samples-fold)
+    // The fold near the armhole, larger, strongest on the outer side and
+    // reading from early in the raise (docs/fold.md#the-samples-fold).
+    d.row_lengths = {0.9f, 1.9f, 1.4f};
+    d.lift_ratio = 0.22f;
+    d.max_fold = 5.2f;
+    d.drive_curve = DriveCurve::ease_out;
+    d.drive_from = glm::radians(30.0f);
     return d;
 }
 

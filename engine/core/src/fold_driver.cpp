@@ -46,7 +46,9 @@ Status validate_driver(const JointAngleDriver& d) {
         return bad(ErrorCode::non_finite, "angle_from or angle_to is not finite");
     }
     if (d.angle_from == d.angle_to) return bad(ErrorCode::invalid_argument, "angle_from equals angle_to (the curve has no span)");
-    if (d.curve != DriveCurve::linear && d.curve != DriveCurve::smoothstep) return bad(ErrorCode::invalid_argument, "unknown curve");
+    if (d.curve != DriveCurve::linear && d.curve != DriveCurve::smoothstep && d.curve != DriveCurve::ease_out) {
+        return bad(ErrorCode::invalid_argument, "unknown curve");
+    }
     return {};
 }
 
@@ -61,7 +63,12 @@ Result<double> joint_angle(const JointAngleDriver& d, std::span<const glm::mat4>
 
 double drive_of_angle(const JointAngleDriver& d, double angle) {
     const double x = std::clamp((angle - double(d.angle_from)) / (double(d.angle_to) - double(d.angle_from)), 0.0, 1.0);
-    return d.curve == DriveCurve::smoothstep ? x * x * (3.0 - 2.0 * x) : x;
+    switch (d.curve) {
+    case DriveCurve::smoothstep: return x * x * (3.0 - 2.0 * x);
+    case DriveCurve::ease_out: return x * (2.0 - x);
+    case DriveCurve::linear: break;
+    }
+    return x;
 }
 
 Result<double> drive_from_pose(const JointAngleDriver& d, std::span<const glm::mat4> joints) {

@@ -329,6 +329,9 @@ Result<Garment> garment_from_sleeve(const Sleeve& s, const BodyConstraintDesc& b
     seam.fold.lift_ratio = d.lift_ratio;
     seam.driver.bone = d.axis;
     seam.driver.reference = d.axis;
+    seam.driver.curve = d.drive_curve;
+    seam.driver.angle_from = d.drive_from;
+    seam.driver.angle_to = d.drive_to;
     desc.seams.push_back(seam);
     // Two joints: point (i, j) of row q lies on lattice ring 3q + j.
     std::vector<PointSkin> skin(s.network.patches.size() * kPatchPoints);

@@ -86,6 +86,12 @@ void follow_body(Sleeve& s, const ArmPose& pose, const glm::vec3& k, int r0, int
     }
 }
 
+// Row q's rest length along the arm.
+double row_length(const Sleeve& s, int q) {
+    const std::size_t columns = std::size_t(s.columns);
+    return double(glm::length(s.rest[std::size_t(3 * q + 3) * columns] - s.rest[std::size_t(3 * q) * columns]));
+}
+
 // The patches' areas are computed a batch at a time, on the host's threads
 // when there are some, and summed in patch order: the same sum, bit for bit,
 // however they are spread.
@@ -111,6 +117,36 @@ double seam_rows_area(const Sleeve& s, const PatchNetwork& net, const ParallelFo
 
 Error bad(const std::string& what) { return Error{ErrorCode::invalid_argument, "make_sleeve: " + what}; }
 
+// Each lattice ring's distance along the axis from top_center: rows of
+// desc.row_lengths (or length / along each), each row's four rings a third
+// of it apart (docs/fold.md#sleeve-geometry).
+Result<std::vector<float>> ring_offsets(const SleeveDesc& d) {
+    std::vector<float> offset(std::size_t(3 * d.along + 1));
+    if (d.row_lengths.empty()) { // even rows, as before row_lengths existed (bitwise)
+        for (std::size_t r = 0; r < offset.size(); ++r) offset[r] = d.length * float(r) / float(offset.size() - 1);
+        return offset;
+    }
+    const std::vector<float>& rows = d.row_lengths;
+    if (rows.size() != std::size_t(d.along)) {
+        return bad("row_lengths has " + std::to_string(rows.size()) + " entries, along is " + std::to_string(d.along));
+    }
+    double sum = 0.0;
+    for (std::size_t q = 0; q < rows.size(); ++q) {
+        if (!(rows[q] > 0.0f) || !std::isfinite(rows[q])) return bad("row_lengths[" + std::to_string(q) + "] must be positive");
+        sum += double(rows[q]);
+    }
+    if (std::abs(sum - double(d.length)) > 1e-4 * double(d.length)) {
+        return bad("row_lengths sum to " + std::to_string(sum) + ", not length " + std::to_string(d.length));
+    }
+    float top = 0.0f;
+    for (int q = 0; q < d.along; ++q) {
+        for (int j = 0; j < 3; ++j) offset[std::size_t(3 * q + j)] = top + rows[std::size_t(q)] * float(j) / 3.0f;
+        top += rows[std::size_t(q)];
+    }
+    offset.back() = d.length;
+    return offset;
+}
+
 } // namespace
 
 Result<Sleeve> make_sleeve(const SleeveDesc& d) {
@@ -125,8 +161,10 @@ Result<Sleeve> make_sleeve(const SleeveDesc& d) {
     if (!(d.skin_blend_length > 0.0f) || d.skin_top_weight < 0.0f || d.skin_top_weight > 1.0f) {
         return bad("skin_top_weight must be in [0, 1] and skin_blend_length positive");
     }
-    const float row_length = d.length / float(d.along);
-    if (d.skin_blend_length > row_length * float(d.fold_row + 1) + 1e-4f) {
+    Result<std::vector<float>> rows = ring_offsets(d);
+    if (!rows) return rows.error();
+    const std::vector<float>& offset = rows.value(); // per lattice ring, along the axis from top_center
+    if (d.skin_blend_length > offset[std::size_t(3 * (d.fold_row + 1))] + 1e-4f) {
         return bad("skin_blend_length must end by the ring below the seam rows, so the rows past them move rigidly");
     }
     Sleeve s;
@@ -151,7 +189,7 @@ Result<Sleeve> make_sleeve(const SleeveDesc& d) {
     }
     s.rest.resize(std::size_t(s.rings) * std::size_t(s.columns));
     for (int r = 0; r < s.rings; ++r) {
-        const float along = d.length * float(r) / float(s.rings - 1);
+        const float along = offset[std::size_t(r)];
         for (int c = 0; c < s.columns; ++c) {
             s.rest[std::size_t(r) * std::size_t(s.columns) + std::size_t(c)] = d.top_center + along * d.axis + ring[std::size_t(c)];
         }
@@ -257,7 +295,7 @@ Result<SleeveUpdate> update_sleeve(Sleeve& s, const ArmPose& pose, double drive)
         ++out.area_iterations;
         if (std::abs(f1) <= 2e-5 || f1 == f0) break;
         // Secant step, kept within half a row so a bad step cannot fold the tube.
-        const double limit = 0.5 * double(d.length) / double(d.along);
+        const double limit = 0.5 * std::min(row_length(s, d.fold_row - 1), row_length(s, d.fold_row));
         const double next = std::clamp(l1 - f1 * (l1 - l0) / (f1 - f0), -limit, limit);
         l0 = l1;
         f0 = f1;

@@ -23,6 +23,7 @@ namespace gregfold {
 enum class DriveCurve : std::uint8_t {
     linear,     // (angle - from) / (to - from), clamped to [0, 1]
     smoothstep, // the same, eased: x^2 (3 - 2x)
+    ease_out,   // the same, front-loaded: 1 - (1 - x)^2 = x (2 - x) (a fold that reads early in the raise)
 };
 
 struct JointAngleDriver {

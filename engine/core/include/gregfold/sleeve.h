@@ -23,20 +23,22 @@
 #pragma once
 
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include <glm/vec3.hpp>
 
+#include "gregfold/fold_driver.h"
 #include "gregfold/network.h"
 #include "gregfold/result.h"
 
 namespace gregfold {
 
-// The defaults are the shoulder sample's sleeve (tests and benchmarks use it
-// as it is, the sample moves it onto its body's shoulder and has its top ring
-// follow the shoulder fully, skin_top_weight 1). max_fold 3 puts A two steps
-// past the seam at a full drive: the lip then overhangs the tuck by half the
-// radius on the sample's body (docs/fold.md#the-samples-fold).
+// The defaults are the sleeve the tests and benchmarks use. max_fold 3 puts A
+// two steps past the seam at a full drive. The shoulder sample moves it onto
+// its body's shoulder, has its top ring follow the shoulder fully, shortens
+// the first row and folds further and earlier in the raise
+// (docs/fold.md#the-samples-fold).
 struct SleeveDesc {
     glm::vec3 top_center{0.0f, -0.3f, 0.0f}; // centre of the shoulder-end ring, rest pose
     glm::vec3 axis{0.0f, -1.0f, 0.0f};       // unit, from the shoulder down the arm at rest
@@ -45,6 +47,11 @@ struct SleeveDesc {
     float length = 4.2f;
     int around = 8;   // patches around the arm, >= 4
     int along = 3;    // rows along it, >= 2
+    // Each row's length from the shoulder end down: empty, length / along
+    // each; else `along` positive lengths summing to `length`. A shorter
+    // first row puts the seam, and so the fold, nearer the shoulder
+    // (docs/fold.md#sleeve-geometry).
+    std::vector<float> row_lengths;
     int fold_row = 1; // the seam is the ring between rows fold_row - 1 (lifts) and fold_row (tucks), 1..along-1
     float lift_ratio = 0.2f; // the seed's x : y = 5 : 1
     bool seam_correction = true; // step 2's B = 2V - A; off, B stays where the body put it (no tuck)
@@ -54,6 +61,12 @@ struct SleeveDesc {
     // 1 over blend_length along the arm (the rows past the seam must be at 1).
     float skin_top_weight = 0.75f;
     float skin_blend_length = 2.8f; // over the two seam rows
+    // garment_from_sleeve's driver on the arm's raise (docs/fold.md#fold-drivers):
+    // the drive goes from 0 at drive_from to 1 at drive_to (radians) along
+    // drive_curve. The defaults are linear over 0..180 degrees.
+    DriveCurve drive_curve = DriveCurve::linear;
+    float drive_from = 0.0f;
+    float drive_to = std::numbers::pi_v<float>;
 };
 
 struct ArmPose {
