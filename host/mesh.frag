@@ -18,8 +18,12 @@ void main() {
     if (!gl_FrontFacing) n = -n;
     // Two tones, like the cloth, so host meshes and garments sit together.
     float ndl = dot(n, normalize(pc.light.xyz));
-    // Skin (misc.w = 1) shades light and warm, as anime draws faces.
-    vec3 tint = pc.misc.w > 0.5 ? vec3(0.94, 0.80, 0.80) : vec3(0.55, 0.52, 0.68);
-    vec3 c = ndl > 0.15 ? pc.color.rgb : pc.color.rgb * tint;
+    // Skin (misc.w = 1) shades light and warm, as anime draws faces, and
+    // only where it turns well away from the light (ndl below -0.15), so a
+    // face seen three-quarter is lit across rather than split into bands
+    // where the jaw meets the cranium.
+    bool skin = pc.misc.w > 0.5;
+    vec3 tint = skin ? vec3(0.94, 0.80, 0.80) : vec3(0.55, 0.52, 0.68);
+    vec3 c = ndl > (skin ? -0.15 : 0.15) ? pc.color.rgb : pc.color.rgb * tint;
     out_color = vec4(c, 1.0);
 }

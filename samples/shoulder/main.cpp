@@ -23,6 +23,7 @@
 // drift (%), the nearest control point and surface sample to the body, the
 // surface's penetration (%), CPU update time (us), frame time (ms).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -32,6 +33,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -249,23 +251,103 @@ struct View {
     bool body = true;      // false: the cloth alone (the seed's two patches)
 };
 
-// A camera `distance` from `look`, turned `azimuth` degrees from the front
-// (+z) towards the arm's side (+x) and raised `elevation` degrees.
-View orbit_view(const glm::vec3& look, float distance, float azimuth, float elevation) {
+// What a picture must hold: spheres (a point and a radius).
+struct Bound {
+    glm::vec3 centre;
+    float radius;
+};
+
+// The camera turned `azimuth` degrees from the front (+z) towards the arm's
+// side (+x), raised `elevation`, `fov_deg` tall at `aspect`, placed as near
+// as it can be with every bound inside the picture and `margin` (a share of
+// the half-picture) spare on each side: looking at the middle of the
+// bounds as the camera sees them, as far back as the bound that needs the
+// most room asks (its offset over the half-angle's tangent, plus its depth
+// towards the eye, so perspective does not push it out).
+View framed_view(std::span<const Bound> bounds, float azimuth, float elevation, float fov_deg, float aspect,
+                 float margin = 0.05f) {
     const float az = glm::radians(azimuth), el = glm::radians(elevation);
-    return View{look + distance * glm::vec3(std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el)), look};
+    const glm::vec3 back{std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el)};
+    const glm::vec3 right = glm::normalize(glm::cross(-back, glm::vec3(0, 1, 0))), up = glm::cross(right, -back);
+    glm::vec2 lo(std::numeric_limits<float>::infinity()), hi(-lo);
+    float depth = 0.0f;
+    for (const Bound& b : bounds) {
+        const glm::vec2 q(glm::dot(b.centre, right), glm::dot(b.centre, up));
+        lo = glm::min(lo, q - b.radius);
+        hi = glm::max(hi, q + b.radius);
+        depth += glm::dot(b.centre, back) / float(bounds.size());
+    }
+    const glm::vec2 mid = 0.5f * (lo + hi);
+    glm::vec3 look = mid.x * right + mid.y * up + depth * back;
+    const float tan_v = std::tan(glm::radians(0.5f * fov_deg)) * (1.0f - margin), tan_h = tan_v * aspect;
+    float distance = 0.0f;
+    const auto fit_distance = [&] {
+        distance = 0.0f;
+        for (const Bound& b : bounds) {
+            const glm::vec3 rel = b.centre - look;
+            const float toward = glm::dot(rel, back);
+            distance = std::max({distance, toward + (std::abs(glm::dot(rel, right)) + b.radius) / tan_h,
+                                 toward + (std::abs(glm::dot(rel, up)) + b.radius) / tan_v});
+        }
+    };
+    fit_distance();
+    // Perspective spreads the near bounds more than the far ones: centre the
+    // bounds as the camera sees them (their extents over their depth), a few
+    // times, each time fitting the distance again.
+    for (int pass = 0; pass < 4; ++pass) {
+        const glm::vec3 eye = look + distance * back;
+        glm::vec2 seen_lo(std::numeric_limits<float>::infinity()), seen_hi(-seen_lo);
+        for (const Bound& b : bounds) {
+            const glm::vec3 rel = b.centre - eye;
+            const float ahead = std::max(glm::dot(rel, -back), 1e-3f);
+            const glm::vec2 q = glm::vec2(glm::dot(rel, right), glm::dot(rel, up)) / ahead;
+            seen_lo = glm::min(seen_lo, q - b.radius / ahead);
+            seen_hi = glm::max(seen_hi, q + b.radius / ahead);
+        }
+        const glm::vec2 off = 0.5f * (seen_lo + seen_hi) * distance;
+        look += off.x * right + off.y * up;
+        fit_distance();
+    }
+    View v{look + distance * back, look};
+    v.fov_deg = fov_deg;
+    return v;
 }
 
-// The motion's frames and the contact sheet: three-quarter from the front
-// and the body's other side (so the fold, deepest on the arm's outer side,
-// which faces up and then towards the head as the arm rises, faces the
-// camera where it is largest), 12 degrees above the shoulder's height, one
-// camera for every raise, a 28-degree lens. The arm and hand sweep a half
-// disc of radius 9.6 about the joint (down, out, up): 39 units away, looking
-// 0.55 above the joint and 0.5 towards the head, the hand's farthest points
-// at 0 and 180 degrees stay 4-5% inside the picture's top and bottom edges
-// (computed from the projection), so no raise crops the arm or the sleeve.
-const View kThreeQuarterView = orbit_view(kShoulderJoint + glm::vec3(-0.5f, 0.55f, 0.0f), 39.0f, -28.0f, 12.0f);
+// The figure's parts posed at `raise_deg` as bounds: the head and hair, the
+// shoulders, and the raised arm (shoulder to hand); `arm_only`: the raised
+// arm, and the shoulder it hangs from, alone.
+void add_figure_bounds(double raise_deg, bool arm_only, std::vector<Bound>& out) {
+    const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(pose_of(raise_deg));
+    for (const BodyPart& p : body_parts()) {
+        const bool head = p.a.y > -2.0f && p.joint == 0 && !p.bodice;
+        if (arm_only ? p.joint != 1 : !(p.joint == 1 || head)) continue;
+        const glm::mat4& t = joints[p.joint];
+        for (const glm::vec3& q : {p.a, p.b}) out.push_back({glm::vec3(t * glm::vec4(q, 1.0f)), p.radius});
+    }
+    out.push_back({kShoulderJoint, kBodiceCapRadius});
+    if (!arm_only) out.push_back({glm::vec3(2.0f * kTorsoX - kShoulderJoint.x, kShoulderJoint.y, kShoulderJoint.z), kBodiceCapRadius});
+}
+
+// Three-quarter from the front and the body's other side (so the fold,
+// deepest on the arm's outer side, which faces up and then towards the head
+// as the arm rises, faces the camera where it is largest), 35 degrees round
+// (the arm sweeps across the picture and away, not flat in it; further
+// round, the head, nearer the camera, covers more of the raised sleeve: at
+// 180 degrees it already hides the lip's inner end), 12 degrees above, a
+// 28-degree lens (little perspective distortion of the body's proportions).
+constexpr float kThreeQuarterAzimuth = -35.0f, kThreeQuarterElevation = 12.0f, kLens = 28.0f;
+constexpr float kPictureAspect = 1.6f; // the pictures' width over height by default (640 x 400)
+
+// The motion's camera: one for every raise, framing the head and the arm
+// (sleeve and hand) over the whole sweep, 0 to 180 degrees every 10, so no
+// raise crops them.
+View motion_view() {
+    std::vector<Bound> bounds;
+    for (int raise = 0; raise <= 180; raise += 10) add_figure_bounds(raise, false, bounds);
+    return framed_view(bounds, kThreeQuarterAzimuth, kThreeQuarterElevation, kLens, kPictureAspect);
+}
+
+const View kThreeQuarterView = motion_view();
 const View kSeamView{{4.6f, 4.2f, 3.5f}, {3.2f, 0.0f, -1.5f}, vulkan::Shading::cel, 40.0f, false}; // the seed's two patches
 
 // Renders one picture of the scene into `out`; returns the frame time in ms.
@@ -286,7 +368,7 @@ Result<double> render_picture(Gpu& g, const PatchNetwork& net, double raise_deg,
     g.stroke_vertices.clear();
     if (view.body && s.outline && g.garment && net.patches.size() == g.garment->network.patches.size()) {
         const LipStrokeView lip{view.eye, 2.0f * std::tan(glm::radians(0.5f * view.fov_deg)) / float(t.height),
-                                1.6f * s.outline_pixels};
+                                2.2f * s.outline_pixels};
         append_lip_strokes(*g.garment, net, lip, g.stroke_vertices);
         g.stroke_vertices.resize(std::min(g.stroke_vertices.size(), kMaxStrokeVertices));
         std::memcpy(g.strokes.mapped, g.stroke_vertices.data(), g.stroke_vertices.size() * sizeof(headless::StrokeVertex));
@@ -553,28 +635,24 @@ Result<Motion> play_motion(Gpu& gpu, WornGarment& g, const Options& opt) {
     return m;
 }
 
-// The centre of the sleeve's two rows about the seam, this frame: where the
-// close-up looks (the rows lag the arm, so the joint alone is not it).
-glm::vec3 seam_centre(const PatchNetwork& net, std::size_t rows_patches) {
-    glm::vec3 c(0.0f);
-    for (std::size_t p = 0; p < rows_patches; ++p) {
-        for (const glm::vec3& q : net.patches[p].points) c += q;
-    }
-    return c / float(rows_patches * kPatchPoints);
-}
-
 // Along the seam where the fold is deepest (the lateral side, whose ring
 // tangent is the z axis): straight from the front at the shoulder's height,
-// framed on the seam, so the arm's outer silhouette is the fold's
-// cross-section (the seed's fig. 2.3) and the whole sleeve is in the picture.
-View side_view(const PatchNetwork& net) {
-    const std::size_t rows = std::min<std::size_t>(net.patches.size(), 2 * std::size_t(sleeve_desc().around));
-    return orbit_view(seam_centre(net, rows), 18.0f, 0.0f, 0.0f);
+// so the arm's outer silhouette is the fold's cross-section (the seed's fig.
+// 2.3), framed on the whole sleeve (its control points), the forearm and the
+// hand of this raise.
+View side_view(const PatchNetwork& net, double raise_deg, float aspect) {
+    std::vector<Bound> bounds;
+    for (const Patch& p : net.patches) {
+        for (const glm::vec3& q : p.points) bounds.push_back({q, 0.05f});
+    }
+    add_figure_bounds(raise_deg, true, bounds);
+    return framed_view(bounds, 0.0f, 0.0f, kLens, aspect, 0.04f);
 }
 
 // The fold forming over the motion (fig. 5.1): rows 1-2 the eight raises
-// 0..180 from the motion's three-quarter camera, row 3 four of them (0, 60,
-// 120, 180) seen along the seam, the fold's cross-section on the silhouette.
+// 0..180 from the motion's three-quarter direction, each framed as tight as
+// its head and arm allow, row 3 four of them (0, 60, 120, 180) seen along
+// the seam, the fold's cross-section on the silhouette.
 Status write_contact_sheet(Gpu& gpu, WornGarment& g, const Options& opt) {
     std::vector<headless::Image> tiles;
     const auto shoot = [&](double raise, const View& view) -> Status {
@@ -587,26 +665,34 @@ Status write_contact_sheet(Gpu& gpu, WornGarment& g, const Options& opt) {
         tiles.push_back(std::move(img));
         return {};
     };
-    for (int i = 0; i < 8; ++i) HOST_TRY(shoot(180.0 * i / 7.0, kThreeQuarterView));
+    const float aspect = float(opt.width) / float(opt.height);
+    for (int i = 0; i < 8; ++i) {
+        std::vector<Bound> bounds;
+        add_figure_bounds(180.0 * i / 7.0, false, bounds);
+        HOST_TRY(shoot(180.0 * i / 7.0, framed_view(bounds, kThreeQuarterAzimuth, kThreeQuarterElevation, kLens, aspect)));
+    }
     for (int i = 0; i < 4; ++i) {
         double us = 0.0;
         Result<Step> u = step_garment(g, 60.0 * i, us);
         if (!u) return u.error();
-        HOST_TRY(shoot(60.0 * i, side_view(g.network())));
+        HOST_TRY(shoot(60.0 * i, side_view(g.network(), 60.0 * i, aspect)));
     }
     return headless::write_png(opt.out / "contact_sheet.png", contact_sheet(tiles, 4));
 }
 
 // The shoulder close up at 0, 90, 135 and 180 degrees, three-quarter from
-// the front and above, framed on the seam of each raise.
+// the front and above, each framed on the whole sleeve and the shoulder cap.
 Status write_closeup_sheet(Gpu& gpu, WornGarment& g, const Options& opt) {
     std::vector<headless::Image> tiles;
     for (double raise : {0.0, 90.0, 135.0, 180.0}) {
         double us = 0.0;
         Result<Step> u = step_garment(g, raise, us);
         if (!u) return u.error();
-        const std::size_t rows = std::min<std::size_t>(g.network().patches.size(), 2 * std::size_t(sleeve_desc().around));
-        const View view = orbit_view(seam_centre(g.network(), rows), 15.0f, -28.0f, 14.0f);
+        std::vector<Bound> bounds{{kShoulderJoint, kBodiceCapRadius}};
+        for (const Patch& p : g.network().patches) {
+            for (const glm::vec3& q : p.points) bounds.push_back({q, 0.05f});
+        }
+        const View view = framed_view(bounds, kThreeQuarterAzimuth, 14.0f, kLens, float(opt.width) / float(opt.height), 0.08f);
         headless::Image img;
         Result<double> ms = render_picture(gpu, g.network(), raise, view, img);
         if (!ms) return ms.error();

@@ -10,6 +10,7 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -31,7 +32,10 @@ namespace shoulder {
 using namespace gregfold;
 
 inline const glm::vec3 kShoulderJoint{6.4f, -1.45f, -1.5f};
-inline const glm::vec3 kCloth{0.86f, 0.33f, 0.42f}, kSkin{0.98f, 0.84f, 0.72f}, kLight{0.45f, 0.85f, 0.5f};
+// The light from above, in front and on the camera's side (-x), so most of
+// what the three-quarter camera sees is lit and the shadow tone sits on the
+// far sides (from the arm's side, half the torso's front was in shadow).
+inline const glm::vec3 kCloth{0.86f, 0.33f, 0.42f}, kSkin{0.98f, 0.84f, 0.72f}, kLight{-0.3f, 0.85f, 0.55f};
 inline const glm::vec3 kHair{0.24f, 0.20f, 0.34f}, kInk{0.16f, 0.09f, 0.12f};
 inline const glm::vec4 kBackground{0.80f, 0.86f, 0.93f, 1.0f};
 
@@ -45,7 +49,7 @@ inline ArmPose pose_of(double raise_deg) {
 
 // The body, anime proportions about the sleeve's shoulder joint: a large
 // head on a slim neck, narrow shoulders, a short torso, a long straight arm
-// (upper arm 4.4, forearm 3.6, a hand), the other arm hanging still. Each
+// (upper arm 4.4, forearm 3.6, a mitten hand with a thumb), the other arm hanging still. Each
 // part is a capsule (a sphere when a == b) on a joint of garment_from_sleeve's
 // skin: 0 the torso, 1 the raised arm. Every part is also in the collision
 // proxy, so the skin drawn is exactly what the cloth is kept out of (the
@@ -87,12 +91,23 @@ inline std::vector<BodyPart> body_parts() {
         {0, {x + 0.75f, -8.6f, z}, {x + 0.8f, -14.0f, z}, 0.72f, false},
         {0, {x - 0.55f, 1.85f, z + 1.2f}, {x - 0.55f, 1.45f, z + 1.2f}, 0.2f, false, true},
         {0, {x + 0.55f, 1.85f, z + 1.2f}, {x + 0.55f, 1.45f, z + 1.2f}, 0.2f, false, true},
+        // A small smile, just out of the jaw's front (in the hair's colour, as the eyes).
+        {0, {x - 0.22f, 0.95f, z + 1.38f}, {x, 0.88f, z + 1.42f}, 0.055f, false, true},
+        {0, {x, 0.88f, z + 1.42f}, {x + 0.22f, 0.95f, z + 1.38f}, 0.055f, false, true},
         {0, left + 4.4f * down, left + 8.0f * down, 0.55f, false},    // the other forearm and hand
-        {0, left + 8.3f * down, left + 9.1f * down, 0.5f, false},
+        // The other hand: a mitten, the thumb on its outer (-x) side.
+        {0, left + 8.4f * down + glm::vec3(0.22f, 0, 0), left + 9.1f * down + glm::vec3(0.2f, 0, 0.05f), 0.3f, false},
+        {0, left + 8.4f * down - glm::vec3(0.22f, 0, 0), left + 9.1f * down - glm::vec3(0.2f, 0, -0.05f), 0.3f, false},
+        {0, left + 8.45f * down + glm::vec3(-0.42f, 0, 0.08f), left + 8.95f * down + glm::vec3(-0.62f, 0, 0.25f), 0.15f, false},
         {0, j, j, 0.8f, false},                                       // shoulder ball (inside the bodice's cap)
         {1, j, j + 4.4f * down, 0.72f, false},                        // upper arm, under the sleeve
         {1, j + 4.4f * down, j + 8.0f * down, 0.55f, false},          // forearm, the elbow straight
-        {1, j + 8.3f * down, j + 9.1f * down, 0.5f, false},           // hand
+        // The hand: a mitten (two capsules side by side make a flat palm,
+        // facing forward, fingers closed) with the thumb on its outer (+x)
+        // side, thinner than the wrist seen edge on, wider seen flat.
+        {1, j + 8.4f * down - glm::vec3(0.22f, 0, 0), j + 9.1f * down - glm::vec3(0.2f, 0, -0.05f), 0.3f, false},
+        {1, j + 8.4f * down + glm::vec3(0.22f, 0, 0), j + 9.1f * down + glm::vec3(0.2f, 0, 0.05f), 0.3f, false},
+        {1, j + 8.45f * down + glm::vec3(0.42f, 0, 0.08f), j + 8.95f * down + glm::vec3(0.62f, 0, 0.25f), 0.15f, false},
     };
 }
 
@@ -113,11 +128,13 @@ inline BodyConstraintDesc body_proxy() {
 // Lavapipe's frame is bound by the body's vertices (drawn twice, shaded and
 // inked), so the thin parts get 20 segments around (a silhouette within 1.2%
 // of the radius of the true circle, under a pixel in the close-ups) and the
-// large ones (head, torso, shoulder caps) 32.
+// large ones (head, torso, shoulder caps) 32; the small ones (hands, eyes,
+// mouth, under 0.35) 12, within 3.5% of their radius, 0.01.
 inline headless::MeshData part_mesh(const glm::vec3& a, const glm::vec3& b, float r) {
-    const bool large = r >= 1.0f;
-    return glm::length(b - a) > 0.0f ? headless::make_capsule(a, b, r, large ? 32 : 20, large ? 8 : 5)
-                                     : headless::make_sphere(a, r, large ? 32 : 20, large ? 12 : 8);
+    const bool large = r >= 1.0f, small = r < 0.35f; // the hand's, the eyes', the mouth's: 12 around
+    const int around = large ? 32 : (small ? 12 : 20);
+    return glm::length(b - a) > 0.0f ? headless::make_capsule(a, b, r, around, large ? 8 : (small ? 3 : 5))
+                                     : headless::make_sphere(a, r, around, large ? 12 : 8);
 }
 
 // The skin-coloured parts posed for the arm at `raise_deg`, the way the
@@ -142,14 +159,87 @@ inline headless::MeshData hair_mesh() {
     return m;
 }
 
-// The bodice: the torso's parts and the shoulder cap, on the torso joint (still).
+inline constexpr float kBodiceThickness = 0.03f; // the bodice drawn this far over the body's parts
+
+// The radius of the union of the capsules `torso` (on the centre line) at
+// height y; 0 outside them.
+inline float torso_union_radius(std::span<const BodyPart> torso, float y) {
+    float r = 0.0f;
+    for (const BodyPart& p : torso) {
+        const float lo = std::min(p.a.y, p.b.y), hi = std::max(p.a.y, p.b.y), R = p.radius + kBodiceThickness;
+        const float off = y < lo ? lo - y : (y > hi ? y - hi : 0.0f);
+        if (off < R) r = std::max(r, std::sqrt(R * R - off * off));
+    }
+    return r;
+}
+
+// The torso's bodice as one surface of revolution about the centre line:
+// its profile the union of the chest, waist and hip capsules blurred along
+// the height (a Gaussian, sigma 0.45), so its slope, and with it the
+// shading's edge, changes smoothly down the torso instead of in the steps a
+// union of capsules of different radii shows where they meet. The blur
+// stays within 0.1 of the union: the bodice is drawn cloth, not the proxy.
+inline headless::MeshData torso_bodice_mesh(std::span<const BodyPart> torso) {
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    for (const BodyPart& p : torso) {
+        const float R = p.radius + kBodiceThickness;
+        lo = std::min({lo, p.a.y - R, p.b.y - R});
+        hi = std::max({hi, p.a.y + R, p.b.y + R});
+    }
+    constexpr int kRows = 48, kFine = 8 * kRows;
+    constexpr float kSigma = 0.45f;
+    const float step = (hi - lo) / kFine;
+    std::array<float, kFine + 1> fine{};
+    for (int i = 0; i <= kFine; ++i) fine[std::size_t(i)] = torso_union_radius(torso, lo + step * float(i));
+    std::vector<glm::vec2> profile;
+    for (int i = 0; i <= kRows; ++i) {
+        const float y = lo + (hi - lo) * float(i) / kRows;
+        float sum = 0.0f, weight = 0.0f;
+        for (int k = 0; k <= kFine; ++k) {
+            const float d = (y - (lo + step * float(k))) / kSigma;
+            if (d * d > 16.0f) continue;
+            const float w = std::exp(-0.5f * d * d);
+            sum += w * fine[std::size_t(k)];
+            weight += w;
+        }
+        // The ends close at the axis; near them the union's round caps.
+        const bool end = i == 0 || i == kRows;
+        const float union_r = torso_union_radius(torso, y);
+        profile.push_back({y - lo, end ? 0.0f : std::max(sum / weight, union_r - 0.1f)});
+    }
+    const BodyPart& any = torso.front();
+    return headless::make_lathe({any.a.x, lo, any.a.z}, {0.0f, 1.0f, 0.0f}, profile, 32);
+}
+
+// The bodice: the torso (torso_bodice_mesh), the other parts it covers, the
+// shoulder caps, and between each cap and the shoulders bar a tapered
+// capsule (drawn cloth only: not in the proxy, it lies on the torso's side
+// of the cap, away from the sleeve), so the shoulder reads as one shape.
 inline headless::MeshData bodice_mesh() {
     const glm::vec3 left{2.0f * kTorsoX - kShoulderJoint.x, kShoulderJoint.y, kShoulderJoint.z};
     headless::MeshData m = part_mesh(kShoulderJoint, kShoulderJoint, kBodiceCapRadius);
     headless::append(m, part_mesh(left, left, kBodiceCapRadius));
+    std::vector<BodyPart> torso;
     for (const BodyPart& p : body_parts()) {
-        if (p.bodice) headless::append(m, part_mesh(p.a, p.b, p.radius + 0.03f)); // cloth a thickness over the body
+        if (!p.bodice) continue;
+        const bool on_centre_line = p.a.x == kTorsoX && p.b.x == kTorsoX && p.a.z == p.b.z && p.a.y != p.b.y;
+        if (on_centre_line) {
+            torso.push_back(p);
+            continue;
+        }
+        headless::append(m, part_mesh(p.a, p.b, p.radius + kBodiceThickness));
+        if (p.a.y == p.b.y && p.a.x != p.b.x) { // the shoulders bar: bridge each end to its cap
+            for (const auto& [end, cap] : {std::pair{p.a, left}, std::pair{p.b, kShoulderJoint}}) {
+                const glm::vec3 axis = cap - end;
+                const float length = glm::length(axis);
+                headless::append(m, headless::make_lathe(end, axis / length,
+                                                         headless::tapered_capsule_profile(length, p.radius + kBodiceThickness,
+                                                                                           kBodiceCapRadius - 0.12f, 6),
+                                                         24));
+            }
+        }
     }
+    if (!torso.empty()) headless::append(m, torso_bodice_mesh(torso));
     return m;
 }
 
@@ -254,9 +344,9 @@ inline Status draw_scene(VkCommandBuffer cmd, const headless::MeshRenderer& host
 // ---- The fold's lip line and the shadow under it. The seam (the ring of
 // edges the lifting row shares with the tucking row) is known exactly, so
 // the host draws it from the patches on the CPU rather than detecting it on
-// screen: a camera-facing ink ribbon along the seam, tapering where the fold
-// fades out around the arm, and a soft dark band on the tucked row just
-// below it, both depth-tested (the cloth in front hides them).
+// screen: a camera-facing ink ribbon along the lip's edge, tapering at both
+// ends of what is seen, and a dark wedge on the tucked row just below it,
+// both depth-tested (the cloth in front hides them).
 
 // (u, v) at `t` along `edge`, `inward` into the patch from it.
 inline glm::vec2 edge_uv(Edge e, float t, float inward) {
@@ -289,10 +379,6 @@ struct LipStrokeView {
     float ink_pixels = 3.0f;      // the lip line's widest
 };
 
-// Appends the seam's ink ribbon and shadow band (triangles) for the
-// garment's first seam in `net`, this frame; nothing where the fold is not
-// formed. Fades: width and darkness go with smoothstep(0.2, 0.6) of the
-// drive and smoothstep(0.1, 0.6) of the fold weight around the arm.
 struct SeamEdge {
     const Patch* lip;
     const Patch* tuck;
@@ -340,23 +426,31 @@ inline glm::vec3 lip_edge_point(const SeamEdge& e, float t, const glm::vec3& dow
     return evaluate(*e.lip, uv.x, uv.y).position;
 }
 
-// The ink ribbon along one lip edge (`edge`, kLipSteps + 1 points):
-// camera-facing, `ink_pixels` wide on screen where the fold is full,
-// narrowing to nothing where it fades.
-inline void append_lip_ink(std::span<const glm::vec3> edge, std::span<const float> fade, const LipStrokeView& view,
+// One sample of the lip along the seam, this frame.
+struct LipSample {
+    glm::vec3 edge{0.0f}; // the lip's edge (lip_edge_point)
+    float ink = 0.0f;     // the ink's width there, a share of the widest
+    float reach = 0.0f;   // how far past the lip's edge, along the arm, its shadow falls
+};
+
+// The ink ribbon along one lip edge (kLipSteps + 1 samples): camera-facing,
+// each sample's `ink` share of `ink_pixels` wide on screen, a little in front
+// of its own cloth so the depth test keeps it on the lip and the cloth in
+// front of it hides it.
+inline void append_lip_ink(std::span<const LipSample> edge, const LipStrokeView& view,
                            std::vector<headless::StrokeVertex>& out) {
     const glm::vec4 ink(kInk, 1.0f);
     glm::vec3 prev_l(0.0f), prev_r(0.0f);
     for (std::size_t i = 0; i < edge.size(); ++i) {
-        const glm::vec3 tangent = edge[std::min(i + 1, edge.size() - 1)] - edge[i > 0 ? i - 1 : 0];
-        const glm::vec3 to_eye = view.eye - edge[i];
+        const glm::vec3 tangent = edge[std::min(i + 1, edge.size() - 1)].edge - edge[i > 0 ? i - 1 : 0].edge;
+        const glm::vec3 to_eye = view.eye - edge[i].edge;
         const float dist = glm::length(to_eye);
-        const float half = 0.5f * view.ink_pixels * view.world_per_pixel * dist * fade[i];
+        const float half = 0.5f * view.ink_pixels * view.world_per_pixel * dist * edge[i].ink;
         glm::vec3 side = glm::cross(tangent, to_eye / dist);
         side = glm::length(side) > 1e-9f ? glm::normalize(side) * half : glm::vec3(0.0f);
-        const glm::vec3 centre = edge[i] + to_eye / dist * 0.04f; // in front of its own cloth
+        const glm::vec3 centre = edge[i].edge + to_eye / dist * 0.03f;
         const glm::vec3 l = centre - side, r = centre + side;
-        if (i > 0) {
+        if (i > 0 && (edge[i].ink > 0.0f || edge[i - 1].ink > 0.0f)) {
             for (const glm::vec3& q : {prev_l, prev_r, r, prev_l, r, l}) out.push_back({q, ink, 0.0f});
         }
         prev_l = l;
@@ -365,31 +459,33 @@ inline void append_lip_ink(std::span<const glm::vec3> edge, std::span<const floa
 }
 
 // The shadow under the lip: a dark tone on the tucked row, from under the
-// lip to a hard edge just past it; the lip hides the part it overhangs.
-inline void append_lip_shadow(const SeamEdge& e, std::span<const glm::vec3> edge, std::span<const float> fade,
-                              const glm::vec3& down, const LipStrokeView& view, std::vector<headless::StrokeVertex>& out) {
+// lip (which hides the part it overhangs) to a hard edge `reach` past the
+// lip's edge: a wedge, widest where the lip overhangs most, nothing where it
+// does not.
+inline void append_lip_shadow(const SeamEdge& e, std::span<const LipSample> edge, const glm::vec3& down,
+                              const LipStrokeView& view, std::vector<headless::StrokeVertex>& out) {
     constexpr int kBands = 6;
     constexpr float kDepth = 0.6f;
     const glm::vec3 shade = kCloth * glm::vec3(0.36f, 0.30f, 0.46f);
     const auto vertex = [&](float t, float in) -> headless::StrokeVertex {
         const glm::vec2 uv = edge_uv(e.tuck_edge, t, in);
         const glm::vec3 p = evaluate(*e.tuck, uv.x, uv.y).position;
-        // The nearest point of the lip's edge (a polyline), so the band's
+        // The nearest point of the lip's edge (a polyline), so the wedge's
         // edge follows it without steps.
-        glm::vec3 q = edge[0];
-        float q_fade = fade[0], best = std::numeric_limits<float>::infinity();
+        glm::vec3 q = edge[0].edge;
+        float q_reach = edge[0].reach, best = std::numeric_limits<float>::infinity();
         for (std::size_t i = 0; i + 1 < edge.size(); ++i) {
-            const glm::vec3 d = edge[i + 1] - edge[i];
+            const glm::vec3 d = edge[i + 1].edge - edge[i].edge;
             const float len2 = glm::dot(d, d);
-            const float k = len2 > 0.0f ? std::clamp(glm::dot(p - edge[i], d) / len2, 0.0f, 1.0f) : 0.0f;
-            const glm::vec3 c = edge[i] + k * d;
-            if (glm::length(p - c) < best) best = glm::length(p - c), q = c, q_fade = fade[i] + k * (fade[i + 1] - fade[i]);
+            const float k = len2 > 0.0f ? std::clamp(glm::dot(p - edge[i].edge, d) / len2, 0.0f, 1.0f) : 0.0f;
+            const glm::vec3 c = edge[i].edge + k * d;
+            if (glm::length(p - c) < best) {
+                best = glm::length(p - c), q = c, q_reach = edge[i].reach + k * (edge[i + 1].reach - edge[i].reach);
+            }
         }
-        // A hard-edged band, as cel shading draws a cast shadow: 0.35 deep
-        // past the lip where the fold is full, narrowing with it.
         const float below = glm::dot(p - q, down);
-        const float cut = q_fade > 0.0f ? below / (0.35f * q_fade) : 2.0f;
-        return {p + glm::normalize(view.eye - p) * 0.03f, glm::vec4(shade, 0.75f), cut};
+        const float cut = q_reach > 1e-4f ? below / q_reach : 2.0f;
+        return {p + glm::normalize(view.eye - p) * 0.015f, glm::vec4(shade, 0.75f), cut};
     };
     std::array<headless::StrokeVertex, (kLipSteps + 1) * (kBands + 1)> grid;
     for (int i = 0; i <= kLipSteps; ++i) {
@@ -403,10 +499,53 @@ inline void append_lip_shadow(const SeamEdge& e, std::span<const glm::vec3> edge
     }
 }
 
-// Appends the lip's shadow band, then its ink line (triangles), for the
+// The lip sampled along every seam edge: its edge, how much it overhangs
+// the seam along the arm (h), and from those the ink's width and the
+// shadow's reach. The ink tapers to nothing at both ends of what is seen:
+// where the lip stops overhanging (smoothstep(0, 0.6) of h over the largest
+// h, at least 0.12; and of the fold weight and the drive) and where the seam
+// turns away towards the silhouette (smoothstep(-0.05, 0.4) of the ring's
+// outward direction towards the eye), so it never runs past the sleeve's
+// outline. The shadow reaches 0.6 h past the lip, at most 0.25.
+inline std::vector<LipSample> sample_lip(const std::vector<SeamEdge>& edges, const PatchNetwork& net,
+                                         const NetworkFold& fold, const glm::vec3& down, float drive_fade,
+                                         const glm::vec3& eye) {
+    std::vector<LipSample> samples(edges.size() * (kLipSteps + 1));
+    std::vector<glm::vec3> seam(samples.size());
+    glm::vec3 centre(0.0f);
+    for (std::size_t k = 0; k < edges.size(); ++k) {
+        for (int i = 0; i <= kLipSteps; ++i) {
+            const float t = float(i) / kLipSteps;
+            const glm::vec2 uv = edge_uv(edges[k].lip_edge, t, 0.0f);
+            const std::size_t at = k * (kLipSteps + 1) + std::size_t(i);
+            seam[at] = evaluate(*edges[k].lip, uv.x, uv.y).position;
+            samples[at].edge = lip_edge_point(edges[k], t, down);
+            centre += seam[at];
+        }
+    }
+    centre /= float(std::max<std::size_t>(seam.size(), 1));
+    std::vector<float> overhang(samples.size());
+    float largest = 0.12f; // below this the lip is small, and drawn lighter
+    for (std::size_t at = 0; at < samples.size(); ++at) {
+        overhang[at] = std::max(0.0f, glm::dot(samples[at].edge - seam[at], down));
+        largest = std::max(largest, overhang[at]);
+    }
+    for (std::size_t at = 0; at < samples.size(); ++at) {
+        LipSample& s = samples[at];
+        const float h = overhang[at];
+        const float fold_fade = drive_fade * smooth_step(0.1f, 0.6f, seam_weight_at(net, fold, seam[at]));
+        glm::vec3 out = s.edge - centre;
+        out -= glm::dot(out, down) * down;
+        const float facing = glm::length(out) > 1e-6f ? glm::dot(glm::normalize(out), glm::normalize(eye - s.edge)) : 0.0f;
+        s.ink = fold_fade * smooth_step(0.0f, 0.6f, h / largest) * smooth_step(-0.05f, 0.4f, facing);
+        s.reach = fold_fade * std::min(0.6f * h, 0.25f);
+    }
+    return samples;
+}
+
+// Appends the lip's shadow, then its ink line (triangles), for the
 // garment's first seam in `net` this frame; nothing where the fold is not
-// formed: both fade with smoothstep(0.2, 0.6) of the drive and
-// smoothstep(0.1, 0.6) of the fold weight around the arm.
+// formed (the drive's smoothstep(0.2, 0.6)).
 inline void append_lip_strokes(const Garment& g, const PatchNetwork& net, const LipStrokeView& view,
                                std::vector<headless::StrokeVertex>& out) {
     if (g.seams.empty() || g.drives.empty()) return;
@@ -420,22 +559,15 @@ inline void append_lip_strokes(const Garment& g, const PatchNetwork& net, const 
         for (const glm::vec3& q : e.tuck->points) tucks += q;
     }
     const glm::vec3 down = glm::normalize(tucks - lips);
-    std::vector<glm::vec3> lip_edges(edges.size() * (kLipSteps + 1));
-    std::vector<float> fades(lip_edges.size());
-    for (std::size_t k = 0; k < edges.size(); ++k) {
-        for (int i = 0; i <= kLipSteps; ++i) {
-            const float t = float(i) / kLipSteps;
-            const glm::vec2 uv = edge_uv(edges[k].lip_edge, t, 0.0f);
-            const glm::vec3 on_seam = evaluate(*edges[k].lip, uv.x, uv.y).position;
-            lip_edges[k * (kLipSteps + 1) + std::size_t(i)] = lip_edge_point(edges[k], t, down);
-            fades[k * (kLipSteps + 1) + std::size_t(i)] = drive_fade * smooth_step(0.1f, 0.6f, seam_weight_at(net, fold, on_seam));
+    const std::vector<LipSample> samples = sample_lip(edges, net, fold, down, drive_fade, view.eye);
+    const auto edge_of = [&](std::size_t k) { return std::span(samples).subspan(k * (kLipSteps + 1), kLipSteps + 1); };
+    for (std::size_t k = 0; k < edges.size(); ++k) { // the edges where the lip overhangs (about half the ring)
+        const std::span<const LipSample> e = edge_of(k);
+        if (std::any_of(e.begin(), e.end(), [](const LipSample& q) { return q.reach > 1e-4f; })) {
+            append_lip_shadow(edges[k], e, down, view, out);
         }
     }
-    const auto span_of = [&](auto& v, std::size_t k) { return std::span(v).subspan(k * (kLipSteps + 1), kLipSteps + 1); };
-    for (std::size_t k = 0; k < edges.size(); ++k) {
-        append_lip_shadow(edges[k], span_of(lip_edges, k), span_of(fades, k), down, view, out);
-    }
-    for (std::size_t k = 0; k < edges.size(); ++k) append_lip_ink(span_of(lip_edges, k), span_of(fades, k), view, out);
+    for (std::size_t k = 0; k < edges.size(); ++k) append_lip_ink(edge_of(k), view, out);
 }
 
 } // namespace shoulder

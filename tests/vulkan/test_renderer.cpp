@@ -10,6 +10,7 @@
 #include "capture.h"
 #include "mesh_renderer.h"
 #include "render_target.h"
+#include "shapes.h"
 #include "vulkan_fixture.h"
 
 using namespace gregfold;
@@ -982,3 +983,36 @@ TEST_F(PipelineState, DenseWireframeFadesIntoTheSurface) {
 }
 
 } // namespace pipeline_state
+
+// The host's surfaces of revolution (host/shapes.h), which the shoulder
+// sample draws its torso and the bridges between its shoulders with: their
+// normals must point away from the axis (the body pipeline culls back
+// faces and shades by them), and a tapered capsule's profile must lie on
+// its two spheres and close at both poles.
+TEST(HostShapes, LatheNormalsAreUnitAndPointAwayFromItsAxis) {
+    const glm::vec3 base(1.0f, -2.0f, 0.5f), axis = glm::normalize(glm::vec3(1.0f, 0.2f, 0.0f));
+    const headless::MeshData m = headless::make_lathe(base, axis, headless::tapered_capsule_profile(1.8f, 0.6f, 1.05f, 6), 24);
+    ASSERT_FALSE(m.vertices.empty());
+    for (const headless::MeshVertex& v : m.vertices) {
+        EXPECT_NEAR(glm::length(v.normal), 1.0f, 1e-4f);
+        const glm::vec3 rel = v.position - base;
+        const glm::vec3 radial = rel - glm::dot(rel, axis) * axis;
+        if (glm::length(radial) > 1e-3f) {
+            EXPECT_GT(glm::dot(v.normal, radial), 0.0f);
+        }
+    }
+}
+
+TEST(HostShapes, TaperedCapsuleProfileLiesOnItsSpheresAndClosesAtBothEnds) {
+    const float length = 1.8f, r0 = 0.6f, r1 = 1.05f;
+    const std::vector<glm::vec2> p = headless::tapered_capsule_profile(length, r0, r1, 8);
+    ASSERT_GE(p.size(), 4u);
+    EXPECT_NEAR(p.front().y, 0.0f, 1e-5f);
+    EXPECT_NEAR(p.back().y, 0.0f, 1e-5f);
+    EXPECT_NEAR(p.front().x, -r0, 1e-5f);
+    EXPECT_NEAR(p.back().x, length + r1, 1e-5f);
+    for (const glm::vec2& q : p) {
+        const float on0 = std::abs(glm::length(q) - r0), on1 = std::abs(glm::length(q - glm::vec2(length, 0.0f)) - r1);
+        EXPECT_LT(std::min(on0, on1), 1e-4f) << "(" << q.x << ", " << q.y << ")";
+    }
+}
