@@ -71,6 +71,32 @@ TEST(Allocations, GarmentUpdateAllocatesNothingPerFrame) {
     }
 }
 
+TEST(Allocations, GarmentUpdateOnAJobSystemAllocatesNothing) {
+    // 40 x 24 patches: several chunks of patches, groups and edges.
+    SleeveDesc d;
+    d.length *= 24.0f / float(d.along);
+    d.around = 40;
+    d.along = 24;
+    BodyConstraintDesc body;
+    body.capsules.push_back({1, {0.0f, 0.0f, 0.0f}, {0.0f, -4.4f * 8.0f, 0.0f}, 0.72f});
+    body.capsules.push_back({0, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, 0.8f});
+    Garment g = garment_from_sleeve(make_sleeve(d).value(), body).value();
+    test::TestPool pool(2);
+    g.plan.parallel_for = pool.parallel_for();
+    ArmPose pose;
+    pose.angle = 0.3f;
+    ASSERT_TRUE(update_garment(g, sleeve_joint_matrices(pose))); // not counted
+    const int runs_before = pool.runs.load();
+    const std::size_t before = g_allocations.load();
+    for (int f = 0; f < 20; ++f) {
+        pose.angle = 3.0f * float(f) / 20.0f;
+        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(pose);
+        ASSERT_TRUE(update_garment(g, joints).ok());
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0u) << "heap allocations in 20 frames";
+    EXPECT_GT(pool.runs.load(), runs_before) << "the frames went through the job system";
+}
+
 TEST(Allocations, SleeveUpdateOnAJobSystemAllocatesNothing) {
     // 40 x 40 patches: enough that connect_all's vertices and edges and the
     // area step are handed to the job system in chunks.

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -115,4 +116,58 @@ TEST(Body, BadCapsulesAreErrorsNamingTheCapsule) {
     s = pose_capsules(body, joints, posed);
     ASSERT_FALSE(s);
     EXPECT_NE(s.error().message.find("capsule 1 names joint 3"), std::string::npos) << s.error().message;
+}
+
+namespace {
+
+// Points around and inside an arm capsule and a sphere: beside the segment,
+// past its ends, on its axis, exactly at the clearance, far away.
+std::vector<glm::vec3> probe_points() {
+    std::vector<glm::vec3> p;
+    for (int i = 0; i < 157; ++i) {
+        const float a = 0.37f * float(i), r = 0.05f * float(i % 31);
+        p.push_back({r * std::cos(a), 0.3f - 0.04f * float(i), r * std::sin(a)});
+    }
+    p.push_back({0.0f, -2.0f, 0.0f});   // on the axis
+    p.push_back({0.74f, -1.0f, 0.0f});  // at radius + clearance
+    p.push_back({50.0f, 3.0f, -7.0f});  // far
+    return p;
+}
+
+std::vector<PosedCapsule> arm_and_ball() {
+    return {{{0.0f, 0.0f, 0.0f}, {0.0f, -4.4f, 0.0f}, 0.72f}, {{0.1f, 0.2f, 0.0f}, {0.1f, 0.2f, 0.0f}, 0.8f}};
+}
+
+} // namespace
+
+TEST(Body, SignedDistancesAreBitwiseSignedDistance) {
+    const std::vector<glm::vec3> points = probe_points();
+    std::vector<float> out(points.size());
+    for (const PosedCapsule& c : arm_and_ball()) {
+        signed_distances(c, points, out);
+        for (std::size_t i = 0; i < points.size(); ++i) {
+            const float one = signed_distance(c, points[i]);
+            EXPECT_EQ(std::memcmp(&out[i], &one, sizeof(float)), 0) << "point " << i << ": " << out[i] << " vs " << one;
+        }
+    }
+}
+
+TEST(Body, PushOutPointsIsBitwisePushOut) {
+    const std::vector<glm::vec3> points = probe_points();
+    const std::vector<PosedCapsule> body = arm_and_ball();
+    std::vector<float> margins(points.size() * body.size());
+    for (std::size_t i = 0; i < margins.size(); ++i) margins[i] = 0.01f * float(i % 5);
+    for (bool with_margins : {false, true}) {
+        std::vector<glm::vec3> pushed = points;
+        push_out_points(body, 0.02f, with_margins ? std::span<const float>(margins) : std::span<const float>(), pushed);
+        int moved = 0;
+        for (std::size_t i = 0; i < points.size(); ++i) {
+            const std::span<const float> m =
+                with_margins ? std::span<const float>(margins).subspan(i * body.size(), body.size()) : std::span<const float>();
+            const glm::vec3 one = push_out(body, points[i], 0.02f, m);
+            EXPECT_EQ(std::memcmp(&pushed[i], &one, sizeof(glm::vec3)), 0) << "point " << i;
+            moved += one != points[i] ? 1 : 0;
+        }
+        EXPECT_GT(moved, 20) << "points inside were pushed";
+    }
 }

@@ -18,6 +18,7 @@
 #include <gregfold/measure.h>
 
 #include "geometry_util.h"
+#include "test_pool.h"
 
 using namespace gregfold;
 
@@ -279,6 +280,136 @@ TEST(Garment, ReportsItsFiguresEachFrame) {
                 "%d surface re-runs\n",
                 r.max_g1_error_degrees, r.area_drift_percent, r.held_area_drift_percent, r.min_point_clearance,
                 r.min_surface_clearance, r.area_evaluations, r.surface_iterations);
+}
+
+namespace {
+
+// A 40 x 16 sleeve on the arm and shoulder: enough patches that the
+// per-patch steps are cut into several chunks (512 patches a chunk).
+Garment long_sleeve_garment(SkinMethod method = SkinMethod::dual_quaternion) {
+    SleeveDesc d;
+    d.length *= 16.0f / float(d.along);
+    d.around = 40;
+    d.along = 16;
+    BodyConstraintDesc body;
+    body.capsules.push_back({1, {0.0f, 0.0f, 0.0f}, {0.0f, -4.4f * 4.0f, 0.0f}, kArmRadius});
+    body.capsules.push_back({0, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, 0.8f});
+    return garment_from_sleeve(make_sleeve(d).value(), body, method).value();
+}
+
+bool same_bits(const GarmentFrame& a, const GarmentFrame& b) {
+    const double x[] = {a.max_g1_error_degrees, a.area_drift_percent, a.held_area_drift_percent, a.min_point_clearance,
+                        a.min_surface_clearance, a.slide};
+    const double y[] = {b.max_g1_error_degrees, b.area_drift_percent, b.held_area_drift_percent, b.min_point_clearance,
+                        b.min_surface_clearance, b.slide};
+    return std::memcmp(x, y, sizeof(x)) == 0 && a.area_evaluations == b.area_evaluations &&
+           a.surface_iterations == b.surface_iterations;
+}
+
+} // namespace
+
+TEST(Garment, OnAJobSystemEveryFrameIsBitwiseTheOneThreadFrame) {
+    for (SkinMethod method : {SkinMethod::dual_quaternion, SkinMethod::linear_blend}) {
+        Garment one = long_sleeve_garment(method), two = long_sleeve_garment(method);
+        ASSERT_GT(two.rest.patches.size(), 512u) << "more than one chunk";
+        test::TestPool pool(1);
+        two.plan.parallel_for = pool.parallel_for();
+        int trials = 0;
+        for (double deg : motion()) {
+            const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(deg));
+            Result<GarmentFrame> a = update_garment(one, joints), b = update_garment(two, joints);
+            ASSERT_TRUE(a && b);
+            EXPECT_TRUE(same_bits(a.value(), b.value())) << "at " << deg << " deg";
+            ASSERT_EQ(std::memcmp(one.network.patches.data(), two.network.patches.data(), one.network.patches.size() * sizeof(Patch)), 0)
+                << "control points at " << deg << " deg";
+            trials += a.value().area_evaluations;
+        }
+        EXPECT_GT(pool.runs.load(), 0) << "the job system was used";
+        EXPECT_GT(trials, int(motion().size())) << "the area step ran trials past the first";
+    }
+}
+
+TEST(Garment, RegionTrialsGiveTheFramesOfWholeTrials) {
+    // The area step's trials run on the held patches' region (TrialRegion),
+    // the last again on everything. With the region emptied every trial is
+    // a whole one: the frames must not change by a bit.
+    Garment region = long_sleeve_garment(), whole = long_sleeve_garment();
+    ASSERT_LT(region.region.patches.size(), region.rest.patches.size() / 2) << "the region is a small part of the garment";
+    whole.region = TrialRegion{};
+    int region_trials = 0, trials = 0;
+    for (double deg : motion()) {
+        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(deg));
+        Result<GarmentFrame> a = update_garment(region, joints), b = update_garment(whole, joints);
+        ASSERT_TRUE(a && b);
+        EXPECT_TRUE(same_bits(a.value(), b.value())) << "at " << deg << " deg";
+        ASSERT_EQ(std::memcmp(region.network.patches.data(), whole.network.patches.data(),
+                              region.network.patches.size() * sizeof(Patch)),
+                  0)
+            << "control points at " << deg << " deg";
+        EXPECT_EQ(b.value().region_trials, 0);
+        region_trials += a.value().region_trials;
+        trials += a.value().area_evaluations;
+    }
+    EXPECT_EQ(region_trials, trials) << "every trial ran on the region (none fell back to a whole one)";
+}
+
+TEST(Garment, RegionTrialsOnABuiltGarmentGiveItsFramesOfWholeTrials) {
+    // The same on a garment from a triangle mesh (its seam and groups found
+    // from the build, not the sleeve's lattice), linear-blend skinned.
+    GarmentFromBuildDesc d;
+    d.body = arm_and_shoulder();
+    d.skin_method = SkinMethod::linear_blend;
+    const GarmentBuild built = build_garment(tube_mesh(12, 13)).value();
+    Garment region = garment_from_build(built, d).value(), whole = garment_from_build(built, d).value();
+    ASSERT_LT(region.region.patches.size(), region.rest.patches.size());
+    whole.region = TrialRegion{};
+    int region_trials = 0;
+    for (double deg : motion()) {
+        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(deg));
+        Result<GarmentFrame> a = update_garment(region, joints), b = update_garment(whole, joints);
+        ASSERT_TRUE(a && b);
+        EXPECT_TRUE(same_bits(a.value(), b.value())) << "at " << deg << " deg";
+        ASSERT_EQ(std::memcmp(region.network.patches.data(), whole.network.patches.data(),
+                              region.network.patches.size() * sizeof(Patch)),
+                  0)
+            << "control points at " << deg << " deg";
+        region_trials += a.value().region_trials;
+    }
+    EXPECT_GT(region_trials, 0);
+}
+
+TEST(Garment, G1FigureIsTheLargestEdgesErrorExactly) {
+    // The figure skips the atan2 of samples surely below the running
+    // maximum: it must still be the maximum of g1_error_degrees, to the bit.
+    Garment g = long_sleeve_garment();
+    for (double deg : {40.0, 120.0, 175.0}) {
+        Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(deg)));
+        ASSERT_TRUE(f);
+        double worst = 0.0;
+        for (const SharedEdge& e : g.network.edges) {
+            worst = std::max(worst, g1_error_degrees(g.network.patches[e.a], e.ea, g.network.patches[e.b], e.eb, e.reversed, 3).value());
+        }
+        EXPECT_GT(worst, 0.0);
+        EXPECT_EQ(f.value().max_g1_error_degrees, worst) << "at " << deg << " deg";
+    }
+}
+
+TEST(Garment, FiguresTurnedOffAreNaNAndTheFrameIsTheSame) {
+    Garment all = sleeve_garment(), bare = sleeve_garment();
+    GarmentUpdateOptions off;
+    off.g1_samples = 0;
+    off.measure_area = false;
+    off.measure_point_clearance = false;
+    const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(150));
+    Result<GarmentFrame> a = update_garment(all, joints), b = update_garment(bare, joints, off);
+    ASSERT_TRUE(a && b);
+    EXPECT_TRUE(std::isnan(b.value().area_drift_percent));
+    EXPECT_TRUE(std::isnan(b.value().min_point_clearance));
+    EXPECT_EQ(b.value().max_g1_error_degrees, 0.0);
+    EXPECT_FALSE(std::isnan(a.value().area_drift_percent));
+    EXPECT_EQ(a.value().min_surface_clearance, b.value().min_surface_clearance) << "the surface check is not a figure";
+    EXPECT_EQ(a.value().slide, b.value().slide);
+    EXPECT_EQ(std::memcmp(all.network.patches.data(), bare.network.patches.data(), all.network.patches.size() * sizeof(Patch)), 0);
 }
 
 TEST(Garment, JointIndexPastTheMatricesIsAnErrorNamingIt) {

@@ -37,6 +37,13 @@ set_target_properties(gregfold_core PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   VERSION ${PROJECT_VERSION})
 target_compile_features(gregfold_core PUBLIC cxx_std_20)
+# No interposition of the library's own functions (it relies on none): GCC
+# then inlines them within their file even when built as PIC, as
+# signed_distance into push_out (measured: closest_point_on_axis was 5% of
+# the garment frame as a call).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU")
+  target_compile_options(gregfold_core PRIVATE -fno-semantic-interposition)
+endif()
 target_include_directories(gregfold_core PRIVATE src)
 target_link_libraries(gregfold_core
   PUBLIC glm::glm
@@ -53,6 +60,7 @@ target_link_libraries(gregfold_core
 # match, does not contract either, whatever -march a build adds.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(src/connect_kernels.cpp src/measure.cpp src/sleeve_kernels.cpp
+    src/body.cpp src/garment_area.cpp src/garment_update.cpp src/skinning.cpp src/dual_quaternion_skinning.cpp
     PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
   set_source_files_properties(src/connect.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 endif()

@@ -9,7 +9,9 @@
 // ParallelFor). The garment runtime's full path (update_garment: skin,
 // fold, body constraint, area step, connect_all, surface check, the frame's
 // figures) runs on the same 10,000-patch sleeve as a Garment, on an arm
-// capsule along the whole sleeve and a shoulder sphere, on one thread and two.
+// capsule along the whole sleeve and a shoulder sphere, on one thread and two,
+// with its figures and without them (GarmentUpdateOptions); its rows time a
+// cycle of 8 frames over the raise (the summary divides by 8).
 //
 // One-thread rows report CPU time per frame; two-thread rows report wall
 // time (the CPU time of the calling thread alone would hide the helper's).
@@ -335,11 +337,16 @@ private:
             v = next_.load(std::memory_order_acquire);
         }
     }
+    // Polls of the job counter before sleeping: about 0.1 ms here, longer
+    // than the garment frame's serial stretches (the area step's region
+    // trials), so the helper is awake for the next loop instead of paying a
+    // wake-up (tens of us, more on a loaded VM) at each.
+    static constexpr int kSpins = 200000;
     void work_loop() {
         std::uint64_t seen = 0;
         while (!stop_.load()) {
             std::uint64_t job = job_.load(std::memory_order_acquire);
-            for (int spin = 0; job == seen && spin < 4000; ++spin) job = job_.load(std::memory_order_acquire);
+            for (int spin = 0; job == seen && spin < kSpins; ++spin) job = job_.load(std::memory_order_acquire);
             if (job == seen) {
                 sleepers_.fetch_add(1);
                 job_.wait(seen);
@@ -433,25 +440,43 @@ Garment garment_10k() {
     return garment_from_sleeve(make_sleeve(d).value(), body).value();
 }
 
-void garment_path(benchmark::State& state, int threads) {
+// One iteration is kGarmentCycle frames, the raise from 0 to 180 degrees
+// and back in steps of 0.7 rad of pose_of_frame's phase (the poses
+// run_frames checks): the frames' costs differ (1 to 12 area trials), so a
+// fixed cycle keeps the mix the same whatever the iteration count.
+constexpr int kGarmentCycle = 8;
+
+void garment_path(benchmark::State& state, int threads, const GarmentUpdateOptions& options = {}) {
     Garment g = garment_10k();
     SpinPool pool(threads - 1);
     if (threads > 1) g.plan.parallel_for = pool.parallel_for();
     std::vector<Patch> upload(g.network.patches.size());
-    int f = 0;
     double evaluations = 0.0;
     for (auto _ : state) {
-        double drive = 0.0;
-        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(pose_of_frame(f++, drive));
-        Result<GarmentFrame> u = update_garment(g, joints);
-        if (!u) state.SkipWithError(u.error().message.c_str());
-        evaluations += u ? double(u.value().area_evaluations) : 0.0;
-        std::memcpy(upload.data(), g.network.patches.data(), upload.size() * sizeof(Patch));
-        benchmark::DoNotOptimize(upload.data());
-        benchmark::ClobberMemory();
+        for (int f = 0; f < kGarmentCycle; ++f) {
+            double drive = 0.0;
+            const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(pose_of_frame(7 * f, drive));
+            Result<GarmentFrame> u = update_garment(g, joints, options);
+            if (!u) state.SkipWithError(u.error().message.c_str());
+            evaluations += u ? double(u.value().area_evaluations) : 0.0;
+            std::memcpy(upload.data(), g.network.patches.data(), upload.size() * sizeof(Patch));
+            benchmark::DoNotOptimize(upload.data());
+            benchmark::ClobberMemory();
+        }
     }
     state.counters["patches"] = double(upload.size());
-    state.counters["area_trials"] = evaluations / double(std::max<benchmark::IterationCount>(state.iterations(), 1));
+    state.counters["area_trials"] =
+        evaluations / double(kGarmentCycle * std::max<benchmark::IterationCount>(state.iterations(), 1));
+}
+
+// The frame without its figures (GarmentUpdateOptions): no G1 measure, no
+// whole-garment area, no point clearance.
+GarmentUpdateOptions without_figures() {
+    GarmentUpdateOptions o;
+    o.g1_samples = 0;
+    o.measure_area = false;
+    o.measure_point_clearance = false;
+    return o;
 }
 
 void BM_SampleFrame_Today(benchmark::State& s) { frame_path(s, Path::today, 1, 8, 3); }
@@ -461,6 +486,8 @@ void BM_Frame_Library_1Thread(benchmark::State& s) { frame_path(s, Path::library
 void BM_Frame_Library_2Threads(benchmark::State& s) { frame_path(s, Path::library, 2); }
 void BM_Garment_1Thread(benchmark::State& s) { garment_path(s, 1); }
 void BM_Garment_2Threads(benchmark::State& s) { garment_path(s, 2); }
+void BM_GarmentNoFigures_1Thread(benchmark::State& s) { garment_path(s, 1, without_figures()); }
+void BM_GarmentNoFigures_2Threads(benchmark::State& s) { garment_path(s, 2, without_figures()); }
 void BM_ConnectAll_Today(benchmark::State& s) { connect_path(s, Path::today, 1); }
 void BM_ConnectAll_Library_1Thread(benchmark::State& s) { connect_path(s, Path::library, 1); }
 void BM_ConnectAll_Library_2Threads(benchmark::State& s) { connect_path(s, Path::library, 2); }
@@ -471,6 +498,8 @@ BENCHMARK(BM_Frame_Library_1Thread)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Frame_Library_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_Garment_1Thread)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Garment_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_GarmentNoFigures_1Thread)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GarmentNoFigures_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_ConnectAll_Today)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ConnectAll_Library_1Thread)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ConnectAll_Library_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
@@ -546,10 +575,15 @@ void print_summary(TimeReporter& rep) {
                     std::strcmp(what, "Frame") == 0 ? "whole frame" : "connect_all", today_cpu, one_cpu,
                     today_cpu / one_cpu, one_wall, two_wall, one_wall / two_wall);
     }
-    std::printf("  garment runtime (update_garment, 10,000 patches, arm capsule and shoulder sphere): 1 thread %8.1f us CPU, "
-                "%8.1f us wall | 2 threads %8.1f us wall (%.2fx the 1-thread wall)\n",
-                cpu("BM_Garment_1Thread"), wall("BM_Garment_1Thread"), wall("BM_Garment_2Threads"),
-                wall("BM_Garment_1Thread") / wall("BM_Garment_2Threads"));
+    for (const char* what : {"Garment", "GarmentNoFigures"}) {
+        const std::string b = std::string("BM_") + what;
+        const double one_cpu = cpu((b + "_1Thread").c_str()) / kGarmentCycle, one_wall = wall((b + "_1Thread").c_str()) / kGarmentCycle;
+        const double two_wall = wall((b + "_2Threads").c_str()) / kGarmentCycle;
+        std::printf("  garment runtime (update_garment, 10,000 patches, arm capsule and shoulder sphere%s), a frame: "
+                    "1 thread %8.1f us CPU, %8.1f us wall | 2 threads %8.1f us wall (%.2fx the 1-thread wall)\n",
+                    std::strcmp(what, "Garment") == 0 ? ", with its figures" : ", figures off", one_cpu, one_wall, two_wall,
+                    one_wall / two_wall);
+    }
     std::printf("  the sample's sleeve (24 patches): today %.1f us CPU | library, 1 thread %.1f us CPU (%.2fx)\n",
                 cpu("BM_SampleFrame_Today"), cpu("BM_SampleFrame_Library_1Thread"),
                 cpu("BM_SampleFrame_Today") / cpu("BM_SampleFrame_Library_1Thread"));

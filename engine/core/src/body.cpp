@@ -6,6 +6,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "isa_clones.h"
+
 namespace gregfold {
 namespace {
 
@@ -69,6 +71,39 @@ glm::vec3 closest_point_on_axis(const PosedCapsule& c, const glm::vec3& p) {
 
 float signed_distance(const PosedCapsule& c, const glm::vec3& p) { return glm::length(p - closest_point_on_axis(c, p)) - c.radius; }
 
+namespace {
+
+// signed_distance's operations, in its order, on n points: the loop
+// vectorises (three points' coordinates de-interleaved a vector at a time),
+// and with this file's -ffp-contract=off every clone rounds as the scalar
+// function does.
+GREGFOLD_ISA_CLONES
+void signed_distances_kernel(const PosedCapsule& c, const glm::vec3* p, std::size_t n, float* out) {
+    const float ax = c.a.x, ay = c.a.y, az = c.a.z, r = c.radius;
+    const float abx = c.b.x - ax, aby = c.b.y - ay, abz = c.b.z - az;
+    const float len2 = abx * abx + aby * aby + abz * abz;
+    if (!(len2 > 0.0f)) { // a sphere: closest_point_on_axis is a
+        for (std::size_t i = 0; i < n; ++i) {
+            const float dx = p[i].x - ax, dy = p[i].y - ay, dz = p[i].z - az;
+            out[i] = std::sqrt(dx * dx + dy * dy + dz * dz) - r;
+        }
+        return;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        const float dx = p[i].x - ax, dy = p[i].y - ay, dz = p[i].z - az;
+        float t = (dx * abx + dy * aby + dz * abz) / len2;
+        t = t < 0.0f ? 0.0f : (1.0f < t ? 1.0f : t); // std::clamp's order
+        const float ex = p[i].x - (ax + t * abx), ey = p[i].y - (ay + t * aby), ez = p[i].z - (az + t * abz);
+        out[i] = std::sqrt(ex * ex + ey * ey + ez * ez) - r;
+    }
+}
+
+} // namespace
+
+void signed_distances(const PosedCapsule& c, std::span<const glm::vec3> points, std::span<float> out) {
+    signed_distances_kernel(c, points.data(), std::min(points.size(), out.size()), out.data());
+}
+
 BodyDistance signed_distance(std::span<const PosedCapsule> body, const glm::vec3& p) {
     BodyDistance best;
     for (std::size_t i = 0; i < body.size(); ++i) {
@@ -95,6 +130,78 @@ glm::vec3 push_out(std::span<const PosedCapsule> body, const glm::vec3& p, float
         if (!moved) break;
     }
     return q;
+}
+
+namespace {
+
+constexpr std::size_t kPushBlock = 64;
+
+// push_out's two sweeps on up to kPushBlock points held as coordinates
+// (x, y, z), each capsule's test and move as a select over the block: the
+// same operations in the same order, so the same bits with every clone
+// (this file does not contract). A sweep that moves nothing leaves the
+// next one nothing to move, so running both (push_out stops) changes nothing.
+GREGFOLD_ISA_CLONES
+void push_block(const PosedCapsule* body, std::size_t capsules, const glm::vec3* normals, float clearance, const float* margins,
+                float* x, float* y, float* z, std::size_t n) {
+    float holds[16][kPushBlock]; // per capsule: radius + clearance + margin, as push_out adds them
+    for (std::size_t i = 0; i < capsules; ++i) {
+        const float base = body[i].radius + clearance;
+        for (std::size_t j = 0; j < n; ++j) holds[i][j] = base + (margins != nullptr ? margins[j * capsules + i] : 0.0f);
+    }
+    for (int sweep = 0; sweep < 2; ++sweep) {
+        for (std::size_t i = 0; i < capsules; ++i) {
+            const PosedCapsule& c = body[i];
+            const float ax = c.a.x, ay = c.a.y, az = c.a.z;
+            const float abx = c.b.x - ax, aby = c.b.y - ay, abz = c.b.z - az;
+            const float len2 = abx * abx + aby * aby + abz * abz;
+            const bool segment = len2 > 0.0f;
+            const float nx = normals[i].x, ny = normals[i].y, nz = normals[i].z;
+            const float* hold_of = holds[i];
+            for (std::size_t j = 0; j < n; ++j) {
+                const float dx = x[j] - ax, dy = y[j] - ay, dz = z[j] - az;
+                float t = (dx * abx + dy * aby + dz * abz) / len2;
+                t = t < 0.0f ? 0.0f : (1.0f < t ? 1.0f : t);
+                const float cx = segment ? ax + t * abx : ax, cy = segment ? ay + t * aby : ay, cz = segment ? az + t * abz : az;
+                const float ox = x[j] - cx, oy = y[j] - cy, oz = z[j] - cz;
+                const float d = std::sqrt(ox * ox + oy * oy + oz * oz);
+                const float hold = hold_of[j];
+                const bool along = d > 1e-12f * hold;
+                const float ux = along ? ox / d : nx, uy = along ? oy / d : ny, uz = along ? oz / d : nz;
+                const bool inside = !(d >= hold);
+                x[j] = inside ? cx + hold * ux : x[j];
+                y[j] = inside ? cy + hold * uy : y[j];
+                z[j] = inside ? cz + hold * uz : z[j];
+            }
+        }
+    }
+}
+
+} // namespace
+
+void push_out_points(std::span<const PosedCapsule> body, float clearance, std::span<const float> margins,
+                     std::span<glm::vec3> points) {
+    glm::vec3 normals[16];
+    const std::size_t capsules = body.size();
+    if (capsules == 0) return;
+    if (capsules > 16) { // the block kernel keeps the capsules' normals on the stack
+        for (std::size_t j = 0; j < points.size(); ++j) {
+            points[j] = push_out(body, points[j], clearance, margins.empty() ? margins : margins.subspan(j * capsules, capsules));
+        }
+        return;
+    }
+    for (std::size_t i = 0; i < capsules; ++i) normals[i] = any_normal(body[i]);
+    float x[kPushBlock], y[kPushBlock], z[kPushBlock];
+    for (std::size_t first = 0; first < points.size(); first += kPushBlock) {
+        const std::size_t n = std::min(kPushBlock, points.size() - first);
+        for (std::size_t j = 0; j < n; ++j) {
+            x[j] = points[first + j].x;
+            y[j] = points[first + j].y;
+            z[j] = points[first + j].z;
+        }
+        push_block(body.data(), capsules, normals, clearance, margins.empty() ? nullptr : margins.data() + first * capsules, x, y, z, n);
+        for (std::size_t j = 0; j < n; ++j) points[first + j] = glm::vec3(x[j], y[j], z[j]);
+    }
 }
 
 Result<SurfaceSampler> make_surface_sampler(std::size_t patch_count, int n) {

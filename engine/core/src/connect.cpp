@@ -9,6 +9,8 @@
 
 #include "gregfold/evaluate.h"
 
+#include "connect_kernels.h"
+
 namespace gregfold {
 namespace {
 
@@ -167,11 +169,16 @@ Result<G1Connection> connect_g1(Patch& a, Edge edge_a, Patch& b, Edge edge_b, bo
     return out;
 }
 
-Result<double> g1_error_degrees(const Patch& a, Edge edge_a, const Patch& b, Edge edge_b, bool reversed,
-                                int samples) {
+namespace detail {
+
+Result<double> g1_worst_radians(const Patch& a, Edge edge_a, const Patch& b, Edge edge_b, bool reversed, int samples,
+                                double floor, double tan_floor) {
     samples = std::max(samples, 2);
     const double sign = consistent_orientation(edge_a, edge_b, reversed) ? 1.0 : -1.0;
-    double worst = 0.0;
+    double worst = floor;
+    // atan2 is within an ulp or two, far inside this margin: a sample whose
+    // tangent is this far below tan_floor is below floor.
+    const double skip_below = tan_floor * (1.0 - 1e-9);
     for (int i = 0; i < samples; ++i) {
         const float t = float(i) / float(samples - 1);
         const dvec3 na = edge_normal(a, edge_a, t);
@@ -181,11 +188,21 @@ Result<double> g1_error_degrees(const Patch& a, Edge edge_a, const Patch& b, Edg
                                                     " on " + edge_name("a's", edge_a) + " / " +
                                                     edge_name("b's", edge_b)};
         }
+        const double across = glm::length(glm::cross(na, nb)), along = glm::dot(na, nb);
+        if (along > 0.0 && across <= skip_below * along) continue;
         // atan2 keeps small angles accurate where acos of a dot product would not.
-        const double angle = std::atan2(glm::length(glm::cross(na, nb)), glm::dot(na, nb));
-        worst = std::max(worst, angle);
+        worst = std::max(worst, std::atan2(across, along));
     }
-    return worst * 180.0 / std::numbers::pi;
+    return worst;
+}
+
+} // namespace detail
+
+Result<double> g1_error_degrees(const Patch& a, Edge edge_a, const Patch& b, Edge edge_b, bool reversed,
+                                int samples) {
+    Result<double> worst = detail::g1_worst_radians(a, edge_a, b, edge_b, reversed, samples, 0.0, 0.0);
+    if (!worst) return worst.error();
+    return worst.value() * 180.0 / std::numbers::pi;
 }
 
 } // namespace gregfold

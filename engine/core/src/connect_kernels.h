@@ -50,6 +50,13 @@ struct EdgeRunResult {
 EdgeRunResult connect_edges(Patch* patches, std::size_t patch_count, const SharedEdge* edges, const std::uint32_t* order,
                             std::size_t count);
 
+// g1_error_degrees' largest angle in radians, at least `floor`: samples
+// whose angle is surely below floor (tan_floor = tan(floor)) skip their
+// atan2, so a running maximum over many edges costs few. floor = 0 gives
+// g1_error_degrees' angle exactly. The same errors.
+Result<double> g1_worst_radians(const Patch& a, Edge edge_a, const Patch& b, Edge edge_b, bool reversed, int samples,
+                                double floor, double tan_floor);
+
 // For tests: run the copies for instruction sets up to `highest` (1
 // baseline, 3 x86-64-v3, 4 x86-64-v4, as far as the CPU has them; 4 is the
 // default), and return the one now in use. Every copy gives the same bits.

@@ -7,6 +7,9 @@
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
+#include "isa_clones.h"
+#include "skinning_detail.h"
+
 namespace gregfold {
 namespace {
 
@@ -91,6 +94,88 @@ bool same_skin(const PointSkin& a, const PointSkin& b) { return std::memcmp(&a, 
 
 glm::vec3 transform_point(const DualQuaternion& q, const glm::vec3& p) { return q.real * p + translation_of(q); }
 
+namespace detail {
+namespace {
+
+// One patch's points, each by its own rotation (quaternion x, y, z, w) and
+// translation, as glm's quaternion times vector (v + 2 (w uv + uuv), uv = q x
+// v, uuv = q x uv) plus t: the same operations in the same order, a point a
+// lane (this file does not contract, so every clone gives the same bits).
+struct PatchMotion {
+    float qx[kPatchPoints], qy[kPatchPoints], qz[kPatchPoints], qw[kPatchPoints];
+    float tx[kPatchPoints], ty[kPatchPoints], tz[kPatchPoints];
+    float px[kPatchPoints], py[kPatchPoints], pz[kPatchPoints];
+};
+
+GREGFOLD_ISA_CLONES
+void move_points(PatchMotion& m) {
+    for (int k = 0; k < kPatchPoints; ++k) {
+        const float qx = m.qx[k], qy = m.qy[k], qz = m.qz[k], qw = m.qw[k];
+        const float vx = m.px[k], vy = m.py[k], vz = m.pz[k];
+        const float ux = qy * vz - vy * qz, uy = qz * vx - vz * qx, uz = qx * vy - vx * qy;
+        const float wx = qy * uz - uy * qz, wy = qz * ux - uz * qx, wz = qx * uy - ux * qy;
+        m.px[k] = (vx + (ux * qw + wx) * 2.0f) + m.tx[k];
+        m.py[k] = (vy + (uy * qw + wy) * 2.0f) + m.ty[k];
+        m.pz[k] = (vz + (uz * qw + wz) * 2.0f) + m.tz[k];
+    }
+}
+
+} // namespace
+
+void skin_patches_dual_quaternion(const Patch* rest, const PointSkin* skin, std::span<const DualQuaternion> joints, Patch* out,
+                                  std::size_t first, std::size_t last) {
+    // Runs of points with bitwise the same skin (a patch's row of points on
+    // one ring, say) share one blend and its translation: the same
+    // operations on the same inputs, so the same bits as blending each.
+    DualQuaternion q;
+    glm::vec3 t(0.0f);
+    const PointSkin* previous = nullptr;
+    PatchMotion m;
+    for (std::size_t p = first; p < last; ++p) {
+        for (int k = 0; k < kPatchPoints; ++k) {
+            const std::size_t i = p * kPatchPoints + std::size_t(k);
+            if (previous == nullptr || !same_skin(*previous, skin[i])) {
+                q = blend(skin[i], joints);
+                t = translation_of(q);
+                previous = &skin[i];
+            }
+            m.qx[k] = q.real.x, m.qy[k] = q.real.y, m.qz[k] = q.real.z, m.qw[k] = q.real.w;
+            m.tx[k] = t.x, m.ty[k] = t.y, m.tz[k] = t.z;
+            const glm::vec3& r = rest[p].points[std::size_t(k)];
+            m.px[k] = r.x, m.py[k] = r.y, m.pz[k] = r.z;
+        }
+        move_points(m);
+        for (int k = 0; k < kPatchPoints; ++k) out[p].points[std::size_t(k)] = glm::vec3(m.px[k], m.py[k], m.pz[k]);
+    }
+}
+
+void blend_skins(std::span<const PointSkin> skins, std::span<const DualQuaternion> joints, DualQuaternion* motion,
+                 glm::vec3* translation) {
+    for (std::size_t c = 0; c < skins.size(); ++c) {
+        motion[c] = blend(skins[c], joints);
+        translation[c] = translation_of(motion[c]);
+    }
+}
+
+void skin_patches_by_class(const Patch* rest, const std::uint32_t* point_class, const DualQuaternion* motion,
+                           const glm::vec3* translation, Patch* out, std::size_t first, std::size_t last) {
+    PatchMotion m;
+    for (std::size_t p = first; p < last; ++p) {
+        for (int k = 0; k < kPatchPoints; ++k) {
+            const std::uint32_t c = point_class[p * kPatchPoints + std::size_t(k)];
+            const glm::quat& q = motion[c].real;
+            m.qx[k] = q.x, m.qy[k] = q.y, m.qz[k] = q.z, m.qw[k] = q.w;
+            m.tx[k] = translation[c].x, m.ty[k] = translation[c].y, m.tz[k] = translation[c].z;
+            const glm::vec3& r = rest[p].points[std::size_t(k)];
+            m.px[k] = r.x, m.py[k] = r.y, m.pz[k] = r.z;
+        }
+        move_points(m);
+        for (int k = 0; k < kPatchPoints; ++k) out[p].points[std::size_t(k)] = glm::vec3(m.px[k], m.py[k], m.pz[k]);
+    }
+}
+
+} // namespace detail
+
 Status skin_points_dual_quaternion(std::span<const Patch> rest, std::span<const PointSkin> skin,
                                    std::span<const DualQuaternion> joints, std::span<Patch> out) {
     if (rest.size() != out.size() || skin.size() != rest.size() * kPatchPoints) {
@@ -107,23 +192,7 @@ Status skin_points_dual_quaternion(std::span<const Patch> rest, std::span<const 
             }
         }
     }
-    // Runs of points with bitwise the same skin (a patch's row of points on
-    // one ring, say) share one blend and its translation: the same
-    // operations on the same inputs, so the same bits as blending each.
-    DualQuaternion q;
-    glm::vec3 t(0.0f);
-    const PointSkin* last = nullptr;
-    for (std::size_t p = 0; p < rest.size(); ++p) {
-        for (int k = 0; k < kPatchPoints; ++k) {
-            const std::size_t i = p * kPatchPoints + std::size_t(k);
-            if (last == nullptr || !same_skin(*last, skin[i])) {
-                q = blend(skin[i], joints);
-                t = translation_of(q);
-                last = &skin[i];
-            }
-            out[p].points[std::size_t(k)] = q.real * rest[p].points[std::size_t(k)] + t;
-        }
-    }
+    detail::skin_patches_dual_quaternion(rest.data(), skin.data(), joints, out.data(), 0, rest.size());
     return {};
 }
 

@@ -17,6 +17,7 @@
 #include "gregfold/measure.h"
 
 #include "garment_area.h"
+#include "garment_chunks.h"
 
 namespace gregfold {
 namespace {
@@ -48,10 +49,18 @@ PointGroups find_point_groups(const PatchNetwork& net) {
             if (is_boundary_slot(slot)) copies[key_of(net.patches[p].points[std::size_t(slot)])].push_back({p, std::uint8_t(slot)});
         }
     }
+    // Numbered in the order of their first copy (patch, then slot), so that
+    // the per-frame loops over groups walk the patches forwards; no result
+    // depends on the numbering (every group is pushed, slid and held on its own).
+    std::vector<const std::vector<PointRef>*> order;
+    for (const auto& entry : copies) order.push_back(&entry.second);
+    std::sort(order.begin(), order.end(), [](const std::vector<PointRef>* x, const std::vector<PointRef>* y) {
+        return std::pair(x->front().patch, x->front().point) < std::pair(y->front().patch, y->front().point);
+    });
     g.slot_group.assign(net.patches.size() * 16, PointGroups::kNoGroup);
     g.start.push_back(0);
-    for (const auto& [key, refs] : copies) {
-        for (const PointRef& r : refs) {
+    for (const std::vector<PointRef>* group : order) {
+        for (const PointRef& r : *group) {
             g.slot_group[std::size_t(r.patch) * 16 + r.point] = std::uint32_t(g.start.size() - 1);
             g.refs.push_back(r);
         }
@@ -210,6 +219,53 @@ BodyConstraintPlan constraint_plan(const PatchNetwork& net, const PointGroups& g
     return plan;
 }
 
+// The area trials' region (TrialRegion): the vertices of the held patches,
+// the patches around them, their edges and groups.
+TrialRegion trial_region(const PatchNetwork& net, const ConnectPlan& full, const PointGroups& groups, const AreaHoldPlan& area) {
+    TrialRegion r;
+    if (area.held_patches.empty()) return r;
+    std::vector<std::uint8_t> held(net.patches.size(), 0), in_region(net.patches.size(), 0);
+    for (std::uint32_t p : area.held_patches) held[p] = 1;
+    r.plan.patch_count = full.patch_count;
+    r.plan.edge_count = full.edge_count;
+    r.plan.vertex_start.push_back(0);
+    for (std::size_t v = 0; v + 1 < full.vertex_start.size(); ++v) {
+        bool needed = false;
+        for (std::uint32_t i = full.vertex_start[v]; i < full.vertex_start[v + 1]; ++i) needed = needed || held[full.corners[i] / 4];
+        if (!needed) continue;
+        for (std::uint32_t i = full.vertex_start[v]; i < full.vertex_start[v + 1]; ++i) {
+            r.plan.corners.push_back(full.corners[i]);
+            r.plan.orientation.push_back(full.orientation[i]);
+            in_region[full.corners[i] / 4] = 1;
+        }
+        r.plan.vertex_start.push_back(std::uint32_t(r.plan.corners.size()));
+    }
+    for (std::uint32_t p : area.held_patches) in_region[p] = 1; // a held patch with no shared vertex
+    for (std::uint32_t p = 0; p < net.patches.size(); ++p) {
+        if (in_region[p]) r.patches.push_back(p);
+    }
+    for (std::uint32_t e : full.edge_order) {
+        if (held[net.edges[e].a] || held[net.edges[e].b]) r.edges.push_back(e);
+    }
+    std::vector<std::uint32_t> index_in(groups.size(), kFar);
+    r.ref_start.push_back(0);
+    for (std::uint32_t g = 0; g < groups.size(); ++g) {
+        for (std::uint32_t k = groups.start[g]; k < groups.start[g + 1]; ++k) {
+            if (in_region[groups.refs[k].patch]) r.refs.push_back(groups.refs[k]);
+        }
+        if (r.refs.size() == r.ref_start.back()) continue;
+        index_in[g] = std::uint32_t(r.groups.size());
+        r.groups.push_back(g);
+        r.ref_start.push_back(std::uint32_t(r.refs.size()));
+    }
+    for (std::uint32_t i = 0; i < area.slide_groups.size(); ++i) {
+        if (index_in[area.slide_groups[i]] == kFar) continue;
+        r.slides.push_back(i);
+        r.slide_of.push_back(index_in[area.slide_groups[i]]);
+    }
+    return r;
+}
+
 Status check_skin(std::span<const PointSkin> skin, std::size_t patches, std::size_t& joint_count) {
     if (skin.size() != patches * kPatchPoints) {
         return bad(ErrorCode::invalid_argument, std::to_string(skin.size()) + " point skins for " + std::to_string(patches) +
@@ -263,11 +319,31 @@ Status size_buffers(Garment& g) {
     g.margins.assign(g.groups.size() * g.body.capsules.size(), 0.0f);
     g.cluster_move.resize(g.constraint.clusters.size());
     g.slide_direction.resize(g.area.slide_groups.size());
+    std::map<std::array<std::uint32_t, 8>, std::uint32_t> classes; // a skin's bits
+    auto class_of = [&](const PointSkin& skin) {
+        std::array<std::uint32_t, 8> key;
+        static_assert(sizeof(key) == sizeof(PointSkin));
+        std::memcpy(key.data(), &skin, sizeof(key));
+        const auto [it, fresh] = classes.emplace(key, std::uint32_t(g.skin_classes.size()));
+        if (fresh) g.skin_classes.push_back(skin);
+        return it->second;
+    };
+    for (const PointSkin& skin : g.skin) g.point_class.push_back(class_of(skin));
+    for (std::uint32_t group : g.area.slide_groups) {
+        const PointRef& r = g.groups.refs[g.groups.start[group]];
+        g.slide_class.push_back(g.point_class[std::size_t(r.patch) * kPatchPoints + r.point]);
+    }
+    g.class_motion.resize(g.skin_classes.size());
+    g.class_translation.resize(g.skin_classes.size());
     g.drives.assign(g.seams.size(), 0.0);
     g.fold_amounts.assign(g.seams.size(), 0.0);
     Result<SurfaceSampler> sampler = make_surface_sampler(1, g.body.surface_samples);
     if (!sampler) return sampler.error();
     g.sampler = std::move(sampler.value());
+    const std::size_t samples = detail::garment_patch_chunks(g.rest.patches.size()) * g.sampler.positions.size();
+    g.chunk_positions.resize(samples);
+    g.chunk_normals.resize(samples);
+    g.patch_areas.resize(g.rest.patches.size());
     return {};
 }
 
@@ -295,6 +371,7 @@ Result<Garment> make_garment(const PatchNetwork& rest, std::span<const PointSkin
     g.groups = find_point_groups(g.rest);
     g.area = area_hold_plan(g.rest, g.groups, desc.seams, g.seams);
     g.constraint = constraint_plan(g.rest, g.groups, desc.seams, g.seams);
+    g.region = trial_region(g.rest, g.plan, g.groups, g.area);
     const detail::PackedAreaRule& rule = detail::packed_area_rule();
     for (const Patch& p : g.rest.patches) g.rest_total_area += detail::packed_patch_area(p, rule);
     if (Status s = size_buffers(g); !s) return bad(s.error().code, s.error().message);

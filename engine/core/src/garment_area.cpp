@@ -5,6 +5,8 @@
 
 #include "gregfold/gpu/gregory_basis.h"
 
+#include "isa_clones.h"
+
 namespace gregfold::detail {
 
 const PackedAreaRule& packed_area_rule() {
@@ -39,6 +41,9 @@ const PackedAreaRule& packed_area_rule() {
     return rule;
 }
 
+// Cloned per instruction set (the node loops vectorise 4, 8 or 16 wide);
+// the sum over nodes stays in order, so every clone gives the same bits.
+GREGFOLD_ISA_CLONES
 double packed_patch_area(const Patch& patch, const PackedAreaRule& rule) {
     constexpr int N = PackedAreaRule::kNodes;
     // Relative to P0 (the derivative weights sum to 0), as patch_area does.

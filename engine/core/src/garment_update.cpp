@@ -4,19 +4,35 @@
 #include "gregfold/garment.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
+#include <numbers>
 #include <string>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
 #include "garment_area.h"
+#include "connect_kernels.h"
+#include "garment_chunks.h"
+#include "skinning_detail.h"
 
 namespace gregfold {
 namespace {
 
 Error bad(ErrorCode code, const std::string& what) { return Error{code, "update_garment: " + what}; }
+
+using detail::chunk_begin;
+
+// fn(first, last) for every chunk of n items of `grain` (garment_chunks.h),
+// on the host's threads when the plan has them.
+template <class Fn>
+void for_chunks(const Garment& g, std::size_t n, std::size_t grain, Fn&& fn) {
+    const std::size_t chunks = detail::chunk_count(n, grain, detail::kGarmentMaxChunks);
+    auto task = [&](std::size_t c) { fn(c, chunk_begin(n, chunks, c), chunk_begin(n, chunks, c + 1)); };
+    detail::run_chunks(g.plan.parallel_for, chunks, task);
+}
 
 glm::vec3& at(PatchNetwork& n, const PointRef& r) { return n.patches[r.patch].points[r.point]; }
 
@@ -75,6 +91,7 @@ Status check_input(const Garment& g, std::span<const glm::mat4> joints, const Ga
 }
 
 void push_each(Garment& g, PatchNetwork& net, bool with_margins);
+void slide_directions(Garment& g, std::span<const glm::mat4> joints, std::size_t first, std::size_t end);
 
 // The direction d carried by one control point's skin (unit).
 glm::vec3 skinned_direction(const Garment& g, const PointSkin& s, std::span<const glm::mat4> joints, const glm::vec3& d) {
@@ -100,32 +117,39 @@ Status skin_cage(Garment& g, std::span<const glm::mat4> joints) {
     if (g.skin_method == SkinMethod::dual_quaternion) {
         const Status ok = to_dual_quaternions(joints.first(g.joint_count), g.joint_motions, QuaternionSign::near_previous);
         if (!ok) return bad(ok.error().code, ok.error().message);
-        if (Status s = skin_points_dual_quaternion(g.rest.patches, g.skin, g.joint_motions, g.folded.patches); !s) return s;
-    } else if (Status s = skin_points(g.rest.patches, g.skin, joints, g.folded.patches); !s) {
-        return s;
+        // Each distinct skin blended once (a ring's points share theirs).
+        detail::blend_skins(g.skin_classes, g.joint_motions, g.class_motion.data(), g.class_translation.data());
     }
+    // make_garment checked the skin against joint_count, check_input the
+    // matrices' count: the unchecked loops, a chunk of patches each.
+    for_chunks(g, g.rest.patches.size(), detail::kGarmentPatchGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
+        if (g.skin_method == SkinMethod::dual_quaternion) {
+            detail::skin_patches_by_class(g.rest.patches.data(), g.point_class.data(), g.class_motion.data(), g.class_translation.data(),
+                                          g.folded.patches.data(), lo, hi);
+        } else {
+            detail::skin_patches_linear(g.rest.patches.data(), g.skin.data(), joints.data(), g.folded.patches.data(), lo, hi);
+        }
+    });
     if (!g.posed_body.empty()) push_each(g, g.folded, false);
-    // The area step's slide directions. Neighbouring groups mostly have
-    // bitwise the same skin (a ring's points): their dual-quaternion blend is
-    // made once, the same operations on the same inputs as blending each.
-    const PointSkin* last = nullptr;
-    DualQuaternion q;
-    for (std::size_t i = 0; i < g.area.slide_groups.size(); ++i) {
-        const PointRef& r = g.groups.refs[g.groups.start[g.area.slide_groups[i]]];
-        const PointSkin& skin = g.skin[std::size_t(r.patch) * kPatchPoints + r.point];
+    for_chunks(g, g.area.slide_groups.size(), detail::kGarmentGroupGrain,
+               [&](std::size_t, std::size_t lo, std::size_t hi) { slide_directions(g, joints, lo, hi); });
+    return {};
+}
+
+// The area step's slide directions [first, last). With dual quaternions
+// each distinct skin was blended once (skin_cage): the same operations on
+// the same inputs as blending each group's.
+void slide_directions(Garment& g, std::span<const glm::mat4> joints, std::size_t first, std::size_t end) {
+    for (std::size_t i = first; i < end; ++i) {
         if (g.skin_method != SkinMethod::dual_quaternion) {
-            g.slide_direction[i] = skinned_direction(g, skin, joints, g.area.slide_rest[i]);
+            const PointRef& r = g.groups.refs[g.groups.start[g.area.slide_groups[i]]];
+            g.slide_direction[i] = skinned_direction(g, g.skin[std::size_t(r.patch) * kPatchPoints + r.point], joints, g.area.slide_rest[i]);
             continue;
         }
-        if (last == nullptr || std::memcmp(last, &skin, sizeof(PointSkin)) != 0) {
-            q = blend(skin, g.joint_motions);
-            last = &skin;
-        }
-        const glm::vec3 d = transform_direction(q, g.area.slide_rest[i]);
+        const glm::vec3 d = transform_direction(g.class_motion[g.slide_class[i]], g.area.slide_rest[i]);
         const float l = glm::length(d);
         g.slide_direction[i] = l > 0.0f ? d / l : g.area.slide_rest[i]; // as skinned_direction
     }
-    return {};
 }
 
 // 2. Each seam folded at its drive (docs/fold.md#fold-drivers).
@@ -160,21 +184,41 @@ void move_group(Garment& g, PatchNetwork& net, std::uint32_t group, const glm::v
 // Each group on its own out of the body by the clearance (plus its margin),
 // every copy set alike.
 void push_each(Garment& g, PatchNetwork& net, bool with_margins) {
-    for (std::uint32_t group = 0; group < g.groups.size(); ++group) {
-        const std::uint32_t first = g.groups.start[group], end = g.groups.start[group + 1];
-        const glm::vec3 p = at(net, g.groups.refs[first]);
-        const std::span<const float> margins = with_margins ? margins_of(g, group) : std::span<const float>();
-        const glm::vec3 q = push_out(g.posed_body, p, g.body.clearance, margins);
-        if (q == p) continue;
-        for (std::uint32_t i = first; i < end; ++i) at(net, g.groups.refs[i]) = q;
-    }
+    constexpr std::size_t kBlock = 256;
+    const std::size_t k = g.posed_body.size();
+    for_chunks(g, g.groups.size(), detail::kGarmentGroupGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
+        glm::vec3 before[kBlock], after[kBlock];
+        for (std::size_t block = lo; block < hi; block += kBlock) { // groups own disjoint points
+            const std::size_t n = std::min(kBlock, hi - block);
+            for (std::size_t j = 0; j < n; ++j) before[j] = after[j] = at(net, g.groups.refs[g.groups.start[block + j]]);
+            const std::span<const float> margins =
+                with_margins ? std::span<const float>(g.margins).subspan(block * k, n * k) : std::span<const float>();
+            push_out_points(g.posed_body, g.body.clearance, margins, std::span(after, n));
+            for (std::size_t j = 0; j < n; ++j) {
+                if (after[j] == before[j]) continue;
+                for (std::uint32_t i = g.groups.start[block + j]; i < g.groups.start[block + j + 1]; ++i) at(net, g.groups.refs[i]) = after[j];
+            }
+        }
+    });
+}
+
+// start plus the areas of `patches` (into g.patch_areas, a chunk each),
+// added in order: the bits of adding them one after another.
+double sum_of_areas(Garment& g, double start, std::span<const std::uint32_t> patches) {
+    const detail::PackedAreaRule& rule = detail::packed_area_rule();
+    for_chunks(g, patches.size(), detail::kGarmentPatchGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
+        for (std::size_t i = lo; i < hi; ++i) g.patch_areas[i] = detail::packed_patch_area(g.network.patches[patches[i]], rule);
+    });
+    double area = start;
+    for (std::size_t i = 0; i < patches.size(); ++i) area += g.patch_areas[i];
+    return area;
 }
 
 // 3. The body constraint after the fold (docs/fold.md#body-constraint):
 // each fold cluster (V, A, B) moves as one by the largest push any of its
 // points needs, the seam's edge points follow, then every group is pushed
 // on its own (a no-op for the clusters unless their normals differ).
-void push_out_of_body(Garment& g) {
+void push_out_of_body(Garment& g, bool whole = true) {
     if (g.posed_body.empty()) return;
     const BodyConstraintPlan& plan = g.constraint;
     for (std::size_t c = 0; c < plan.clusters.size(); ++c) {
@@ -192,29 +236,89 @@ void push_out_of_body(Garment& g) {
         const glm::vec3 step = (1.0f - f.t) * g.cluster_move[f.from] + f.t * g.cluster_move[f.to];
         if (step != glm::vec3(0.0f)) move_group(g, g.network, f.group, step);
     }
-    push_each(g, g.network, true);
+    if (whole) {
+        push_each(g, g.network, true);
+        return;
+    }
+    const TrialRegion& r = g.region;
+    for (std::size_t i = 0; i < r.groups.size(); ++i) { // as push_each, on the region's copies
+        const glm::vec3 p = at(g.network, r.refs[r.ref_start[i]]);
+        const glm::vec3 q = push_out(g.posed_body, p, g.body.clearance, margins_of(g, r.groups[i]));
+        if (q == p) continue;
+        for (std::uint32_t k = r.ref_start[i]; k < r.ref_start[i + 1]; ++k) at(g.network, r.refs[k]) = q;
+    }
 }
 
 // One trial of the area step at slide lambda, from the folded cage: slide,
 // body, connect; returns (held area - rest) / rest (docs/fold.md#area-hold).
 Result<double> trial(Garment& g, double lambda) {
-    std::copy(g.folded.patches.begin(), g.folded.patches.end(), g.network.patches.begin());
-    for (std::size_t i = 0; lambda != 0.0 && i < g.area.slide_groups.size(); ++i) {
-        const std::uint32_t group = g.area.slide_groups[i];
-        const glm::vec3 step = float(lambda) * g.slide_direction[i];
-        for (std::uint32_t k = g.groups.start[group]; k < g.groups.start[group + 1]; ++k) at(g.network, g.groups.refs[k]) += step;
+    for_chunks(g, g.folded.patches.size(), detail::kGarmentPatchGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
+        std::copy(g.folded.patches.begin() + std::ptrdiff_t(lo), g.folded.patches.begin() + std::ptrdiff_t(hi),
+                  g.network.patches.begin() + std::ptrdiff_t(lo));
+    });
+    if (lambda != 0.0) {
+        for_chunks(g, g.area.slide_groups.size(), detail::kGarmentGroupGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
+            for (std::size_t i = lo; i < hi; ++i) {
+                const std::uint32_t group = g.area.slide_groups[i];
+                const glm::vec3 step = float(lambda) * g.slide_direction[i];
+                for (std::uint32_t k = g.groups.start[group]; k < g.groups.start[group + 1]; ++k) at(g.network, g.groups.refs[k]) += step;
+            }
+        });
     }
     push_out_of_body(g);
     if (Result<ConnectReport> r = connect_all(g.network, g.plan); !r) return bad(r.error().code, r.error().message);
-    const detail::PackedAreaRule& rule = detail::packed_area_rule();
-    g.held_area = 0.0;
-    for (std::uint32_t p : g.area.held_patches) g.held_area += detail::packed_patch_area(g.network.patches[p], rule);
+    g.held_area = sum_of_areas(g, 0.0, g.area.held_patches);
     return g.area.held_patches.empty() ? 0.0 : (g.held_area - g.area.rest_area) / g.area.rest_area;
+}
+
+// Every copy of each region group's point bitwise the same, every region
+// point finite: what makes a region trial exact (TrialRegion).
+bool region_exact(const Garment& g) {
+    const TrialRegion& r = g.region;
+    for (std::size_t i = 0; i < r.groups.size(); ++i) {
+        const glm::vec3& p = g.network.patches[r.refs[r.ref_start[i]].patch].points[r.refs[r.ref_start[i]].point];
+        for (std::uint32_t k = r.ref_start[i] + 1; k < r.ref_start[i + 1]; ++k) {
+            if (std::memcmp(&g.network.patches[r.refs[k].patch].points[r.refs[k].point], &p, sizeof(glm::vec3)) != 0) return false;
+        }
+    }
+    for (std::uint32_t p : g.region.patches) {
+        for (const glm::vec3& q : g.network.patches[p].points) {
+            if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) return false;
+        }
+    }
+    return true;
+}
+
+// A trial on the region alone (TrialRegion): the held area a whole trial
+// gives, bit for bit; where the region's conditions fail or an edge is
+// refused, a whole trial instead (which then also reports the error).
+Result<double> region_trial(Garment& g, double lambda, bool& whole) {
+    const TrialRegion& region = g.region;
+    whole = false;
+    for (std::uint32_t p : region.patches) g.network.patches[p] = g.folded.patches[p];
+    for (std::size_t i = 0; lambda != 0.0 && i < region.slides.size(); ++i) {
+        const std::uint32_t slide = region.slides[i], in = region.slide_of[i];
+        const glm::vec3 step = float(lambda) * g.slide_direction[slide];
+        for (std::uint32_t k = region.ref_start[in]; k < region.ref_start[in + 1]; ++k) at(g.network, region.refs[k]) += step;
+    }
+    push_out_of_body(g, false);
+    if (!region.patches.empty() && region_exact(g)) {
+        const std::size_t vertices = g.region.plan.vertex_start.size() - 1;
+        detail::plane_vertices(g.network.patches.data(), g.region.plan, 0, vertices);
+        const detail::EdgeRunResult r = detail::connect_edges(g.network.patches.data(), g.network.patches.size(), g.network.edges.data(),
+                                                              g.region.edges.data(), g.region.edges.size());
+        if (r.failed == detail::kNoEdge) {
+            g.held_area = sum_of_areas(g, 0.0, g.area.held_patches);
+            return (g.held_area - g.area.rest_area) / g.area.rest_area;
+        }
+    }
+    whole = true;
+    return trial(g, lambda);
 }
 
 struct AreaSolve {
     double slide = 0.0, drift = 0.0;
-    int evaluations = 0;
+    int evaluations = 0, region_trials = 0;
 };
 
 // 4. The secant of docs/fold.md#area-hold, from `start` (the previous
@@ -222,28 +326,41 @@ struct AreaSolve {
 Result<AreaSolve> hold_area(Garment& g, double start) {
     AreaSolve out;
     double l0 = start;
-    Result<double> e0 = trial(g, l0);
+    const bool active = g.hold_area && !g.area.slide_groups.empty() && g.area.seam_length > 0.0 && !g.area.held_patches.empty();
+    if (!active) {
+        Result<double> e0 = trial(g, l0);
+        if (!e0) return e0.error();
+        return AreaSolve{l0, e0.value(), 1};
+    }
+    // Region trials, then the last one again on the whole garment.
+    bool whole = false;
+    auto finish = [&](const AreaSolve& solved) -> Result<AreaSolve> {
+        if (whole) return solved;
+        Result<double> e = trial(g, solved.slide);
+        if (!e) return e.error();
+        return solved;
+    };
+    Result<double> e0 = region_trial(g, l0, whole);
     if (!e0) return e0.error();
     double f0 = e0.value();
-    out = {l0, f0, 1};
-    const bool active = g.hold_area && !g.area.slide_groups.empty() && g.area.seam_length > 0.0;
-    if (!active || std::abs(f0) <= 2e-5) return out;
+    out = {l0, f0, 1, whole ? 0 : 1};
+    if (std::abs(f0) <= 2e-5) return finish(out);
     const double limit = g.area.max_slide;
     // The held patches lose about two seam lengths of area per unit of slide
     // (one at each side's far boundary), as on the sleeve.
     double l1 = std::clamp(l0 + f0 * g.area.rest_area / (2.0 * g.area.seam_length), -limit, limit);
     for (int it = 0; it < 8; ++it) {
-        Result<double> e1 = trial(g, l1);
+        Result<double> e1 = region_trial(g, l1, whole);
         if (!e1) return e1.error();
         const double f1 = e1.value();
-        out = {l1, f1, out.evaluations + 1};
+        out = {l1, f1, out.evaluations + 1, out.region_trials + (whole ? 0 : 1)};
         if (std::abs(f1) <= 2e-5 || f1 == f0) break;
         const double next = std::clamp(l1 - f1 * (l1 - l0) / (f1 - f0), -limit, limit);
         l0 = l1;
         f0 = f1;
         l1 = next;
     }
-    return out;
+    return finish(out);
 }
 
 double bernstein(int i, double t) {
@@ -253,6 +370,15 @@ double bernstein(int i, double t) {
     case 1: return 3.0 * t * s * s;
     case 2: return 3.0 * t * t * s;
     default: return t * t * t;
+    }
+}
+
+// margin = max(margin, held), safe while other chunks raise the same
+// group's margin: the largest value wins whatever the order.
+void raise_to(float& margin, float held) {
+    std::atomic_ref<float> m(margin);
+    float now = m.load(std::memory_order_relaxed);
+    while (now < held && !m.compare_exchange_weak(now, held, std::memory_order_relaxed)) {
     }
 }
 
@@ -271,60 +397,186 @@ void raise_margins(Garment& g, std::uint32_t p, double u, double v, std::size_t 
         const double share = bernstein(slot % 4, u) * bernstein(slot / 4, v) / peak;
         const glm::vec3& q = g.network.patches[p].points[std::size_t(slot)];
         const double held = double(signed_distance(c, q)) - double(g.body.clearance) + deficit * share;
-        float& margin = g.margins[std::size_t(group) * g.posed_body.size() + capsule];
-        margin = std::max(margin, float(held));
+        raise_to(g.margins[std::size_t(group) * g.posed_body.size() + capsule], float(held));
     }
+}
+
+struct NearestSample {
+    float distance;
+    bool below; // some sample nearer than the clearance
+};
+
+// The smallest of n distances (NaNs skipped, as std::min skips them) and
+// whether one is below `clearance`, 16 running minima at once so the loop
+// vectorises; float to double is monotone, so this is the minimum the
+// samples give in double.
+NearestSample nearest_sample(const float* distance, std::size_t n, float clearance) {
+    constexpr std::size_t kLanes = 16;
+    float lane[kLanes];
+    int below[kLanes];
+    std::fill(std::begin(lane), std::end(lane), std::numeric_limits<float>::infinity());
+    std::fill(std::begin(below), std::end(below), 0);
+    std::size_t s = 0;
+    for (; s + kLanes <= n; s += kLanes) {
+        for (std::size_t l = 0; l < kLanes; ++l) {
+            const float d = distance[s + l];
+            lane[l] = d < lane[l] ? d : lane[l];
+            below[l] |= d < clearance ? 1 : 0;
+        }
+    }
+    for (; s < n; ++s) {
+        lane[0] = distance[s] < lane[0] ? distance[s] : lane[0];
+        below[0] |= distance[s] < clearance ? 1 : 0;
+    }
+    NearestSample out{lane[0], below[0] != 0};
+    for (std::size_t l = 1; l < kLanes; ++l) {
+        out.distance = lane[l] < out.distance ? lane[l] : out.distance;
+        out.below = out.below || below[l] != 0;
+    }
+    return out;
+}
+
+struct SurfaceChunk {
+    double nearest = std::numeric_limits<double>::infinity();
+    std::uint32_t failed = PointGroups::kNoGroup; // the first patch evaluate_grid refused
+};
+
+// Patches [first, last) of the surface check, on chunk c's sample buffers.
+SurfaceChunk check_surface_chunk(Garment& g, bool raise, std::size_t c, std::size_t first, std::size_t last) {
+    SurfaceChunk out;
+    const int n = g.body.surface_samples;
+    const std::size_t per_patch = g.sampler.positions.size();
+    const std::span<glm::vec3> positions(g.chunk_positions.data() + c * per_patch, per_patch);
+    const std::span<glm::vec3> normals(g.chunk_normals.data() + c * per_patch, per_patch);
+    float distance[64 * 64];
+    const double aim = g.body.clearance;
+    for (std::uint32_t p = std::uint32_t(first); p < last; ++p) {
+        const Patch& patch = g.network.patches[p];
+        glm::vec3 centre(0.0f);
+        for (const glm::vec3& q : patch.points) centre += q;
+        centre /= float(kPatchPoints);
+        // |q - centre| of every point: a sphere of radius 0's signed distance, the same bits.
+        float to_centre[kPatchPoints];
+        signed_distances(PosedCapsule{centre, centre, 0.0f}, patch.points, to_centre);
+        float reach = 0.0f;
+        for (float d : to_centre) reach = std::max(reach, d);
+        bool sampled = false;
+        for (std::size_t k = 0; k < g.posed_body.size(); ++k) {
+            const PosedCapsule& capsule = g.posed_body[k];
+            if (double(signed_distance(capsule, centre) - reach) > aim) continue;
+            if (!sampled) {
+                if (!evaluate_grid(g.sampler.basis, std::span(&patch, 1), positions, normals)) {
+                    out.failed = p;
+                    return out;
+                }
+                sampled = true;
+            }
+            signed_distances(capsule, positions, std::span<float>(distance, per_patch));
+            const NearestSample near = nearest_sample(distance, per_patch, g.body.clearance);
+            out.nearest = std::min(out.nearest, double(near.distance));
+            if (!raise || !near.below) continue;
+            for (int s = 0; s < n * n; ++s) {
+                const double d = double(distance[s]);
+                if (d < aim) raise_margins(g, p, double(s % n) / double(n - 1), double(s / n) / double(n - 1), k, aim - d);
+            }
+        }
+    }
+    return out;
 }
 
 // The surface against the body: patches whose control hull (inside a
 // sphere about their centre) is clear of a capsule by the clearance are
 // not sampled for it. Returns the smallest signed distance of a sample.
 Result<double> check_surface(Garment& g, bool raise) {
+    SurfaceChunk chunks[detail::kGarmentMaxChunks];
+    for_chunks(g, g.network.patches.size(), detail::kGarmentPatchGrain,
+               [&](std::size_t c, std::size_t lo, std::size_t hi) { chunks[c] = check_surface_chunk(g, raise, c, lo, hi); });
     double nearest = std::numeric_limits<double>::infinity();
-    const int n = g.body.surface_samples;
-    const double aim = g.body.clearance;
-    for (std::uint32_t p = 0; p < g.network.patches.size(); ++p) {
-        const Patch& patch = g.network.patches[p];
-        glm::vec3 centre(0.0f);
-        for (const glm::vec3& q : patch.points) centre += q;
-        centre /= float(kPatchPoints);
-        float reach = 0.0f;
-        for (const glm::vec3& q : patch.points) reach = std::max(reach, glm::length(q - centre));
-        bool sampled = false;
-        for (std::size_t k = 0; k < g.posed_body.size(); ++k) {
-            const PosedCapsule& c = g.posed_body[k];
-            if (double(signed_distance(c, centre) - reach) > aim) continue;
-            if (!sampled) {
-                const Status ok = evaluate_grid(g.sampler.basis, std::span(&patch, 1), g.sampler.positions, g.sampler.normals);
-                if (!ok) return bad(ok.error().code, "patch " + std::to_string(p) + ": " + ok.error().message);
-                sampled = true;
-            }
-            for (int s = 0; s < n * n; ++s) {
-                const double d = double(signed_distance(c, g.sampler.positions[std::size_t(s)]));
-                nearest = std::min(nearest, d);
-                if (raise && d < aim) raise_margins(g, p, double(s % n) / double(n - 1), double(s / n) / double(n - 1), k, aim - d);
-            }
+    for (std::size_t c = 0; c < detail::garment_patch_chunks(g.network.patches.size()); ++c) {
+        if (chunks[c].failed != PointGroups::kNoGroup) { // evaluate_grid gives its error again, with its message
+            const std::uint32_t p = chunks[c].failed;
+            const Status ok = evaluate_grid(g.sampler.basis, std::span(&g.network.patches[p], 1), g.sampler.positions, g.sampler.normals);
+            return bad(ok ? ErrorCode::degenerate : ok.error().code, "patch " + std::to_string(p) + ": " +
+                                                                         (ok ? "evaluate_grid refused, then accepted it" : ok.error().message));
         }
+        nearest = std::min(nearest, chunks[c].nearest);
     }
     return nearest;
 }
 
-// The frame's figures (after the last connect_all).
-Status report(Garment& g, const GarmentUpdateOptions& o, GarmentFrame& f) {
-    const detail::PackedAreaRule& rule = detail::packed_area_rule();
-    double area = g.held_area; // the last trial's
-    for (std::uint32_t p : g.area.free_patches) area += detail::packed_patch_area(g.network.patches[p], rule);
-    f.area_drift_percent = 100.0 * (area - g.rest_total_area) / g.rest_total_area;
-    for (const Patch& p : g.network.patches) {
-        for (const glm::vec3& q : p.points) {
-            f.min_point_clearance = std::min(f.min_point_clearance, double(signed_distance(g.posed_body, q).distance));
+// The smallest signed distance of any control point to the body.
+double point_clearance(Garment& g) {
+    double chunks[detail::kGarmentMaxChunks];
+    for_chunks(g, g.network.patches.size(), detail::kGarmentPatchGrain, [&](std::size_t c, std::size_t lo, std::size_t hi) {
+        double nearest = std::numeric_limits<double>::infinity();
+        float best[kPatchPoints], d[kPatchPoints];
+        for (std::size_t p = lo; p < hi; ++p) {
+            std::fill(std::begin(best), std::end(best), std::numeric_limits<float>::infinity());
+            for (const PosedCapsule& capsule : g.posed_body) { // as signed_distance(body, q): the first smallest
+                signed_distances(capsule, g.network.patches[p].points, d);
+                for (int i = 0; i < kPatchPoints; ++i) best[i] = d[i] < best[i] ? d[i] : best[i];
+            }
+            for (float b : best) nearest = std::min(nearest, double(b));
         }
+        chunks[c] = nearest;
+    });
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < detail::garment_patch_chunks(g.network.patches.size()); ++c) nearest = std::min(nearest, chunks[c]);
+    return nearest;
+}
+
+struct G1Chunk {
+    double worst = 0.0;
+    std::size_t failed = ~std::size_t(0); // the first edge g1_error_degrees refused
+};
+
+Status measure_g1(Garment& g, int samples, GarmentFrame& f) {
+    const std::size_t edges = g.network.edges.size();
+    G1Chunk chunks[detail::kGarmentMaxChunks];
+    for_chunks(g, edges, detail::kGarmentEdgeGrain, [&](std::size_t c, std::size_t lo, std::size_t hi) {
+        // The chunk's running maximum in radians (degrees = radians * 180 /
+        // pi is monotone, so the maximum converts to the maximum in degrees).
+        G1Chunk out;
+        double worst = 0.0, tan_worst = 0.0;
+        for (std::size_t i = lo; i < hi; ++i) {
+            const SharedEdge& e = g.network.edges[i];
+            Result<double> r = detail::g1_worst_radians(g.network.patches[e.a], e.ea, g.network.patches[e.b], e.eb, e.reversed,
+                                                        samples, worst, tan_worst);
+            if (!r) {
+                out.failed = i;
+                break;
+            }
+            if (r.value() > worst) {
+                worst = r.value();
+                tan_worst = std::tan(worst);
+            }
+        }
+        out.worst = worst * 180.0 / std::numbers::pi;
+        chunks[c] = out;
+    });
+    for (std::size_t c = 0; c < detail::chunk_count(edges, detail::kGarmentEdgeGrain, detail::kGarmentMaxChunks); ++c) {
+        if (chunks[c].failed != ~std::size_t(0)) {
+            const std::size_t i = chunks[c].failed;
+            const SharedEdge& e = g.network.edges[i];
+            Result<double> r = g1_error_degrees(g.network.patches[e.a], e.ea, g.network.patches[e.b], e.eb, e.reversed, samples);
+            return bad(r ? ErrorCode::degenerate : r.error().code,
+                       "edges[" + std::to_string(i) + "]: " + (r ? "g1_error_degrees refused, then accepted it" : r.error().message));
+        }
+        f.max_g1_error_degrees = std::max(f.max_g1_error_degrees, chunks[c].worst);
     }
-    for (std::size_t i = 0; o.g1_samples > 0 && i < g.network.edges.size(); ++i) {
-        const SharedEdge& e = g.network.edges[i];
-        Result<double> r = g1_error_degrees(g.network.patches[e.a], e.ea, g.network.patches[e.b], e.eb, e.reversed, o.g1_samples);
-        if (!r) return bad(r.error().code, "edges[" + std::to_string(i) + "]: " + r.error().message);
-        f.max_g1_error_degrees = std::max(f.max_g1_error_degrees, r.value());
+    return {};
+}
+
+// The frame's figures (after the last connect_all), those the options ask for.
+Status report(Garment& g, const GarmentUpdateOptions& o, GarmentFrame& f) {
+    f.area_drift_percent = std::numeric_limits<double>::quiet_NaN();
+    if (o.measure_area) {
+        const double area = sum_of_areas(g, g.held_area, g.area.free_patches); // the last trial's, then the rest
+        f.area_drift_percent = 100.0 * (area - g.rest_total_area) / g.rest_total_area;
+    }
+    f.min_point_clearance = o.measure_point_clearance ? point_clearance(g) : std::numeric_limits<double>::quiet_NaN();
+    if (o.g1_samples > 0) {
+        if (Status s = measure_g1(g, o.g1_samples, f); !s) return s;
     }
     f.drives = g.drives;
     f.fold_amounts = g.fold_amounts;
@@ -348,6 +600,7 @@ Result<GarmentFrame> update_garment(Garment& g, std::span<const glm::mat4> joint
         f.slide = slide;
         f.held_area_drift_percent = 100.0 * solved.value().drift;
         f.area_evaluations += solved.value().evaluations;
+        f.region_trials += solved.value().region_trials;
         if (g.posed_body.empty()) break;
         const bool last = it >= g.body.surface_iterations;
         Result<double> nearest = check_surface(g, !last);

@@ -2,7 +2,31 @@
 
 #include <string>
 
+#include "skinning_detail.h"
+
 namespace gregfold {
+
+namespace detail {
+
+void skin_patches_linear(const Patch* rest, const PointSkin* skin, const glm::mat4* joints, Patch* out, std::size_t first,
+                         std::size_t last) {
+    for (std::size_t p = first; p < last; ++p) {
+        for (int k = 0; k < kPatchPoints; ++k) {
+            const PointSkin& s = skin[p * kPatchPoints + std::size_t(k)];
+            const glm::vec4 q(rest[p].points[std::size_t(k)], 1.0f);
+            glm::vec4 r(0.0f);
+            float total = 0.0f;
+            for (int j = 0; j < 4; ++j) {
+                if (s.weights[j] == 0.0f) continue;
+                r += s.weights[j] * (joints[s.joints[j]] * q);
+                total += s.weights[j];
+            }
+            out[p].points[std::size_t(k)] = total > 0.0f ? glm::vec3(r) / total : glm::vec3(q);
+        }
+    }
+}
+
+} // namespace detail
 
 Status skin_points(std::span<const Patch> rest, std::span<const PointSkin> skin, std::span<const glm::mat4> joints,
                    std::span<Patch> out) {
@@ -20,20 +44,7 @@ Status skin_points(std::span<const Patch> rest, std::span<const PointSkin> skin,
             }
         }
     }
-    for (std::size_t p = 0; p < rest.size(); ++p) {
-        for (int k = 0; k < kPatchPoints; ++k) {
-            const PointSkin& s = skin[p * kPatchPoints + std::size_t(k)];
-            const glm::vec4 q(rest[p].points[std::size_t(k)], 1.0f);
-            glm::vec4 r(0.0f);
-            float total = 0.0f;
-            for (int j = 0; j < 4; ++j) {
-                if (s.weights[j] == 0.0f) continue;
-                r += s.weights[j] * (joints[s.joints[j]] * q);
-                total += s.weights[j];
-            }
-            out[p].points[std::size_t(k)] = total > 0.0f ? glm::vec3(r) / total : glm::vec3(q);
-        }
-    }
+    detail::skin_patches_linear(rest.data(), skin.data(), joints.data(), out.data(), 0, rest.size());
     return {};
 }
 

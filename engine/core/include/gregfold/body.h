@@ -52,6 +52,10 @@ glm::vec3 closest_point_on_axis(const PosedCapsule& c, const glm::vec3& p);
 // Signed distance from p to the capsule's surface: negative inside.
 float signed_distance(const PosedCapsule& c, const glm::vec3& p);
 
+// signed_distance(c, points[i]) into out[i] for every i below both sizes:
+// the same bits, several points at a time (for per-frame checks).
+void signed_distances(const PosedCapsule& c, std::span<const glm::vec3> points, std::span<float> out);
+
 // The smallest signed distance to any capsule of the body (+infinity for an
 // empty body), and which capsule gives it.
 struct BodyDistance {
@@ -67,6 +71,13 @@ BodyDistance signed_distance(std::span<const PosedCapsule> body, const glm::vec3
 // an axis goes out along a fixed direction normal to it.
 glm::vec3 push_out(std::span<const PosedCapsule> body, const glm::vec3& p, float clearance,
                    std::span<const float> extra = {}, int sweeps = 2);
+
+// push_out(body, points[j], clearance, margins j, 2) for every point, in
+// place: margins is empty (none) or holds body.size() entries a point, point
+// j's at [j * body.size(), (j + 1) * body.size()). The same bits, several
+// points at a time (for per-frame use; allocates nothing).
+void push_out_points(std::span<const PosedCapsule> body, float clearance, std::span<const float> margins,
+                     std::span<glm::vec3> points);
 
 // docs/fold.md#penetration on the tessellated surface: every patch sampled
 // on an n x n grid (evaluate_grid), each sample's depth inside each capsule.

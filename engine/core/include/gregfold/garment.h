@@ -19,7 +19,10 @@
 //   sample is nearer than the clearance the points around it are held
 //   further out and steps 3-5 run again.
 //
-// After make_garment, update_garment allocates nothing.
+// After make_garment, update_garment allocates nothing. Its per-patch and
+// per-point steps run in chunks through plan.parallel_for when the host
+// sets one: chunks and the order their results are combined in depend only
+// on the garment, so the result is bitwise that of one thread.
 #pragma once
 
 #include <array>
@@ -116,6 +119,26 @@ struct BodyConstraintPlan {
     std::vector<std::uint8_t> moved_with_fold; // per group: 1 when a cluster or a follower moves it
 };
 
+// What the area step's trials need (docs/fold.md#area-hold): a trial only
+// yields the held patches' area, and after connect_all a patch's points
+// depend only on the points, before it, of the patches sharing a vertex with
+// it (vertex planes read their own vertex's corners; an edge reads its two
+// patches' boundary points, which no other edge changes while every copy of
+// a shared point is bitwise the same). So a trial copies, slides, pushes and
+// connects this region alone, and only the last one runs on everything.
+struct TrialRegion {
+    ConnectPlan plan;                     // the vertices of held patches' corners, in connect_all's order, their corners in its order
+    std::vector<std::uint32_t> patches;   // every patch at one of those vertices
+    std::vector<std::uint32_t> edges;     // the edges with a held patch, in connect_all's order
+    std::vector<std::uint32_t> groups;    // the groups with a point in `patches`
+    // group i's copies in `patches`: refs[ref_start[i] .. ref_start[i + 1]) (a group on the region's
+    // edge also has copies outside it, which a region trial leaves alone)
+    std::vector<std::uint32_t> ref_start;
+    std::vector<PointRef> refs;
+    std::vector<std::uint32_t> slides;    // indices into area.slide_groups of groups in `groups`
+    std::vector<std::uint32_t> slide_of;  // per entry of `slides`: its index into `groups`
+};
+
 struct Garment {
     PatchNetwork rest;    // bind pose, connected
     PatchNetwork network; // this frame's result
@@ -129,6 +152,7 @@ struct Garment {
     PointGroups groups;
     AreaHoldPlan area;
     BodyConstraintPlan constraint;
+    TrialRegion region;
     double rest_total_area = 0.0;
 
     // Per-frame buffers, sized by make_garment.
@@ -139,7 +163,18 @@ struct Garment {
     std::vector<glm::vec3> cluster_move;      // per cluster, this trial
     double held_area = 0.0;                   // of area.held_patches, this trial
     std::vector<glm::vec3> slide_direction;   // per slide group, this frame
-    SurfaceSampler sampler;                   // one patch at a time
+    // The skin's distinct entries (bitwise), each blended once a frame for
+    // dual-quaternion skinning: point_class[patch * 20 + point] and
+    // slide_class[slide group] index them.
+    std::vector<PointSkin> skin_classes;
+    std::vector<std::uint32_t> point_class, slide_class;
+    std::vector<DualQuaternion> class_motion;
+    std::vector<glm::vec3> class_translation;
+    SurfaceSampler sampler;                   // its basis; one patch's samples
+    // The surface check's samples, one patch's worth per chunk of patches
+    // (chunks run at once on the host's threads).
+    std::vector<glm::vec3> chunk_positions, chunk_normals;
+    std::vector<double> patch_areas;          // per entry of area.held_patches or area.free_patches, this trial
     std::vector<double> drives, fold_amounts; // per seam, this frame
 };
 
@@ -152,7 +187,8 @@ Result<Garment> make_garment(const PatchNetwork& rest, std::span<const PointSkin
 // NetworkFold (fold weights, max_fold and lift_ratio from the sleeve), a
 // two-joint skin (joint 0 the torso, joint 1 the arm; each ring's weight on
 // the arm is the sleeve's ring weight) and a driver on the arm's raise
-// (linear, 0 at 0 and 1 at 180 degrees, as the shoulder sample drives it).
+// (SleeveDesc's drive_curve from drive_from to drive_to degrees: by default
+// linear, 0 at 0 and 1 at 180; the shoulder sample front-loads it).
 Result<Garment> garment_from_sleeve(const Sleeve& sleeve, const BodyConstraintDesc& body,
                                     SkinMethod skin_method = SkinMethod::dual_quaternion);
 
@@ -171,9 +207,14 @@ struct GarmentFromBuildDesc {
 // painted one, its fold seam. Errors when the build has no skin.
 Result<Garment> garment_from_build(const GarmentBuild& build, const GarmentFromBuildDesc& desc);
 
+// The frame's figures (GarmentFrame) cost more than the rest of the frame
+// together at 10,000 patches (docs/fold.md#garment-runtime): a host that
+// does not show them every frame turns them off here, or on most frames.
 struct GarmentUpdateOptions {
     std::span<const double> drive_override; // empty: the drivers; else one drive a seam (tests, tools)
     int g1_samples = 3;                      // points an edge (ends and middle) for the G1 figure (0: not measured)
+    bool measure_area = true;                // the whole garment's area drift (false: area_drift_percent is NaN)
+    bool measure_point_clearance = true;     // min_point_clearance (false: NaN)
 };
 
 struct GarmentFrame {
@@ -187,6 +228,7 @@ struct GarmentFrame {
     double min_surface_clearance = std::numeric_limits<double>::infinity();
     double slide = 0.0;                 // the area step's solution
     int area_evaluations = 0;
+    int region_trials = 0;              // of them, run on the held patches' region alone (TrialRegion)
     int surface_iterations = 0;         // re-runs of steps 3-5
     std::span<const double> drives;       // per seam, 0..1 (into the garment; valid until the next update)
     std::span<const double> fold_amounts; // per seam, max_fold * drive
