@@ -395,3 +395,49 @@ TEST(FoldMeasure, SamplerForAnotherPatchCountIsAnError) {
     EXPECT_NE(r.error().message.find("24 patches"), std::string::npos) << r.error().message;
     EXPECT_FALSE(make_layer_sampler(g.rest, 1)) << "n below 2";
 }
+
+TEST(FoldOnBody, LipIsNeverInsideTheTuckedRowAroundTheArm) {
+    // Going down the arm across the seam, the outline may step in (the lip
+    // overhanging the tuck), never out: on every line across the seam, 8 a
+    // patch around the arm, at every frame of the raise, the tucked row's
+    // half next to the seam lies no further from the arm's axis than the
+    // lifted row's half next to it. Where the fold weight is small (the
+    // under side, 129-154 degrees round the arm: the lower outline of the
+    // three-quarter close-up) the two are nearly level, and on the medial
+    // line (weight 0) level (docs/fold.md#the-samples-fold).
+    const SleeveDesc d = sample_sleeve();
+    Garment g = sample_garment();
+    const std::vector<double> angles = motion();
+    double least = 1e9, least_at = 0.0, least_round = 0.0, under = 1e9;
+    for (std::size_t f = 0; f <= angles.size() / 2; ++f) {
+        ASSERT_TRUE(update_garment(g, joints_at(angles[f])));
+        const double a = angles[f] * std::numbers::pi / 180.0;
+        const glm::vec3 down(float(std::sin(a)), float(-std::cos(a)), 0.0f); // the arm's axis, through the joint
+        const auto from_axis = [&](const glm::vec3& p) { return double(glm::length(p - glm::dot(p, down) * down)); };
+        for (int c = 0; c < d.around; ++c) {
+            const Patch& lifted = g.network.patches[std::size_t((d.fold_row - 1) * d.around + c)];
+            const Patch& tucked = g.network.patches[std::size_t(d.fold_row * d.around + c)];
+            for (int k = 0; k < 8; ++k) {
+                const float u = float(k) / 8.0f;
+                double lip = 0.0, tuck = 0.0;
+                for (int i = 0; i <= 32; ++i) {
+                    const float t = 0.5f * float(i) / 32.0f;
+                    lip = std::max(lip, from_axis(evaluate(lifted, u, 1.0f - t).position));
+                    tuck = std::max(tuck, from_axis(evaluate(tucked, u, t).position));
+                }
+                const double round = 360.0 * (double(c) + double(u)) / double(d.around);
+                EXPECT_LE(tuck, lip + 1e-3) << "the tucked row outside the lip at " << angles[f] << " degrees, " << round
+                                            << " degrees round the arm";
+                if (lip - tuck < least) {
+                    least = lip - tuck;
+                    least_at = angles[f];
+                    least_round = round;
+                }
+                if (round >= 129.0 && round <= 154.0 && angles[f] >= 120.0) under = std::min(under, lip - tuck);
+            }
+        }
+    }
+    std::printf("  lip minus tucked row, distance from the arm's axis near the seam: at least %.4f (at %.0f degrees, %.1f round "
+                "the arm); on the under side (129-154 round) from 120 degrees of raise at least %.4f\n",
+                least, least_at, least_round, under);
+}
