@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/trigonometric.hpp>
+
 #include <gregfold/fold_measure.h>
 #include <gregfold/garment.h>
 #include <gregfold/sleeve.h>
@@ -108,7 +110,12 @@ void garment_path(benchmark::State& state, bool report_g1) {
 // overhang, level 16) as well, as the sample prints it each frame.
 void sample_garment_path(benchmark::State& state, bool fold_figures) {
     SleeveDesc d = desc(8, 3);
-    d.skin_top_weight = 1.0f;
+    d.skin_top_weight = 1.0f; // as sleeve_desc() in samples/shoulder/scene.h
+    d.row_lengths = {0.9f, 1.9f, 1.4f};
+    d.lift_ratio = 0.22f;
+    d.max_fold = 5.2f;
+    d.drive_curve = DriveCurve::ease_out;
+    d.drive_from = glm::radians(30.0f);
     const glm::vec3 down{0.0f, -1.0f, 0.0f}, torso{-3.3f, 0.0f, 0.0f};
     BodyConstraintDesc body;
     body.capsules.push_back({0, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, 0.8f});
