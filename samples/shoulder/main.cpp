@@ -131,7 +131,12 @@ struct Gpu {
 
 // MSAA: the samples of the pictures written.
 constexpr VkSampleCountFlagBits kSamples = VK_SAMPLE_COUNT_4_BIT;
-constexpr std::size_t kMaxStrokeVertices = 3 * 6000; // whole triangles; a frame needs about 3,900
+// Whole triangles; a frame needs at most about 11,200: the shadow 1,152 an
+// overhanging seam edge, the lip's ink 96 a seam edge, the rim 72 an open edge.
+constexpr std::size_t kMaxStrokeVertices = 3 * 6000;
+// The rim's ink ribbon over the outline's width: centred on the rim, so on
+// the silhouette about half of it shows past the cloth, as wide as the outline.
+constexpr float kRimInk = 1.8f;
 
 // Adaptive tessellation: about this many pixels a segment along every edge.
 constexpr float kPixelsPerSegment = 6.0f;
@@ -366,10 +371,13 @@ Result<double> render_picture(Gpu& g, const PatchNetwork& net, double raise_deg,
     note_levels(g, net, s);
     s.outline = view.shading == vulkan::Shading::cel; // ink lines on silhouettes and the fold's lip
     g.stroke_vertices.clear();
-    if (view.body && s.outline && g.garment && net.patches.size() == g.garment->network.patches.size()) {
+    if (view.body && s.outline) {
         const LipStrokeView lip{view.eye, 2.0f * std::tan(glm::radians(0.5f * view.fov_deg)) / float(t.height),
                                 2.2f * s.outline_pixels};
-        append_lip_strokes(*g.garment, net, lip, g.stroke_vertices);
+        if (g.garment && net.patches.size() == g.garment->network.patches.size()) {
+            append_lip_strokes(*g.garment, net, lip, g.stroke_vertices);
+        }
+        append_rim_ink(net, lip, kRimInk * s.outline_pixels, glm::vec4(kShoulderJoint, kBodiceCapRadius), g.stroke_vertices);
         g.stroke_vertices.resize(std::min(g.stroke_vertices.size(), kMaxStrokeVertices));
         std::memcpy(g.strokes.mapped, g.stroke_vertices.data(), g.stroke_vertices.size() * sizeof(headless::StrokeVertex));
     }
@@ -638,21 +646,21 @@ Result<Motion> play_motion(Gpu& gpu, WornGarment& g, const Options& opt) {
 // Along the seam where the fold is deepest (the lateral side, whose ring
 // tangent is the z axis): straight from the front at the shoulder's height,
 // so the arm's outer silhouette is the fold's cross-section (the seed's fig.
-// 2.3), framed on the whole sleeve (its control points), the forearm and the
-// hand of this raise.
+// 2.3), framed on the whole sleeve (its control points), the arm, the hand
+// and the head of this raise.
 View side_view(const PatchNetwork& net, double raise_deg, float aspect) {
     std::vector<Bound> bounds;
     for (const Patch& p : net.patches) {
         for (const glm::vec3& q : p.points) bounds.push_back({q, 0.05f});
     }
-    add_figure_bounds(raise_deg, true, bounds);
-    return framed_view(bounds, 0.0f, 0.0f, kLens, aspect, 0.04f);
+    add_figure_bounds(raise_deg, false, bounds);
+    return framed_view(bounds, 0.0f, 0.0f, kLens, aspect, 0.08f);
 }
 
 // The fold forming over the motion (fig. 5.1): rows 1-2 the eight raises
-// 0..180 from the motion's three-quarter direction, each framed as tight as
-// its head and arm allow, row 3 four of them (0, 60, 120, 180) seen along
-// the seam, the fold's cross-section on the silhouette.
+// 0..180 from the motion's three-quarter direction through one camera, row
+// 3 four of them (0, 60, 120, 180) seen along the seam, the fold's
+// cross-section on the silhouette.
 Status write_contact_sheet(Gpu& gpu, WornGarment& g, const Options& opt) {
     std::vector<headless::Image> tiles;
     const auto shoot = [&](double raise, const View& view) -> Status {
@@ -666,11 +674,12 @@ Status write_contact_sheet(Gpu& gpu, WornGarment& g, const Options& opt) {
         return {};
     };
     const float aspect = float(opt.width) / float(opt.height);
-    for (int i = 0; i < 8; ++i) {
-        std::vector<Bound> bounds;
-        add_figure_bounds(180.0 * i / 7.0, false, bounds);
-        HOST_TRY(shoot(180.0 * i / 7.0, framed_view(bounds, kThreeQuarterAzimuth, kThreeQuarterElevation, kLens, aspect)));
-    }
+    // One camera for the eight, framed on the head and arm at all of them
+    // (with room round the hand), so the sequence does not jump in scale.
+    std::vector<Bound> sweep;
+    for (int i = 0; i < 8; ++i) add_figure_bounds(180.0 * i / 7.0, false, sweep);
+    const View motion = framed_view(sweep, kThreeQuarterAzimuth, kThreeQuarterElevation, kLens, aspect, 0.1f);
+    for (int i = 0; i < 8; ++i) HOST_TRY(shoot(180.0 * i / 7.0, motion));
     for (int i = 0; i < 4; ++i) {
         double us = 0.0;
         Result<Step> u = step_garment(g, 60.0 * i, us);

@@ -436,25 +436,31 @@ struct LipSample {
 // The ink ribbon along one lip edge (kLipSteps + 1 samples): camera-facing,
 // each sample's `ink` share of `ink_pixels` wide on screen, a little in front
 // of its own cloth so the depth test keeps it on the lip and the cloth in
-// front of it hides it.
+// front of it hides it. Never under a pixel wide: a thinner ribbon covers
+// single MSAA samples here and there, a broken hairline; below a pixel it
+// fades (its alpha the width it would have) instead.
 inline void append_lip_ink(std::span<const LipSample> edge, const LipStrokeView& view,
                            std::vector<headless::StrokeVertex>& out) {
-    const glm::vec4 ink(kInk, 1.0f);
     glm::vec3 prev_l(0.0f), prev_r(0.0f);
+    glm::vec4 prev_ink(kInk, 0.0f);
     for (std::size_t i = 0; i < edge.size(); ++i) {
         const glm::vec3 tangent = edge[std::min(i + 1, edge.size() - 1)].edge - edge[i > 0 ? i - 1 : 0].edge;
         const glm::vec3 to_eye = view.eye - edge[i].edge;
         const float dist = glm::length(to_eye);
-        const float half = 0.5f * view.ink_pixels * view.world_per_pixel * dist * edge[i].ink;
+        const float pixels = view.ink_pixels * edge[i].ink;
+        const float half = 0.5f * std::max(pixels, 1.0f) * view.world_per_pixel * dist;
+        const glm::vec4 ink(kInk, std::min(pixels, 1.0f));
         glm::vec3 side = glm::cross(tangent, to_eye / dist);
         side = glm::length(side) > 1e-9f ? glm::normalize(side) * half : glm::vec3(0.0f);
         const glm::vec3 centre = edge[i].edge + to_eye / dist * 0.03f;
         const glm::vec3 l = centre - side, r = centre + side;
         if (i > 0 && (edge[i].ink > 0.0f || edge[i - 1].ink > 0.0f)) {
-            for (const glm::vec3& q : {prev_l, prev_r, r, prev_l, r, l}) out.push_back({q, ink, 0.0f});
+            const headless::StrokeVertex pl{prev_l, prev_ink, 0.0f}, pr{prev_r, prev_ink, 0.0f}, cl{l, ink, 0.0f}, cr{r, ink, 0.0f};
+            for (const headless::StrokeVertex& q : {pl, pr, cr, pl, cr, cl}) out.push_back(q);
         }
         prev_l = l;
         prev_r = r;
+        prev_ink = ink;
     }
 }
 
@@ -464,12 +470,13 @@ inline void append_lip_ink(std::span<const LipSample> edge, const LipStrokeView&
 // does not.
 inline void append_lip_shadow(const SeamEdge& e, std::span<const LipSample> edge, const glm::vec3& down,
                               const LipStrokeView& view, std::vector<headless::StrokeVertex>& out) {
-    constexpr int kBands = 6;
+    constexpr int kBands = 12;
     constexpr float kDepth = 0.6f;
     const glm::vec3 shade = kCloth * glm::vec3(0.36f, 0.30f, 0.46f);
     const auto vertex = [&](float t, float in) -> headless::StrokeVertex {
         const glm::vec2 uv = edge_uv(e.tuck_edge, t, in);
-        const glm::vec3 p = evaluate(*e.tuck, uv.x, uv.y).position;
+        const SurfacePoint sp = evaluate(*e.tuck, uv.x, uv.y);
+        const glm::vec3 p = sp.position;
         // The nearest point of the lip's edge (a polyline), so the wedge's
         // edge follows it without steps.
         glm::vec3 q = edge[0].edge;
@@ -483,18 +490,39 @@ inline void append_lip_shadow(const SeamEdge& e, std::span<const LipSample> edge
                 best = glm::length(p - c), q = c, q_reach = edge[i].reach + k * (edge[i + 1].reach - edge[i].reach);
             }
         }
+        // Under the lip (below < 0) the tone reaches back 2 reach, so it
+        // ends with the reach, where the lip turns to the silhouette, too:
+        // there the lip is too close over the tuck to hide it everywhere.
         const float below = glm::dot(p - q, down);
-        const float cut = q_reach > 1e-4f ? below / q_reach : 2.0f;
+        // Nor where the tucked cloth turns edge-on (|n . view| under 0.3):
+        // there its triangles are slivers that cover single MSAA samples, a
+        // dotted trail along the silhouette.
+        const float edge_on = smooth_step(0.15f, 0.3f, std::abs(glm::dot(sp.normal, glm::normalize(view.eye - p))));
+        const float cut = q_reach > 1e-4f && edge_on > 1e-3f ? (below >= 0.0f ? below : -0.5f * below) / (q_reach * edge_on) : 2.0f;
         return {p + glm::normalize(view.eye - p) * 0.015f, glm::vec4(shade, 0.75f), cut};
     };
     std::array<headless::StrokeVertex, (kLipSteps + 1) * (kBands + 1)> grid;
     for (int i = 0; i <= kLipSteps; ++i) {
         for (int j = 0; j <= kBands; ++j) grid[std::size_t(i * (kBands + 1) + j)] = vertex(float(i) / kLipSteps, kDepth * float(j) / kBands);
     }
+    // A triangle with one corner just inside the cut and the others far
+    // out keeps a sliver at that corner (its share inside, (1 - c0)^2 /
+    // ((c1 - c0)(c2 - c0)), under 5%): at a lone grid vertex inside, a dot
+    // of one or two MSAA samples; dropped, so no dotted trails.
+    const auto kept = [&](int a, int b, int c) {
+        std::array<float, 3> cut{grid[std::size_t(a)].cut, grid[std::size_t(b)].cut, grid[std::size_t(c)].cut};
+        std::sort(cut.begin(), cut.end());
+        if (cut[0] > 1.0f) return false;
+        if (cut[1] <= 1.0f) return true;
+        return (1.0f - cut[0]) * (1.0f - cut[0]) >= 0.05f * (cut[1] - cut[0]) * (cut[2] - cut[0]);
+    };
     for (int i = 0; i < kLipSteps; ++i) {
         for (int j = 0; j < kBands; ++j) {
             const int c = i * (kBands + 1) + j;
-            for (int k : {c, c + kBands + 1, c + kBands + 2, c, c + kBands + 2, c + 1}) out.push_back(grid[std::size_t(k)]);
+            for (const std::array<int, 3>& t : {std::array{c, c + kBands + 1, c + kBands + 2}, std::array{c, c + kBands + 2, c + 1}}) {
+                if (!kept(t[0], t[1], t[2])) continue;
+                for (int k : t) out.push_back(grid[std::size_t(k)]);
+            }
         }
     }
 }
@@ -506,7 +534,10 @@ inline void append_lip_shadow(const SeamEdge& e, std::span<const LipSample> edge
 // h, at least 0.12; and of the fold weight and the drive) and where the seam
 // turns away towards the silhouette (smoothstep(-0.05, 0.4) of the ring's
 // outward direction towards the eye), so it never runs past the sleeve's
-// outline. The shadow reaches 0.6 h past the lip, at most 0.25.
+// outline. The shadow reaches 0.06 + 0.8 h past the lip, at most 0.4, with
+// the ink's taper along the lip (both ends): the 0.06 shows it under the small lip of
+// a half-raised arm, the 0.4 makes it a patch of tone under the large one,
+// not a strip beside the line.
 inline std::vector<LipSample> sample_lip(const std::vector<SeamEdge>& edges, const PatchNetwork& net,
                                          const NetworkFold& fold, const glm::vec3& down, float drive_fade,
                                          const glm::vec3& eye) {
@@ -537,10 +568,45 @@ inline std::vector<LipSample> sample_lip(const std::vector<SeamEdge>& edges, con
         glm::vec3 out = s.edge - centre;
         out -= glm::dot(out, down) * down;
         const float facing = glm::length(out) > 1e-6f ? glm::dot(glm::normalize(out), glm::normalize(eye - s.edge)) : 0.0f;
-        s.ink = fold_fade * smooth_step(0.0f, 0.6f, h / largest) * smooth_step(-0.05f, 0.4f, facing);
-        s.reach = fold_fade * std::min(0.6f * h, 0.25f);
+        const float seen = smooth_step(-0.05f, 0.4f, facing);
+        s.ink = fold_fade * smooth_step(0.0f, 0.6f, h / largest) * seen;
+        s.reach = s.ink * std::min(0.06f + 0.8f * h, 0.4f);
     }
     return samples;
+}
+
+// The ink along the network's open rims, the edges no other patch shares
+// (a sleeve's cuff and its top ring): the library's inverted-hull outline
+// inks silhouettes only and leaves an open tube's rim bare where it is seen
+// inside the outline (the cuff against the wrist). A constant-width
+// camera-facing ribbon of `pixels`, `kRimSteps` segments an edge, through
+// append_lip_ink (so depth-tested the same way, the cloth in front hiding it).
+// None inside the sphere `cap` (centre, radius): the bodice's shoulder cap
+// covers the sleeve's top ring (0.08 under its surface), and a ribbon there
+// only pokes through it in broken hairlines; the cap's own outline inks the
+// armhole.
+constexpr int kRimSteps = 12;
+inline void append_rim_ink(const PatchNetwork& net, const LipStrokeView& view, float pixels, const glm::vec4& cap,
+                           std::vector<headless::StrokeVertex>& out) {
+    std::vector<bool> shared(net.patches.size() * 4, false);
+    for (const SharedEdge& e : net.edges) {
+        shared[std::size_t(e.a) * 4 + std::size_t(e.ea)] = true;
+        shared[std::size_t(e.b) * 4 + std::size_t(e.eb)] = true;
+    }
+    LipStrokeView rim = view;
+    rim.ink_pixels = pixels;
+    std::array<LipSample, kRimSteps + 1> edge;
+    for (std::size_t p = 0; p < net.patches.size(); ++p) {
+        for (Edge e : {Edge::u0, Edge::u1, Edge::v0, Edge::v1}) {
+            if (shared[p * 4 + std::size_t(e)]) continue;
+            for (int i = 0; i <= kRimSteps; ++i) {
+                const glm::vec2 uv = edge_uv(e, float(i) / kRimSteps, 0.0f);
+                const glm::vec3 q = evaluate(net.patches[p], uv.x, uv.y).position;
+                edge[std::size_t(i)] = {q, glm::length(q - glm::vec3(cap)) < cap.w ? 0.0f : 1.0f, 0.0f};
+            }
+            append_lip_ink(edge, rim, out);
+        }
+    }
 }
 
 // Appends the lip's shadow, then its ink line (triangles), for the

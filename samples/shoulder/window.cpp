@@ -42,11 +42,12 @@ using Clock = std::chrono::steady_clock;
 
 constexpr std::uint32_t kFrames = 2; // frames in flight
 
-// Where the orbit camera is: R returns it here. The headless run's
-// three-quarter view (main.cpp, kThreeQuarterView: 28 degrees from the
-// front towards the body's other side, 12 up, a 28 degree lens), from 32
-// away so the raised hand stays in the 16:9 window, panned so the figure
-// stands clear of the help panel on the left.
+// Where the orbit camera is: R returns it here. Near the headless run's
+// three-quarter view (main.cpp, kThreeQuarterAzimuth: 35 degrees from the
+// front towards the body's other side, 12 up, a 28 degree lens), but 28
+// degrees round (yaw -0.489), from 32 away so the raised hand stays in the
+// 16:9 window, panned so the figure stands clear of the help panel on the
+// left.
 struct Camera {
     double yaw = -0.489, pitch = 0.209, distance = 32.0;
     double pan_x = -4.0, pan_y = 0.0; // the target moved along the view's right and up, world units
