@@ -377,7 +377,11 @@ Result<double> render_picture(Gpu& g, const PatchNetwork& net, double raise_deg,
         if (g.garment && net.patches.size() == g.garment->network.patches.size()) {
             append_lip_strokes(*g.garment, net, lip, g.stroke_vertices);
         }
-        append_rim_ink(net, lip, kRimInk * s.outline_pixels, glm::vec4(kShoulderJoint, kBodiceCapRadius), g.stroke_vertices);
+        // The top ring's ink fades in with the raise (from 103 deg, where it
+        // leaves the cap) and stays at 45% of the rim's width, under the lip's.
+        const float top_share = 0.45f * smooth_step(103.0f, 130.0f, float(raise_deg));
+        append_rim_ink(net, lip, kRimInk * s.outline_pixels, glm::vec4(kShoulderJoint, kBodiceCapRadius), top_share,
+                       g.stroke_vertices);
         g.stroke_vertices.resize(std::min(g.stroke_vertices.size(), kMaxStrokeVertices));
         std::memcpy(g.strokes.mapped, g.stroke_vertices.data(), g.stroke_vertices.size() * sizeof(headless::StrokeVertex));
     }

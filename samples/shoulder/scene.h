@@ -436,9 +436,11 @@ struct LipSample {
 // The ink ribbon along one lip edge (kLipSteps + 1 samples): camera-facing,
 // each sample's `ink` share of `ink_pixels` wide on screen, a little in front
 // of its own cloth so the depth test keeps it on the lip and the cloth in
-// front of it hides it. Never under a pixel wide: a thinner ribbon covers
-// single MSAA samples here and there, a broken hairline; below a pixel it
-// fades (its alpha the width it would have) instead.
+// front of it hides it. Always opaque ink, fading by narrowing to a point:
+// a see-through ribbon reads as the tone under it (red on the shadow), not
+// as a thinner line. Segments under kThinnestInk pixels at both ends are
+// dropped: they would cover single MSAA samples here and there, dots.
+constexpr float kThinnestInk = 0.5f;
 inline void append_lip_ink(std::span<const LipSample> edge, const LipStrokeView& view,
                            std::vector<headless::StrokeVertex>& out) {
     glm::vec3 prev_l(0.0f), prev_r(0.0f);
@@ -448,13 +450,13 @@ inline void append_lip_ink(std::span<const LipSample> edge, const LipStrokeView&
         const glm::vec3 to_eye = view.eye - edge[i].edge;
         const float dist = glm::length(to_eye);
         const float pixels = view.ink_pixels * edge[i].ink;
-        const float half = 0.5f * std::max(pixels, 1.0f) * view.world_per_pixel * dist;
-        const glm::vec4 ink(kInk, std::min(pixels, 1.0f));
+        const float half = 0.5f * pixels * view.world_per_pixel * dist;
+        const glm::vec4 ink(kInk, 1.0f);
         glm::vec3 side = glm::cross(tangent, to_eye / dist);
         side = glm::length(side) > 1e-9f ? glm::normalize(side) * half : glm::vec3(0.0f);
         const glm::vec3 centre = edge[i].edge + to_eye / dist * 0.03f;
         const glm::vec3 l = centre - side, r = centre + side;
-        if (i > 0 && (edge[i].ink > 0.0f || edge[i - 1].ink > 0.0f)) {
+        if (i > 0 && std::max(pixels, view.ink_pixels * edge[i - 1].ink) >= kThinnestInk) {
             const headless::StrokeVertex pl{prev_l, prev_ink, 0.0f}, pr{prev_r, prev_ink, 0.0f}, cl{l, ink, 0.0f}, cr{r, ink, 0.0f};
             for (const headless::StrokeVertex& q : {pl, pr, cr, pl, cr, cl}) out.push_back(q);
         }
@@ -530,14 +532,18 @@ inline void append_lip_shadow(const SeamEdge& e, std::span<const LipSample> edge
 // The lip sampled along every seam edge: its edge, how much it overhangs
 // the seam along the arm (h), and from those the ink's width and the
 // shadow's reach. The ink tapers to nothing at both ends of what is seen:
-// where the lip stops overhanging (smoothstep(0, 0.6) of h over the largest
-// h, at least 0.12; and of the fold weight and the drive) and where the seam
-// turns away towards the silhouette (smoothstep(-0.05, 0.4) of the ring's
-// outward direction towards the eye), so it never runs past the sleeve's
-// outline. The shadow reaches 0.06 + 0.8 h past the lip, at most 0.4, with
-// the ink's taper along the lip (both ends): the 0.06 shows it under the small lip of
-// a half-raised arm, the 0.4 makes it a patch of tone under the large one,
+// where the lip stops overhanging (0.45 + 0.55 smoothstep(0, 0.6) of h over
+// the largest h, at least 0.12; and of the fold weight), where h drops under
+// kLipShown (no step shows in the outline there, so a line would float: a
+// scratch) and where the seam turns away towards the silhouette
+// (smoothstep(-0.05, 0.4) of the ring's outward direction towards the eye),
+// so it never runs past the sleeve's outline. The shadow reaches
+// kShadowReach + 0.8 h past the lip, at most 0.6, with the ink's taper along
+// the lip (both ends) and the drive: the lip itself covers the first ~0.4 of
+// it at 77-103 deg, the 0.6 makes it a patch of tone under the large lip,
 // not a strip beside the line.
+constexpr float kLipShown = 0.025f;  // overhang (h) below which no step shows in the outline, nor ink
+constexpr float kShadowReach = 0.5f; // the shadow's least reach past the lip: under 0.4 the lip hides all but 1-2 px at 77-103 deg
 inline std::vector<LipSample> sample_lip(const std::vector<SeamEdge>& edges, const PatchNetwork& net,
                                          const NetworkFold& fold, const glm::vec3& down, float drive_fade,
                                          const glm::vec3& eye) {
@@ -564,13 +570,14 @@ inline std::vector<LipSample> sample_lip(const std::vector<SeamEdge>& edges, con
     for (std::size_t at = 0; at < samples.size(); ++at) {
         LipSample& s = samples[at];
         const float h = overhang[at];
-        const float fold_fade = drive_fade * smooth_step(0.1f, 0.6f, seam_weight_at(net, fold, seam[at]));
+        const float fold_fade = smooth_step(0.05f, 0.35f, seam_weight_at(net, fold, seam[at]));
         glm::vec3 out = s.edge - centre;
         out -= glm::dot(out, down) * down;
         const float facing = glm::length(out) > 1e-6f ? glm::dot(glm::normalize(out), glm::normalize(eye - s.edge)) : 0.0f;
         const float seen = smooth_step(-0.05f, 0.4f, facing);
-        s.ink = fold_fade * smooth_step(0.0f, 0.6f, h / largest) * seen;
-        s.reach = s.ink * std::min(0.06f + 0.8f * h, 0.4f);
+        const float shown = smooth_step(kLipShown, 1.5f * kLipShown, h);
+        s.ink = fold_fade * seen * shown * (0.45f + 0.55f * smooth_step(0.0f, 0.6f, h / largest));
+        s.reach = drive_fade * s.ink * std::min(kShadowReach + 0.8f * h, 0.6f);
     }
     return samples;
 }
@@ -584,10 +591,13 @@ inline std::vector<LipSample> sample_lip(const std::vector<SeamEdge>& edges, con
 // None inside the sphere `cap` (centre, radius): the bodice's shoulder cap
 // covers the sleeve's top ring (0.08 under its surface), and a ribbon there
 // only pokes through it in broken hairlines; the cap's own outline inks the
-// armhole.
+// armhole. The top ring (a rim within 2 cap radii of the cap's centre) is
+// drawn `top_share` as wide, and tapers to nothing where the sleeve turns
+// edge-on (smoothstep(0.1, 0.5) of |n . view|): drawn outline to outline at
+// full weight it reads as a second line under the lip, a separate cuff.
 constexpr int kRimSteps = 12;
 inline void append_rim_ink(const PatchNetwork& net, const LipStrokeView& view, float pixels, const glm::vec4& cap,
-                           std::vector<headless::StrokeVertex>& out) {
+                           float top_share, std::vector<headless::StrokeVertex>& out) {
     std::vector<bool> shared(net.patches.size() * 4, false);
     for (const SharedEdge& e : net.edges) {
         shared[std::size_t(e.a) * 4 + std::size_t(e.ea)] = true;
@@ -596,13 +606,22 @@ inline void append_rim_ink(const PatchNetwork& net, const LipStrokeView& view, f
     LipStrokeView rim = view;
     rim.ink_pixels = pixels;
     std::array<LipSample, kRimSteps + 1> edge;
+    std::array<float, kRimSteps + 1> taper{};
     for (std::size_t p = 0; p < net.patches.size(); ++p) {
         for (Edge e : {Edge::u0, Edge::u1, Edge::v0, Edge::v1}) {
             if (shared[p * 4 + std::size_t(e)]) continue;
+            bool top = false;
             for (int i = 0; i <= kRimSteps; ++i) {
                 const glm::vec2 uv = edge_uv(e, float(i) / kRimSteps, 0.0f);
-                const glm::vec3 q = evaluate(net.patches[p], uv.x, uv.y).position;
-                edge[std::size_t(i)] = {q, glm::length(q - glm::vec3(cap)) < cap.w ? 0.0f : 1.0f, 0.0f};
+                const SurfacePoint sp = evaluate(net.patches[p], uv.x, uv.y);
+                const float from_cap = glm::length(sp.position - glm::vec3(cap));
+                top = top || from_cap < 2.0f * cap.w;
+                const float facing = std::abs(glm::dot(sp.normal, glm::normalize(view.eye - sp.position)));
+                taper[std::size_t(i)] = smooth_step(0.1f, 0.5f, facing);
+                edge[std::size_t(i)] = {sp.position, from_cap < cap.w ? 0.0f : 1.0f, 0.0f};
+            }
+            if (top) {
+                for (int i = 0; i <= kRimSteps; ++i) edge[std::size_t(i)].ink *= top_share * taper[std::size_t(i)];
             }
             append_lip_ink(edge, rim, out);
         }
