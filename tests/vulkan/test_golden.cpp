@@ -8,6 +8,7 @@
 //
 // Regenerate the goldens (after reviewing the change!):
 //   GREGFOLD_UPDATE_GOLDENS=1 ctest --test-dir build -R Golden
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -168,8 +169,23 @@ TEST_F(Golden, WireframeAndCage) {
 
 // The sleeve's fold at three drive values (the arm at 0, 90 and 180 degrees).
 namespace {
-// The shoulder sample's sleeve (SleeveDesc's defaults).
-Sleeve sample_sleeve() { return make_sleeve(SleeveDesc{}).value(); }
+// The shoulder sample's sleeve: sleeve_desc() of samples/shoulder/scene.h
+// about the joint at the origin (docs/fold.md#the-samples-fold).
+SleeveDesc sample_sleeve_desc() {
+    SleeveDesc d;
+    d.skin_top_weight = 1.0f;
+    d.row_lengths = {0.9f, 1.9f, 1.4f};
+    d.lift_ratio = 0.22f;
+    d.max_fold = 5.2f;
+    return d;
+}
+Sleeve sample_sleeve() { return make_sleeve(sample_sleeve_desc()).value(); }
+// The sample's drive for a raise: ease-out from 30 to 180 degrees
+// (docs/fold.md#fold-drivers).
+double sample_drive(double raise_deg) {
+    const double x = std::clamp((raise_deg - 30.0) / 150.0, 0.0, 1.0);
+    return x * (2.0 - x);
+}
 } // namespace
 
 TEST_F(Golden, SleeveFoldAtThreeDrives) {
@@ -177,7 +193,7 @@ TEST_F(Golden, SleeveFoldAtThreeDrives) {
     for (double raise : {0.0, 90.0, 180.0}) {
         ArmPose pose;
         pose.angle = float(raise * 3.14159265358979 / 180.0);
-        ASSERT_TRUE(update_sleeve(sleeve, pose, raise / 180.0));
+        ASSERT_TRUE(update_sleeve(sleeve, pose, sample_drive(raise)));
         // Framed on the sleeve: look at its control points' centre.
         glm::vec3 centre(0.0f);
         for (const Patch& p : sleeve.network.patches) {
@@ -185,9 +201,9 @@ TEST_F(Golden, SleeveFoldAtThreeDrives) {
         }
         centre /= float(sleeve.network.patches.size() * kPatchPoints);
         // The shoulder sample's camera (samples/shoulder/main.cpp): three-quarter
-        // from the front and the body's other side, 28 degrees from the front
+        // from the front and the body's other side, 35 degrees from the front
         // and 12 above, a 28-degree lens, here 14 units from the sleeve.
-        const float az = glm::radians(-28.0f), el = glm::radians(12.0f);
+        const float az = glm::radians(-35.0f), el = glm::radians(12.0f);
         const glm::vec3 eye = centre + 14.0f * glm::vec3(std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el));
         vulkan::DrawSettings s = camera(eye);
         s.view_proj = test::view_projection(eye, centre, 28.0f, float(kW) / float(kH));
