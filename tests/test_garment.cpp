@@ -306,6 +306,31 @@ bool same_bits(const GarmentFrame& a, const GarmentFrame& b) {
            a.surface_iterations == b.surface_iterations;
 }
 
+// Summed over the motion, for the callers' own expectations.
+struct MotionCounts {
+    int area_evaluations = 0; // of the first garment
+    int region_trials = 0;    // of the first garment
+    int other_region_trials = 0; // of the second
+};
+
+// Runs both garments through the motion side by side: at every frame their
+// figures and control points must agree to the bit.
+void expect_same_frames_over_the_motion(Garment& one, Garment& two, MotionCounts& counts) {
+    for (double deg : motion()) {
+        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(deg));
+        Result<GarmentFrame> a = update_garment(one, joints), b = update_garment(two, joints);
+        ASSERT_TRUE(a && b);
+        EXPECT_TRUE(same_bits(a.value(), b.value())) << "at " << deg << " deg";
+        ASSERT_EQ(std::memcmp(one.network.patches.data(), two.network.patches.data(),
+                              one.network.patches.size() * sizeof(Patch)),
+                  0)
+            << "control points at " << deg << " deg";
+        counts.area_evaluations += a.value().area_evaluations;
+        counts.region_trials += a.value().region_trials;
+        counts.other_region_trials += b.value().region_trials;
+    }
+}
+
 } // namespace
 
 TEST(Garment, OnAJobSystemEveryFrameIsBitwiseTheOneThreadFrame) {
@@ -314,18 +339,10 @@ TEST(Garment, OnAJobSystemEveryFrameIsBitwiseTheOneThreadFrame) {
         ASSERT_GT(two.rest.patches.size(), 512u) << "more than one chunk";
         test::TestPool pool(1);
         two.plan.parallel_for = pool.parallel_for();
-        int trials = 0;
-        for (double deg : motion()) {
-            const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(deg));
-            Result<GarmentFrame> a = update_garment(one, joints), b = update_garment(two, joints);
-            ASSERT_TRUE(a && b);
-            EXPECT_TRUE(same_bits(a.value(), b.value())) << "at " << deg << " deg";
-            ASSERT_EQ(std::memcmp(one.network.patches.data(), two.network.patches.data(), one.network.patches.size() * sizeof(Patch)), 0)
-                << "control points at " << deg << " deg";
-            trials += a.value().area_evaluations;
-        }
+        MotionCounts counts;
+        ASSERT_NO_FATAL_FAILURE(expect_same_frames_over_the_motion(one, two, counts));
         EXPECT_GT(pool.runs.load(), 0) << "the job system was used";
-        EXPECT_GT(trials, int(motion().size())) << "the area step ran trials past the first";
+        EXPECT_GT(counts.area_evaluations, int(motion().size())) << "the area step ran trials past the first";
     }
 }
 
@@ -336,21 +353,11 @@ TEST(Garment, RegionTrialsGiveTheFramesOfWholeTrials) {
     Garment region = long_sleeve_garment(), whole = long_sleeve_garment();
     ASSERT_LT(region.region.patches.size(), region.rest.patches.size() / 2) << "the region is a small part of the garment";
     whole.region = TrialRegion{};
-    int region_trials = 0, trials = 0;
-    for (double deg : motion()) {
-        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(deg));
-        Result<GarmentFrame> a = update_garment(region, joints), b = update_garment(whole, joints);
-        ASSERT_TRUE(a && b);
-        EXPECT_TRUE(same_bits(a.value(), b.value())) << "at " << deg << " deg";
-        ASSERT_EQ(std::memcmp(region.network.patches.data(), whole.network.patches.data(),
-                              region.network.patches.size() * sizeof(Patch)),
-                  0)
-            << "control points at " << deg << " deg";
-        EXPECT_EQ(b.value().region_trials, 0);
-        region_trials += a.value().region_trials;
-        trials += a.value().area_evaluations;
-    }
-    EXPECT_EQ(region_trials, trials) << "every trial ran on the region (none fell back to a whole one)";
+    MotionCounts counts;
+    ASSERT_NO_FATAL_FAILURE(expect_same_frames_over_the_motion(region, whole, counts));
+    EXPECT_EQ(counts.other_region_trials, 0) << "the emptied region ran every trial whole";
+    EXPECT_EQ(counts.region_trials, counts.area_evaluations)
+        << "every trial ran on the region (none fell back to a whole one)";
 }
 
 TEST(Garment, RegionTrialsOnABuiltGarmentGiveItsFramesOfWholeTrials) {
@@ -363,19 +370,9 @@ TEST(Garment, RegionTrialsOnABuiltGarmentGiveItsFramesOfWholeTrials) {
     Garment region = garment_from_build(built, d).value(), whole = garment_from_build(built, d).value();
     ASSERT_LT(region.region.patches.size(), region.rest.patches.size());
     whole.region = TrialRegion{};
-    int region_trials = 0;
-    for (double deg : motion()) {
-        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(deg));
-        Result<GarmentFrame> a = update_garment(region, joints), b = update_garment(whole, joints);
-        ASSERT_TRUE(a && b);
-        EXPECT_TRUE(same_bits(a.value(), b.value())) << "at " << deg << " deg";
-        ASSERT_EQ(std::memcmp(region.network.patches.data(), whole.network.patches.data(),
-                              region.network.patches.size() * sizeof(Patch)),
-                  0)
-            << "control points at " << deg << " deg";
-        region_trials += a.value().region_trials;
-    }
-    EXPECT_GT(region_trials, 0);
+    MotionCounts counts;
+    ASSERT_NO_FATAL_FAILURE(expect_same_frames_over_the_motion(region, whole, counts));
+    EXPECT_GT(counts.region_trials, 0);
 }
 
 TEST(Garment, G1FigureIsTheLargestEdgesErrorExactly) {
