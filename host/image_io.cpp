@@ -26,7 +26,9 @@ Status write_png(const std::filesystem::path& path, const Image& img) {
     }
     // The host's pictures are for review: the fastest zlib level keeps them
     // lossless at about a third less time a frame than stb's default (8).
-    stbi_write_png_compression_level = 1;
+    // Set once (a thread-safe static): pictures may be written from several
+    // threads, and stb reads the level from a global.
+    [[maybe_unused]] static const bool level_set = (stbi_write_png_compression_level = 1, true);
     if (!stbi_write_png(path.string().c_str(), int(img.width), int(img.height), 4, img.rgba.data(), int(img.width * 4))) {
         return Error{ErrorCode::io, path.string() + ": cannot write PNG"};
     }

@@ -147,6 +147,22 @@ if(TARGET shoulder)
             --out ${CMAKE_CURRENT_BINARY_DIR}/shoulder_garment_out)
   set_tests_properties(Samples.ShoulderWearsAnImportedGarment PROPERTIES
     PASS_REGULAR_EXPRESSION "6 seam edges from _FOLD, 2 skin joints drive the cage.*over the motion: max G1 error 0\\.00")
+  # Placement: a grid, the sample's sleeve and a metre-scale copy of it all land on the arm.
+  add_test(NAME Samples.ShoulderPutsEveryGarmentOnTheArm
+    COMMAND ${CMAKE_COMMAND} -E env ${vulkan_env} ${CMAKE_COMMAND} -DSHOULDER=$<TARGET_FILE:shoulder>
+            -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/shoulder_placement
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_shoulder_garment.cmake)
+  add_test(NAME Samples.ShoulderJointMapNamingNoJointIsAnError
+    COMMAND ${CMAKE_COMMAND} -E env ${vulkan_env} $<TARGET_FILE:shoulder> --frames 2 --size 160x100
+            --garment ${PROJECT_SOURCE_DIR}/samples/shoulder/sleeve.gltf --joint-map clavicle=upper_arm
+            --out ${CMAKE_CURRENT_BINARY_DIR}/shoulder_joint_map)
+  # A picture the writer thread cannot write fails the run, naming the file.
+  add_test(NAME Samples.ShoulderReportsAPictureItCannotWrite
+    COMMAND ${CMAKE_COMMAND} -E env ${vulkan_env} $<TARGET_FILE:shoulder> --frames 2 --size 160x100 --out /dev/null/shoulder)
+  set_tests_properties(Samples.ShoulderReportsAPictureItCannotWrite PROPERTIES
+    PASS_REGULAR_EXPRESSION "picture\\(s\\) not written: /dev/null/shoulder/frames/frame_000.png: cannot write PNG")
+  set_tests_properties(Samples.ShoulderJointMapNamingNoJointIsAnError PROPERTIES
+    PASS_REGULAR_EXPRESSION "sleeve.gltf: --joint-map: the skin has no joint 'clavicle' \\(its joints: torso, upper_arm\\)")
   # The window's overlay text and status line, on the CPU.
   add_executable(gregfold_shoulder_overlay_tests test_shoulder_overlay.cpp
     ${PROJECT_SOURCE_DIR}/samples/shoulder/bitmap_font.cpp ${PROJECT_SOURCE_DIR}/samples/shoulder/overlay.cpp)

@@ -11,8 +11,9 @@
 // capsules (the drawn ones), holds the area and reconnects every edge G1.
 //
 //   shoulder [--out DIR] [--frames N] [--size WxH] [--write-every N] [--level L] [--dump-patches DIR]
-//            [--garment FILE] [--trim-heap]
-//   shoulder --window [--garment FILE] [--exit-after N] [--validate] [--keys KEYS] [--screenshot FILE]
+//            [--garment FILE [--joint-map FILE_JOINT=BODY_JOINT,...] [--fit SCALE,X,Y,Z]] [--trim-heap]
+//            [--write-on-loop]
+//   shoulder --window [--garment FILE [...]] [--exit-after N] [--validate] [--keys KEYS] [--screenshot FILE]
 //   shoulder --help    (the options and the window's keys: options.cpp, window_keys.h)
 //
 // Writes DIR/frames/frame_NNN.png, DIR/contact_sheet.png (the fold forming
@@ -33,6 +34,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -53,6 +55,7 @@
 #include <gregfold/vulkan/renderer.h>
 
 #include "device.h"
+#include "frame_writer.h"
 #include "image_io.h"
 #include "mesh_renderer.h"
 #include "options.h"
@@ -60,6 +63,7 @@
 #include "scene.h"
 #include "shapes.h"
 #include "vk_check.h"
+#include "window_garment.h"
 
 using namespace gregfold;
 using namespace shoulder;
@@ -199,7 +203,8 @@ void destroy_pass(headless::Device& d, TargetPass& p) {
     p = TargetPass{};
 }
 
-Status create_gpu(Gpu& g, const Options& opt) {
+// `patches`: the most any picture uploads (the garment's, or the seed's two).
+Status create_gpu(Gpu& g, const Options& opt, std::uint32_t patches) {
     const std::uint32_t width = opt.width, height = opt.height;
     g.level = opt.level;
     headless::DeviceOptions options;
@@ -211,7 +216,7 @@ Status create_gpu(Gpu& g, const Options& opt) {
     headless::Device& d = *g.device;
     HOST_TRY(create_pass(d, width, height, VK_SAMPLE_COUNT_1_BIT, g.aliased));
     HOST_TRY(create_pass(d, width, height, kSamples, g.antialiased));
-    Result<vulkan::PatchBuffer*> cages = vulkan::create_patch_buffer(d.context(), {64, 2});
+    Result<vulkan::PatchBuffer*> cages = vulkan::create_patch_buffer(d.context(), {std::max(patches, 2u), 2});
     if (!cages) return cages.error();
     g.cages = cages.value();
     const headless::MeshData body = body_mesh(0.0);
@@ -363,7 +368,7 @@ Result<double> render_picture(Gpu& g, const PatchNetwork& net, double raise_deg,
     const Clock::time_point t0 = Clock::now();
     headless::Target& t = *pass.target;
     headless::update_mesh(g.body, body_mesh(raise_deg).vertices);
-    HOST_TRY(vulkan::upload(*g.cages, g.frame_index, net.patches));
+    HOST_TRY(upload_cages(*g.cages, g.frame_index, net.patches));
     vulkan::DrawSettings s = view_settings(view.eye, view.look, t.width, t.height, view.fov_deg);
     s.tess_level = g.level;
     s.pixels_per_segment = kPixelsPerSegment;
@@ -393,7 +398,8 @@ Result<double> render_picture(Gpu& g, const PatchNetwork& net, double raise_deg,
             return Status{};
         }
         Result<vulkan::DrawStats> drawn = vulkan::record_draw(*pass.renderer, cmd, *g.cages, g.frame_index, s);
-        return drawn ? Status{} : Status{drawn.error()};
+        if (!drawn) return Error{drawn.error().code, "draw: " + drawn.error().message};
+        return Status{};
     });
     ++g.frame_index;
     if (!ok) return Error{ok.error().code, "render failed: " + ok.error().message, ok.error().api_result};
@@ -401,46 +407,12 @@ Result<double> render_picture(Gpu& g, const PatchNetwork& net, double raise_deg,
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// A garment from glTF, with its skin (when the file has one) and its _FOLD
-// seam (when painted); prints what it found.
-Result<ImportedGarment> import_garment(const std::filesystem::path& path) {
-    Result<GltfMesh> mesh = load_gltf(path);
-    if (!mesh) return mesh.error();
-    Result<GarmentBuild> built = build_garment(mesh.value().mesh);
-    if (!built) return Error{built.error().code, path.string() + ": " + built.error().message};
-    ImportedGarment g;
-    g.rest = built.value().network;
-    g.network = g.rest;
-    if (!built.value().skin.empty() && !mesh.value().skin.joint_names.empty()) {
-        g.skin = built.value().skin;
-        for (const std::string& name : mesh.value().skin.joint_names) g.joint_is_arm.push_back(name.find("arm") != std::string::npos);
-        g.joint_matrices.resize(g.joint_is_arm.size());
-    }
-    Result<ConnectPlan> plan = make_connect_plan(g.network);
-    if (!plan) return Error{plan.error().code, path.string() + ": " + plan.error().message};
-    g.plan = std::move(plan.value());
-    NetworkFoldDesc fold = built.value().fold;
-    fold.lift_side = -sleeve_desc().axis; // the row nearer the shoulder lifts
-    if (!fold.seam.empty()) {
-        Result<NetworkFold> f = make_network_fold(g.rest, fold);
-        if (!f) return Error{f.error().code, path.string() + ": " + f.error().message};
-        g.fold = std::move(f.value());
-        g.folds = true;
-    }
-    std::printf("shoulder: garment %s: %zu patches, %s, %s\n", path.string().c_str(), g.rest.patches.size(),
-                g.folds ? (std::to_string(fold.seam.size()) + " seam edges from _FOLD").c_str()
-                        : "no _FOLD seam (it follows the arm without folding)",
-                g.skin.empty() ? "no skin (positions follow the arm)"
-                               : (std::to_string(g.joint_is_arm.size()) + " skin joints drive the cage").c_str());
-    return g;
-}
-
-// The garment the arm wears: the built-in sleeve through the core's garment
-// runtime (skin, fold driven by the raise, body proxy, area hold,
-// reconnection), or one imported from glTF.
+// The garment the arm wears, through the core's garment runtime (skin, fold
+// driven by the raise, body proxy, area hold, reconnection): the built-in
+// sleeve, or one imported from glTF and placed on the body (window_garment.h).
 struct WornGarment {
     Garment sleeve;
-    ImportedGarment imported;
+    SampleGarment imported;
     bool use_import = false;
     double rest_area = 0.0;
     std::vector<Capsule> proxy;      // body_proxy(), for the figures of either garment
@@ -448,7 +420,7 @@ struct WornGarment {
     SurfaceSampler sampler;          // level 16: 17 x 17 samples a patch
     FoldMeasure fold_measure;        // the built-in sleeve's: overhang and layered share (docs/fold.md#the-fold-on-a-body)
 
-    PatchNetwork& network() { return use_import ? imported.network : sleeve.network; }
+    PatchNetwork& network() { return use_import ? imported.garment.network : sleeve.network; }
 };
 
 Status set_up_garment(const Options& opt, WornGarment& g) {
@@ -460,11 +432,16 @@ Status set_up_garment(const Options& opt, WornGarment& g) {
     g.sleeve = std::move(garment.value());
     g.use_import = !opt.garment.empty();
     if (g.use_import) {
-        Result<ImportedGarment> imported = import_garment(opt.garment);
+        Result<SampleGarment> imported = import_garment_on_body(opt.garment, placement_options(opt));
         if (!imported) return imported.error();
         g.imported = std::move(imported.value());
+        std::printf("shoulder: garment %s\n", g.imported.description.c_str());
+        for (const std::string& line : g.imported.placement) std::printf("shoulder: %s\n", line.c_str());
+        Result<GarmentFrame> rest = update_sample_garment(g.imported, 0.0, true);
+        if (!rest) return Error{rest.error().code, "the garment at rest: " + rest.error().message};
+        std::printf("shoulder: %s\n", describe(measure_on_arm(g.imported.garment.network, 0.0)).c_str());
     }
-    g.rest_area = total_area(g.use_import ? g.imported.rest : g.sleeve.rest);
+    g.rest_area = total_area(g.use_import ? g.imported.garment.rest : g.sleeve.rest);
     g.proxy = body.capsules;
     g.posed.resize(g.proxy.size());
     Result<SurfaceSampler> sampler = make_surface_sampler(g.network().patches.size(), 17);
@@ -492,39 +469,23 @@ struct Step {
     double layered_share = std::numeric_limits<double>::quiet_NaN();
 };
 
-// The imported garment has no body step; its control points are measured alone.
-double nearest_point(std::span<const PosedCapsule> body, const PatchNetwork& net) {
-    double nearest = std::numeric_limits<double>::infinity();
-    for (const Patch& p : net.patches) {
-        for (const glm::vec3& q : p.points) nearest = std::min(nearest, double(signed_distance(body, q).distance));
-    }
-    return nearest;
-}
-
 // One step of the CPU module for the arm at `raise` degrees, timed (the
 // update alone, not the figures measured after it).
 Result<Step> step_garment(WornGarment& g, double raise, double& update_us) {
     const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(pose_of(raise));
     const Clock::time_point u0 = Clock::now();
     Step step;
-    if (g.use_import) {
-        const Status ok = update_imported(g.imported, raise);
-        update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
-        if (!ok) return ok.error();
-        step.fold_amount = g.imported.folds ? double(g.imported.fold.max_fold) * raise / 180.0 : 0.0;
-    } else {
-        GarmentUpdateOptions options;
-        options.g1_samples = 0; // measured below on every frame's network, the same way for either garment
-        Result<GarmentFrame> frame = update_garment(g.sleeve, joints, options);
-        update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
-        if (!frame) return frame.error();
-        step.fold_amount = frame.value().fold_amounts.empty() ? 0.0 : frame.value().fold_amounts[0];
-        step.point_clearance = frame.value().min_point_clearance;
-    }
+    GarmentUpdateOptions options;
+    options.g1_samples = 0; // measured below on every frame's network, the same way for either garment
+    Result<GarmentFrame> frame =
+        g.use_import ? update_sample_garment(g.imported, raise, true, options) : update_garment(g.sleeve, joints, options);
+    update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
+    if (!frame) return frame.error();
+    step.fold_amount = frame.value().fold_amounts.empty() ? 0.0 : frame.value().fold_amounts[0];
+    step.point_clearance = frame.value().min_point_clearance;
     HOST_TRY(pose_capsules(g.proxy, joints, g.posed));
     Result<Penetration> pen = measure_penetration(g.sampler, g.network().patches, g.posed);
     if (!pen) return pen.error();
-    if (g.use_import) step.point_clearance = nearest_point(g.posed, g.network());
     step.surface_clearance = pen.value().min_clearance;
     step.penetration = pen.value().worst_percent;
     return step;
@@ -564,9 +525,11 @@ struct Motion {
     double nearest_point = std::numeric_limits<double>::infinity(), nearest_surface = nearest_point;
     double worst_penetration = 0.0;
     double max_overhang = 0.0, overhang_raise = 0.0, max_layered_share = 0.0; // the built-in sleeve's
+    double farthest_from_arm = 0.0; // an imported garment's: its box centre's largest distance from the upper arm's axis
     // render: upload, draw, read back; loop: the whole frame; figures: the
     // part of the loop that measured the printed figures
     std::vector<double> render_ms, loop_ms, figures_ms;
+    std::optional<FrameWriterStats> writer; // the writer thread's (none with --write-on-loop)
 };
 
 double median(std::vector<double> v) {
@@ -575,8 +538,9 @@ double median(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
-// One frame of the motion: update, measure, render, write, print its row.
-Status play_frame(Gpu& gpu, WornGarment& g, const Options& opt, int f, Motion& m) {
+// One frame of the motion: update, measure, render, write (through
+// `writer`, or on the loop when it is null: --write-on-loop), print its row.
+Status play_frame(Gpu& gpu, WornGarment& g, const Options& opt, int f, Motion& m, FrameWriter* writer) {
     const Clock::time_point start = Clock::now();
     // Up and down again: 0 -> 180 -> 0 degrees.
     const double raise = 90.0 * (1.0 - std::cos(2.0 * std::numbers::pi * f / (opt.frames - 1)));
@@ -595,6 +559,8 @@ Status play_frame(Gpu& gpu, WornGarment& g, const Options& opt, int f, Motion& m
         st.layered_share = fold.value().layers.share;
         if (st.overhang > m.max_overhang) m.max_overhang = st.overhang, m.overhang_raise = raise;
         m.max_layered_share = std::max(m.max_layered_share, st.layered_share);
+    } else {
+        m.farthest_from_arm = std::max(m.farthest_from_arm, measure_on_arm(net, raise).centre_to_axis);
     }
     // What the frame spent measuring the figures printed (penetration, G1,
     // area, the fold's): a host running the garment would not pay it.
@@ -609,7 +575,9 @@ Status play_frame(Gpu& gpu, WornGarment& g, const Options& opt, int f, Motion& m
     Result<double> frame_ms = render_picture(gpu, net, raise, kThreeQuarterView, gpu.picture, !written);
     if (!frame_ms) return frame_ms.error();
     char name[64];
-    if (written) {
+    if (written && writer) {
+        HOST_TRY(writer->submit(f, gpu.picture));
+    } else if (written) {
         std::snprintf(name, sizeof(name), "frame_%03d.png", f);
         HOST_TRY(headless::write_png(opt.out / "frames" / name, gpu.picture));
     }
@@ -643,7 +611,20 @@ Result<Motion> play_motion(Gpu& gpu, WornGarment& g, const Options& opt) {
     m.render_ms.reserve(std::size_t(opt.frames));
     m.loop_ms.reserve(std::size_t(opt.frames));
     m.figures_ms.reserve(std::size_t(opt.frames));
-    for (int f = 0; f < opt.frames; ++f) HOST_TRY(play_frame(gpu, g, opt, f, m));
+    // Two buffers: one encode (about 39 ms at 1280x720) takes under two of
+    // the loop's frames, so from --write-every 2 the loop should seldom wait
+    // (the summary says how long it did); at 1 it waits for the encoder, as
+    // long as it would have spent encoding itself.
+    std::optional<FrameWriter> writer;
+    if (!opt.write_on_loop) writer.emplace(opt.out / "frames", 2, opt.width, opt.height);
+    Status played;
+    for (int f = 0; f < opt.frames && played; ++f) played = play_frame(gpu, g, opt, f, m, writer ? &*writer : nullptr);
+    if (writer) {
+        const Status written = writer->finish(); // every picture written, or every failure reported
+        m.writer = writer->stats();
+        if (played && !written) played = written;
+    }
+    if (!played) return played.error();
     return m;
 }
 
@@ -748,7 +729,9 @@ Status print_summary(const Motion& m, const TwoPatchFold& rest, const Options& o
     std::printf("over the motion: nearest control point %.4f, nearest surface sample %.4f outside the body; worst "
                 "penetration %.2f%% of a capsule's radius\n",
                 m.nearest_point, m.nearest_surface, m.worst_penetration);
-    if (opt.garment.empty()) {
+    if (!opt.garment.empty()) {
+        std::printf("over the motion: the garment's centre at most %.3f from the upper arm's axis\n", m.farthest_from_arm);
+    } else {
         const double radius = sleeve_desc().radius;
         std::printf("over the motion: largest overhang %.3f (%.0f%% of the sleeve's radius) at %.0f deg, largest "
                     "layered share %.3f\n",
@@ -763,6 +746,13 @@ Status print_summary(const Motion& m, const TwoPatchFold& rest, const Options& o
                 "without the %.2f ms of measuring the figures), a picture written every %d frames\n",
                 median(m.render_ms), median(m.loop_ms), mean_loop, mean_loop > 0.0 ? 1000.0 / mean_loop : 0.0,
                 mean_bare > 0.0 ? 1000.0 / mean_bare : 0.0, figures_ms / frames, opt.write_every);
+    if (m.writer) {
+        std::printf("frames written by the writer thread: %d; the loop waited for it %.2f ms in all (%d of the %d "
+                    "frames); it finished %.2f ms after the last frame\n",
+                    m.writer->written, m.writer->waited_ms, m.writer->waits, int(m.loop_ms.size()), m.writer->finish_ms);
+    } else {
+        std::printf("frames written on the loop (--write-on-loop)\n");
+    }
     std::printf("seam at t = %.1f without the correction: G1 error %.2f deg\n", kLargestFold, crease_g1.value());
     std::printf("wrote %s/frames/frame_*.png, %s/contact_sheet.png, %s/closeup_sheet.png, %s/seam_correction.png\n",
                 out.c_str(), out.c_str(), out.c_str(), out.c_str());
@@ -772,10 +762,10 @@ Status print_summary(const Motion& m, const TwoPatchFold& rest, const Options& o
 // The headless run: the motion's frames, the contact sheet, the seam
 // comparison, the summary.
 Status run_headless(Gpu& gpu, const Options& opt) {
-    HOST_TRY(create_gpu(gpu, opt));
     const TwoPatchFold rest = seed_rest_pair(3.0f, 3.0f);
     WornGarment garment;
     HOST_TRY(set_up_garment(opt, garment));
+    HOST_TRY(create_gpu(gpu, opt, std::uint32_t(garment.network().patches.size())));
     gpu.garment = garment.use_import ? nullptr : &garment.sleeve;
     // Lavapipe compiles a pipeline's code at its first draw: one untimed
     // picture with each target's pipelines, as an engine warms its pipelines

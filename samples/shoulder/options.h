@@ -2,10 +2,13 @@
 // the window mode, their parsing, and the usage `--help` prints.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gregfold/result.h>
 
@@ -22,8 +25,18 @@ struct Options {
     std::filesystem::path out = "out/shoulder";
     std::filesystem::path dump;
     std::filesystem::path garment; // --garment: a glTF garment instead of the built-in sleeve (both modes)
+    // --joint-map FILE_JOINT=BODY_JOINT,...: the garment's skin joints named
+    // onto the body's (torso, upper_arm, forearm, hand), before the name rules
+    // (window_garment.h).
+    std::vector<std::pair<std::string, std::string>> joint_map;
+    // --fit SCALE,X,Y,Z: the garment placed by p' = SCALE p + (X, Y, Z)
+    // instead of by its skeleton or its bounding box.
+    bool fit = false;
+    float fit_scale = 1.0f;
+    std::array<float, 3> fit_offset{0.0f, 0.0f, 0.0f};
     int frames = 24;
     int write_every = 1; // --write-every: write every Nth frame's picture (and the last)
+    bool write_on_loop = false; // --write-on-loop: encode the frames' PNGs on the render loop (to measure the writer thread)
     float level = 0.0f;  // --level: a fixed tessellation level in [1, 64]; 0, the default, adapts to the screen
     std::uint32_t width = 640, height = 400;
 };

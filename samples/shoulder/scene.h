@@ -257,24 +257,8 @@ inline SleeveDesc sleeve_desc() {
     return d;
 }
 
-// A garment imported from glTF (shoulder --garment): it follows the arm by
-// its own skin when the file has one (skin_points on the control cage), else
-// the way the built-in sleeve does (each control point turned about the
-// joint by a weight that grows down the arm), and folds along the seam its
-// _FOLD weights mark (gregfold/network_fold.h), the row nearer the shoulder
-// lifting. No area step: the drift is reported.
-struct ImportedGarment {
-    PatchNetwork rest, network;
-    ConnectPlan plan;
-    NetworkFold fold;
-    bool folds = false;
-    // With a skin in the file: its joints drive the cage; joints whose name
-    // contains "arm" turn with the sample's arm, the rest stay.
-    std::vector<PointSkin> skin;
-    std::vector<bool> joint_is_arm;
-    std::vector<glm::mat4> joint_matrices;
-};
-
+// The built-in sleeve's skin weight on the arm at `p` (rest, the sample's
+// space): what an imported garment without a matched skin follows the arm by.
 inline float skin_weight(const glm::vec3& p) {
     const SleeveDesc d = sleeve_desc();
     const float down = glm::dot(p - d.top_center, d.axis) / d.skin_blend_length;
@@ -282,27 +266,17 @@ inline float skin_weight(const glm::vec3& p) {
     return d.skin_top_weight + (1.0f - d.skin_top_weight) * x * x * (3.0f - 2.0f * x);
 }
 
-inline Status update_imported(ImportedGarment& g, double raise_deg) {
-    const float angle = float(glm::radians(raise_deg));
-    if (!g.skin.empty()) {
-        const glm::mat4 arm = glm::translate(glm::mat4(1.0f), kShoulderJoint) *
-                              glm::rotate(glm::mat4(1.0f), angle, glm::vec3(0, 0, 1)) *
-                              glm::translate(glm::mat4(1.0f), -kShoulderJoint);
-        for (std::size_t j = 0; j < g.joint_matrices.size(); ++j) g.joint_matrices[j] = g.joint_is_arm[j] ? arm : glm::mat4(1.0f);
-        if (Status s = skin_points(g.rest.patches, g.skin, g.joint_matrices, g.network.patches); !s) return s;
-    } else for (std::size_t p = 0; p < g.rest.patches.size(); ++p) {
-        for (int k = 0; k < kPatchPoints; ++k) {
-            const glm::vec3 q = g.rest.patches[p].points[std::size_t(k)] - kShoulderJoint;
-            const float a = skin_weight(g.rest.patches[p].points[std::size_t(k)]) * angle;
-            const float c = std::cos(a), s = std::sin(a);
-            g.network.patches[p].points[std::size_t(k)] = kShoulderJoint + glm::vec3(c * q.x - s * q.y, s * q.x + c * q.y, q.z);
-        }
+// Every upload error with its frame and size. A non-finite patch, which the
+// buffer keeps as a point that draws nothing, is an error here too: the
+// garment's update went wrong, and a hole in the picture would hide it.
+inline Status upload_cages(vulkan::PatchBuffer& cages, std::uint64_t frame, std::span<const Patch> patches) {
+    const std::string what = "frame " + std::to_string(frame) + ": upload of " + std::to_string(patches.size()) + " patches: ";
+    if (Status up = vulkan::upload(cages, frame, patches); !up) return Error{up.error().code, what + up.error().message};
+    const vulkan::UploadStats st = vulkan::upload_stats(cages);
+    if (st.non_finite_patches > 0) {
+        return Error{ErrorCode::non_finite, what + std::to_string(st.non_finite_patches) +
+                                                " not finite (the first: patch " + std::to_string(st.first_non_finite_patch) + ")"};
     }
-    if (g.folds) {
-        if (Status s = apply_fold(g.network, g.fold, raise_deg / 180.0); !s) return s;
-    }
-    Result<ConnectReport> r = connect_all(g.network, g.plan);
-    if (!r) return r.error();
     return {};
 }
 
@@ -338,7 +312,8 @@ inline Status draw_scene(VkCommandBuffer cmd, const headless::MeshRenderer& host
         }
     }
     Result<vulkan::DrawStats> drawn = vulkan::record_draw(renderer, cmd, cages, frame, s);
-    return drawn ? Status{} : Status{drawn.error()};
+    if (!drawn) return Error{drawn.error().code, "frame " + std::to_string(frame) + ": draw: " + drawn.error().message};
+    return {};
 }
 
 // ---- The fold's lip line and the shadow under it. The seam (the ring of

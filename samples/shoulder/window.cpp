@@ -381,7 +381,7 @@ struct App {
     Swapchain swapchain;
     FrameSlots slots;
     SceneGpu gpu;
-    WindowGarment garment;
+    SampleGarment garment;
     Screenshot screenshot;
 };
 
@@ -423,9 +423,16 @@ Result<headless::Device*> create_window_device(GLFWwindow* window, bool validate
 }
 
 Status set_up(App& app, const Options& opt) {
-    Result<WindowGarment> garment = opt.garment.empty() ? make_sleeve_garment() : import_window_garment(opt.garment);
+    Result<SampleGarment> garment =
+        opt.garment.empty() ? make_sleeve_garment() : import_garment_on_body(opt.garment, placement_options(opt));
     if (!garment) return garment.error();
     app.garment = std::move(garment.value());
+    for (const std::string& line : app.garment.placement) std::printf("shoulder --window: %s\n", line.c_str());
+    if (!opt.garment.empty()) {
+        Result<GarmentFrame> rest = update_sample_garment(app.garment, 0.0, true);
+        if (!rest) return Error{rest.error().code, "the garment at rest: " + rest.error().message};
+        std::printf("shoulder --window: %s\n", describe(measure_on_arm(app.garment.garment.network, 0.0)).c_str());
+    }
     HOST_TRY(open_window(app));
     Result<headless::Device*> device = create_window_device(app.window, opt.validate);
     if (!device) return device.error();
@@ -499,10 +506,10 @@ Result<GarmentFrame> update_scene(App& app, double seconds, std::uint64_t frame,
     Input& in = app.input;
     if (in.animate) in.raise = 90.0 * (1.0 - std::cos(0.6 * seconds));
     const auto u0 = Clock::now();
-    Result<GarmentFrame> u = update_window_garment(app.garment, in.raise, in.fold);
+    Result<GarmentFrame> u = update_sample_garment(app.garment, in.raise, in.fold);
     update_us = std::chrono::duration<double, std::micro>(Clock::now() - u0).count();
     if (!u) return u.error();
-    HOST_TRY(vulkan::upload(*app.gpu.cages, frame, app.garment.garment.network.patches));
+    HOST_TRY(upload_cages(*app.gpu.cages, frame, app.garment.garment.network.patches));
     headless::update_mesh(app.gpu.body[slot], body_mesh(in.raise).vertices);
     write_status(app, slot, u.value(), update_us);
     return u;

@@ -1,9 +1,21 @@
 #include "window_garment.h"
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <span>
+
+#include <glm/gtc/matrix_transform.hpp>
+
 #include <gregfold/garment_builder.h>
 #include <gregfold/gltf.h>
 
 #include "scene.h"
+#include "vk_check.h"
 
 namespace shoulder {
 
@@ -11,8 +23,8 @@ namespace {
 
 Error in_file(const std::filesystem::path& path, const Error& e) { return Error{e.code, path.string() + ": " + e.message}; }
 
-// Without a skin in the file: torso and arm (joints 0 and 1) blended by the
-// sleeve's weight down the arm at each control point's rest position.
+// Without a matched skin: torso and arm (joints 0 and 1) blended by the
+// sleeve's weight down the arm at each control point's placed position.
 std::vector<PointSkin> skin_down_the_arm(const PatchNetwork& rest) {
     std::vector<PointSkin> skin;
     skin.reserve(rest.patches.size() * kPatchPoints);
@@ -27,11 +39,11 @@ std::vector<PointSkin> skin_down_the_arm(const PatchNetwork& rest) {
 
 // The description for a built garment whose file joints come first
 // (`file_joints` of them), the torso and the arm after them.
-GarmentDesc imported_desc(const GarmentBuild& build, std::uint32_t file_joints) {
+GarmentDesc imported_desc(const GarmentBuild& build, std::uint32_t file_joints, bool file_skin) {
     GarmentDesc desc;
     desc.body = body_proxy();
     for (Capsule& c : desc.body.capsules) c.joint += file_joints;
-    desc.skin_method = file_joints > 0 ? SkinMethod::linear_blend : SkinMethod::dual_quaternion;
+    desc.skin_method = file_skin ? SkinMethod::linear_blend : SkinMethod::dual_quaternion;
     if (!build.fold.seam.empty()) {
         GarmentSeamDesc seam{build.fold, {}};
         seam.fold.lift_side = -sleeve_desc().axis; // the row nearer the shoulder lifts
@@ -43,19 +55,290 @@ GarmentDesc imported_desc(const GarmentBuild& build, std::uint32_t file_joints) 
     return desc;
 }
 
-void size_frame_buffers(WindowGarment& g) {
+void size_frame_buffers(SampleGarment& g) {
     g.joints.assign(g.joint_is_arm.size(), glm::mat4(1.0f));
     g.no_fold.assign(g.garment.seams.size(), 0.0);
 }
 
+// ---- Matching the file's skin joints to the body's.
+
+enum class BodyJoint : std::uint8_t { none, torso, upper_arm, forearm, hand };
+constexpr const char* kBodyJointNames[] = {"none", "torso", "upper_arm", "forearm", "hand"};
+
+std::optional<BodyJoint> body_joint_named(const std::string& name) {
+    for (std::uint8_t i = 1; i < 5; ++i) {
+        if (name == kBodyJointNames[i]) return BodyJoint(i);
+    }
+    return std::nullopt;
+}
+
+struct NameMatch {
+    BodyJoint joint = BodyJoint::none;
+    int rank = 0; // of several candidates for one body joint, the highest wins; --joint-map's outrank any name
+};
+constexpr int kMapped = 10;
+
+// The name rules of window_garment.h.
+NameMatch match_by_name(const std::string& name) {
+    std::string n(name.size(), ' ');
+    std::transform(name.begin(), name.end(), n.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (n.size() > 2) {
+        const std::string tail = n.substr(n.size() - 2);
+        if (tail == ".l" || tail == ".r" || tail == "_l" || tail == "_r") n.resize(n.size() - 2);
+    }
+    const auto has = [&](const char* word) { return n.find(word) != std::string::npos; };
+    if (has("armature")) return {};
+    if (has("forearm") || has("lowerarm") || has("lower_arm") || has("elbow")) return {BodyJoint::forearm, 1};
+    if (has("hand") || has("wrist")) return {BodyJoint::hand, 1};
+    if (has("upperarm") || has("upper_arm")) return {BodyJoint::upper_arm, 3};
+    if (has("arm")) return {BodyJoint::upper_arm, 2};
+    if (has("shoulder")) return {BodyJoint::upper_arm, 1};
+    for (const char* torso : {"spine", "chest", "torso", "hips", "pelvis", "neck", "root"}) {
+        if (has(torso)) return {BodyJoint::torso, 1};
+    }
+    return {};
+}
+
+// Each skin joint's world matrix with the skeleton at rest.
+std::vector<glm::mat4> rest_world(const GltfSkinInfo& skin) {
+    std::vector<glm::mat4> world(skin.nodes.size());
+    for (std::size_t i = 0; i < skin.nodes.size(); ++i) {
+        const GltfSkeletonNode& n = skin.nodes[i];
+        world[i] = n.parent < 0 ? n.local : world[std::size_t(n.parent)] * n.local;
+    }
+    std::vector<glm::mat4> joints;
+    for (std::uint32_t node : skin.joint_nodes) joints.push_back(world[node]);
+    return joints;
+}
+
+struct SkeletonMatch {
+    std::array<int, 5> chosen{-1, -1, -1, -1, -1}; // per BodyJoint: the file joint placed on it, -1 none
+    std::vector<std::uint8_t> follows;             // per file joint: 1 turns with the arm
+    std::string matched;                           // "FILE -> BODY, ..."
+};
+
+Result<std::vector<NameMatch>> match_joints(const std::vector<std::string>& names, const PlacementOptions& o) {
+    std::vector<NameMatch> m;
+    for (const std::string& n : names) m.push_back(match_by_name(n));
+    for (const auto& [file, body] : o.joint_map) {
+        const auto at = std::find(names.begin(), names.end(), file);
+        if (at == names.end()) {
+            std::string all;
+            for (const std::string& n : names) all += (all.empty() ? "" : ", ") + n;
+            return Error{ErrorCode::invalid_argument, "--joint-map: the skin has no joint '" + file + "' (its joints: " + all + ")"};
+        }
+        const std::optional<BodyJoint> joint = body_joint_named(body);
+        if (!joint) {
+            return Error{ErrorCode::invalid_argument,
+                         "--joint-map: '" + body + "' is not a body joint (torso, upper_arm, forearm, hand)"};
+        }
+        m[std::size_t(at - names.begin())] = {*joint, kMapped};
+    }
+    return m;
+}
+
+// Which joint is placed on each arm joint, and which joints turn with the
+// arm: the chosen ones and, through the file's hierarchy, the unmatched
+// joints below one (a joint matched to the torso, or an arm joint not
+// chosen, such as the other side's, stays and so do the joints below it).
+Result<SkeletonMatch> match_skeleton(const GltfSkinInfo& skin, const std::vector<glm::mat4>& world, const PlacementOptions& o) {
+    Result<std::vector<NameMatch>> named = match_joints(skin.joint_names, o);
+    if (!named) return named.error();
+    const std::vector<NameMatch>& m = named.value();
+    SkeletonMatch s;
+    for (BodyJoint part : {BodyJoint::upper_arm, BodyJoint::forearm, BodyJoint::hand}) {
+        int& best = s.chosen[std::size_t(part)];
+        for (std::size_t j = 0; j < m.size(); ++j) {
+            if (m[j].joint != part) continue;
+            const bool better = best < 0 || m[j].rank > m[std::size_t(best)].rank ||
+                                (m[j].rank == m[std::size_t(best)].rank && world[j][3].x > world[std::size_t(best)][3].x);
+            if (better) best = int(j);
+        }
+        if (best >= 0) {
+            s.matched += (s.matched.empty() ? "" : ", ") + skin.joint_names[std::size_t(best)] + " -> " +
+                         kBodyJointNames[std::size_t(part)];
+        }
+    }
+    std::vector<int> node_joint(skin.nodes.size(), -1);
+    for (std::size_t j = 0; j < skin.joint_nodes.size(); ++j) node_joint[skin.joint_nodes[j]] = int(j);
+    std::vector<std::uint8_t> node_follows(skin.nodes.size(), 0);
+    for (std::size_t i = 0; i < skin.nodes.size(); ++i) {
+        const int parent = skin.nodes[i].parent;
+        std::uint8_t f = parent < 0 ? 0 : node_follows[std::size_t(parent)];
+        if (const int j = node_joint[i]; j >= 0 && m[std::size_t(j)].joint != BodyJoint::none) {
+            const BodyJoint part = m[std::size_t(j)].joint;
+            f = part != BodyJoint::torso && s.chosen[std::size_t(part)] == j ? 1 : 0;
+        }
+        node_follows[i] = f;
+    }
+    for (std::uint32_t node : skin.joint_nodes) s.follows.push_back(node_follows[node]);
+    return s;
+}
+
+// ---- The placement: file space to the sample's.
+
+struct Box {
+    glm::vec3 lo{std::numeric_limits<float>::infinity()}, hi{-std::numeric_limits<float>::infinity()};
+    void add(const glm::vec3& p) { lo = glm::min(lo, p), hi = glm::max(hi, p); }
+    glm::vec3 size() const { return hi - lo; }
+};
+
+Box bounds(std::span<const Patch> patches) {
+    Box b;
+    for (const Patch& p : patches) {
+        for (const glm::vec3& q : p.points) b.add(q);
+    }
+    return b;
+}
+
+// The upper arm's capsule (joint 1's first part: shoulder to elbow).
+BodyPart upper_arm_part() {
+    for (const BodyPart& p : body_parts()) {
+        if (p.joint == 1) return p;
+    }
+    return {};
+}
+
+BodyPart forearm_part() {
+    bool upper = false;
+    for (const BodyPart& p : body_parts()) {
+        if (p.joint != 1) continue;
+        if (upper) return p;
+        upper = true;
+    }
+    return {};
+}
+
+// The fit's scale: the box's largest side to the built-in sleeve's length.
+Result<float> fit_scale(const Box& b) {
+    const glm::vec3 s = b.size();
+    const float largest = std::max({s.x, s.y, s.z});
+    if (!(largest > 0.0f) || !std::isfinite(largest)) {
+        return Error{ErrorCode::invalid_argument, "the garment has no extent to fit to the arm"};
+    }
+    return sleeve_desc().length / largest;
+}
+
+std::string vec_text(const glm::vec3& v) {
+    char text[96];
+    std::snprintf(text, sizeof(text), "(%.4g, %.4g, %.4g)", v.x, v.y, v.z);
+    return text;
+}
+
+// p' = scale p + offset, the box's top centre onto the sleeve's, or against
+// the arm's front (+z) when the garment is thinner than the arm.
+Result<glm::mat4> fit_transform(const Box& b, std::string& how) {
+    Result<float> scaled = fit_scale(b);
+    if (!scaled) return scaled.error();
+    const float s = scaled.value();
+    const glm::vec3 top{0.5f * (b.lo.x + b.hi.x), b.hi.y, 0.5f * (b.lo.z + b.hi.z)};
+    glm::vec3 offset = sleeve_desc().top_center - s * top;
+    const BodyPart arm = upper_arm_part();
+    const bool thin = s * b.size().z < 2.0f * arm.radius;
+    if (thin) offset.z = arm.a.z + arm.radius + body_proxy().clearance - s * b.lo.z;
+    how = "fit transform: scale " + std::to_string(s) + ", offset " + vec_text(offset) +
+          (thin ? " (thinner than the arm: laid against its front)" : " (the box's top centre on the sleeve's)");
+    return glm::translate(glm::mat4(1.0f), offset) * glm::scale(glm::mat4(1.0f), glm::vec3(s));
+}
+
+// The rotation taking unit `from` onto unit `to`.
+glm::mat4 turn_onto(const glm::vec3& from, const glm::vec3& to) {
+    const glm::vec3 axis = glm::cross(from, to);
+    const float sin_a = glm::length(axis), cos_a = glm::dot(from, to);
+    if (sin_a < 1e-6f) {
+        if (cos_a > 0.0f) return glm::mat4(1.0f);
+        const glm::vec3 any = std::abs(from.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+        return glm::rotate(glm::mat4(1.0f), float(std::numbers::pi), glm::normalize(glm::cross(from, any)));
+    }
+    return glm::rotate(glm::mat4(1.0f), std::atan2(sin_a, cos_a), axis / sin_a);
+}
+
+// The upper arm's rest position onto the sample's shoulder; the bone to the
+// forearm (or hand) onto the sample's and scaled to its length, else the
+// fit's scale.
+Result<glm::mat4> skeleton_transform(const std::vector<glm::mat4>& world, const SkeletonMatch& m, const Box& shown,
+                                     std::string& how) {
+    const glm::vec3 shoulder = glm::vec3(world[std::size_t(m.chosen[std::size_t(BodyJoint::upper_arm)])][3]);
+    const int fore = m.chosen[std::size_t(BodyJoint::forearm)], hand = m.chosen[std::size_t(BodyJoint::hand)];
+    const int next = fore >= 0 ? fore : hand;
+    const glm::vec3 target = fore >= 0 ? upper_arm_part().b : forearm_part().b; // the elbow, or the wrist
+    const glm::vec3 bone = next >= 0 ? glm::vec3(world[std::size_t(next)][3]) - shoulder : glm::vec3(0.0f);
+    const glm::mat4 to_shoulder = glm::translate(glm::mat4(1.0f), kShoulderJoint);
+    const glm::mat4 from_file = glm::translate(glm::mat4(1.0f), -shoulder);
+    if (glm::length(bone) > 1e-6f * std::max(glm::length(shoulder), 1.0f)) {
+        const glm::vec3 arm = target - kShoulderJoint;
+        const float s = glm::length(arm) / glm::length(bone);
+        const glm::mat4 turn = turn_onto(glm::normalize(bone), glm::normalize(arm));
+        how = "skeleton: " + m.matched + "; the bone to the " + (fore >= 0 ? "elbow" : "wrist") +
+              " turned onto the arm's, scale " + std::to_string(s);
+        return to_shoulder * glm::scale(glm::mat4(1.0f), glm::vec3(s)) * turn * from_file;
+    }
+    Result<float> s = fit_scale(shown);
+    if (!s) return s.error();
+    const glm::vec3 offset = kShoulderJoint - s.value() * shoulder;
+    how = "skeleton: " + m.matched + " at the shoulder; scale " + std::to_string(s.value()) +
+          " from the bounding box (no elbow or wrist joint matched), offset " + vec_text(offset);
+    return to_shoulder * glm::scale(glm::mat4(1.0f), glm::vec3(s.value())) * from_file;
+}
+
+// The file's skin at rest (where a matched skeleton puts it), its joints'
+// matrices and which of them turn with the arm; nothing when no skin joint
+// matches the upper arm.
+struct FileSkin {
+    std::vector<glm::mat4> rest; // rest_joint_matrices
+    std::vector<glm::mat4> world;
+    SkeletonMatch match;
+};
+
+Result<std::optional<FileSkin>> match_file_skin(const GltfMesh& mesh, const GarmentBuild& build, const PlacementOptions& o) {
+    if (build.skin.empty() || mesh.skin.joint_names.empty()) return std::optional<FileSkin>{};
+    FileSkin f;
+    f.rest.resize(mesh.skin.joint_names.size());
+    GltfPoseScratch scratch;
+    HOST_TRY(rest_joint_matrices(mesh.skin, scratch, f.rest));
+    f.world = rest_world(mesh.skin);
+    Result<SkeletonMatch> m = match_skeleton(mesh.skin, f.world, o);
+    if (!m) return m.error();
+    if (m.value().chosen[std::size_t(BodyJoint::upper_arm)] < 0) return std::optional<FileSkin>{};
+    f.match = std::move(m.value());
+    return std::optional<FileSkin>{std::move(f)};
+}
+
+Result<glm::mat4> placement(const GarmentBuild& build, const std::optional<FileSkin>& skin, const PlacementOptions& o,
+                            std::string& how) {
+    if (o.fit) {
+        how = "--fit: scale " + std::to_string(o.fit_scale) + ", offset " + vec_text(o.fit_offset);
+        return glm::translate(glm::mat4(1.0f), o.fit_offset) * glm::scale(glm::mat4(1.0f), glm::vec3(o.fit_scale));
+    }
+    if (!skin) return fit_transform(bounds(build.network.patches), how);
+    std::vector<Patch> shown(build.network.patches.size());
+    HOST_TRY(skin_points(build.network.patches, build.skin, skin->rest, shown));
+    return skeleton_transform(skin->world, skin->match, bounds(shown), how);
+}
+
+std::string joint_list(const std::vector<std::string>& names) {
+    std::string all;
+    for (const std::string& n : names) all += (all.empty() ? "" : ", ") + n;
+    return all;
+}
+
 } // namespace
 
-Result<WindowGarment> make_sleeve_garment() {
+PlacementOptions placement_options(const Options& o) {
+    PlacementOptions p;
+    p.joint_map = o.joint_map;
+    p.fit = o.fit;
+    p.fit_scale = o.fit_scale;
+    p.fit_offset = glm::vec3(o.fit_offset[0], o.fit_offset[1], o.fit_offset[2]);
+    return p;
+}
+
+Result<SampleGarment> make_sleeve_garment() {
     Result<Sleeve> sleeve = make_sleeve(sleeve_desc());
     if (!sleeve) return sleeve.error();
     Result<Garment> garment = garment_from_sleeve(sleeve.value(), body_proxy());
     if (!garment) return garment.error();
-    WindowGarment g;
+    SampleGarment g;
     g.garment = std::move(garment.value());
     g.joint_is_arm = {0, 1};
     g.description = "the built-in sleeve, " + std::to_string(g.garment.rest.patches.size()) + " patches";
@@ -63,40 +346,88 @@ Result<WindowGarment> make_sleeve_garment() {
     return g;
 }
 
-Result<WindowGarment> import_window_garment(const std::filesystem::path& path) {
+Result<SampleGarment> import_garment_on_body(const std::filesystem::path& path, const PlacementOptions& options) {
     Result<GltfMesh> mesh = load_gltf(path);
     if (!mesh) return mesh.error();
     Result<GarmentBuild> built = build_garment(mesh.value().mesh);
     if (!built) return in_file(path, built.error());
+    GarmentBuild& build = built.value();
+    Result<std::optional<FileSkin>> skin = match_file_skin(mesh.value(), build, options);
+    if (!skin) return in_file(path, skin.error());
+    SampleGarment g;
+    std::string how;
+    Result<glm::mat4> placed = placement(build, skin.value(), options, how);
+    if (!placed) return in_file(path, placed.error());
+    const glm::mat4& to_body = placed.value();
+    for (Patch& p : build.network.patches) {
+        for (glm::vec3& q : p.points) q = glm::vec3(to_body * glm::vec4(q, 1.0f));
+    }
     const std::vector<std::string>& names = mesh.value().skin.joint_names;
-    const bool file_skin = !built.value().skin.empty() && !names.empty();
-    WindowGarment g;
+    const bool file_skin = skin.value().has_value();
     if (file_skin) {
-        for (const std::string& name : names) g.joint_is_arm.push_back(name.find("arm") != std::string::npos ? 1 : 0);
+        const glm::mat4 to_file = glm::inverse(to_body);
+        g.joint_is_arm = skin.value()->match.follows;
+        for (const glm::mat4& r : skin.value()->rest) g.rest.push_back(to_body * r * to_file);
+        g.rest.insert(g.rest.end(), 2, glm::mat4(1.0f));
     }
     const auto file_joints = std::uint32_t(g.joint_is_arm.size());
     g.joint_is_arm.push_back(0); // torso
     g.joint_is_arm.push_back(1); // arm
-    const GarmentDesc desc = imported_desc(built.value(), file_joints);
-    const std::vector<PointSkin> skin = file_skin ? built.value().skin : skin_down_the_arm(built.value().network);
-    Result<Garment> garment = make_garment(built.value().network, skin, desc);
+    const GarmentDesc desc = imported_desc(build, file_joints, file_skin);
+    const std::vector<PointSkin> skin_used = file_skin ? build.skin : skin_down_the_arm(build.network);
+    Result<Garment> garment = make_garment(build.network, skin_used, desc);
     if (!garment) return in_file(path, garment.error());
     g.garment = std::move(garment.value());
     const std::string seam = desc.seams.empty() ? std::string("no _FOLD seam")
                                                 : std::to_string(desc.seams[0].fold.seam.size()) + " seam edges from _FOLD";
-    const std::string skin_note = file_skin ? std::to_string(file_joints) + " skin joints drive the cage" : "no skin";
-    g.description = path.string() + ", " + std::to_string(g.garment.rest.patches.size()) + " patches, " + seam + ", " +
-                    skin_note;
+    std::string skin_note = "no skin: the cage follows the arm by the sleeve's weights";
+    if (file_skin) skin_note = std::to_string(file_joints) + " skin joints drive the cage";
+    else if (!names.empty()) skin_note = "skin joints (" + joint_list(names) + ") not matched to the arm: the cage follows it by the sleeve's weights";
+    g.description = path.string() + ", " + std::to_string(g.garment.rest.patches.size()) + " patches, " + seam + ", " + skin_note;
+    g.placement.push_back("placement: " + how);
     size_frame_buffers(g);
     return g;
 }
 
-Result<GarmentFrame> update_window_garment(WindowGarment& g, double raise_deg, bool fold) {
+Result<GarmentFrame> update_sample_garment(SampleGarment& g, double raise_deg, bool fold, GarmentUpdateOptions options) {
     const std::array<glm::mat4, 2> body = sleeve_joint_matrices(pose_of(raise_deg));
-    for (std::size_t j = 0; j < g.joints.size(); ++j) g.joints[j] = body[g.joint_is_arm[j]];
-    GarmentUpdateOptions options;
+    for (std::size_t j = 0; j < g.joints.size(); ++j) {
+        g.joints[j] = g.rest.empty() ? body[g.joint_is_arm[j]] : body[g.joint_is_arm[j]] * g.rest[j];
+    }
     if (!fold) options.drive_override = g.no_fold;
     return update_garment(g.garment, g.joints, options);
+}
+
+ArmPlacement measure_on_arm(const PatchNetwork& net, double raise_deg) {
+    const BodyPart arm = upper_arm_part();
+    const glm::mat4 pose = sleeve_joint_matrices(pose_of(raise_deg))[1];
+    const glm::vec3 a = glm::vec3(pose * glm::vec4(arm.a, 1.0f)), b = glm::vec3(pose * glm::vec4(arm.b, 1.0f));
+    const auto to_axis = [&](const glm::vec3& p) {
+        const float t = std::clamp(glm::dot(p - a, b - a) / glm::dot(b - a, b - a), 0.0f, 1.0f);
+        return double(glm::length(p - (a + t * (b - a))));
+    };
+    const Box box = bounds(net.patches);
+    ArmPlacement m;
+    m.lo = box.lo;
+    m.hi = box.hi;
+    m.arm_radius = arm.radius;
+    m.centre_to_axis = to_axis(0.5f * (box.lo + box.hi));
+    m.nearest_to_surface = std::numeric_limits<double>::infinity();
+    for (const Patch& p : net.patches) {
+        for (const glm::vec3& q : p.points) m.nearest_to_surface = std::min(m.nearest_to_surface, to_axis(q) - arm.radius);
+    }
+    return m;
+}
+
+std::string describe(const ArmPlacement& p) {
+    char line[320];
+    const glm::vec3 size = p.hi - p.lo;
+    std::snprintf(line, sizeof(line),
+                  "placed on the arm: bounding box (%.3f, %.3f, %.3f) to (%.3f, %.3f, %.3f), size %.3f x %.3f x %.3f; "
+                  "centre %.3f from the upper arm's axis, nearest control point %.3f from its surface (radius %.2f)",
+                  p.lo.x, p.lo.y, p.lo.z, p.hi.x, p.hi.y, p.hi.z, size.x, size.y, size.z, p.centre_to_axis,
+                  p.nearest_to_surface, p.arm_radius);
+    return line;
 }
 
 } // namespace shoulder
