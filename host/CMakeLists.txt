@@ -19,5 +19,8 @@ endforeach()
 add_library(gregfold_headless STATIC
   camera.cpp device.cpp image_io.cpp mesh_renderer.cpp render_target.cpp resources.cpp shapes.cpp ${host_spv})
 target_include_directories(gregfold_headless PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${spv_dir})
-target_link_libraries(gregfold_headless PUBLIC gregfold::vulkan PRIVATE gregfold_warnings)
+# The host calls Vulkan directly, so it links the loader (gregfold::vulkan
+# does not) and hands the library vkGetInstanceProcAddr.
+find_package(Vulkan REQUIRED)
+target_link_libraries(gregfold_headless PUBLIC gregfold::vulkan Vulkan::Vulkan PRIVATE gregfold_warnings)
 target_compile_options(gregfold_headless PRIVATE -Wno-missing-field-initializers)

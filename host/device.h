@@ -68,7 +68,14 @@ struct Device {
     bool print_messages = false;
     std::vector<std::string> messages; // validation warnings and errors, in order
 
-    vulkan::Context context() const { return {instance, physical_device, device, queue, queue_family, nullptr}; }
+    vulkan::Context context() const {
+        vulkan::Context c;
+        c.instance = instance;
+        c.physical_device = physical_device;
+        c.device = device;
+        c.get_instance_proc_addr = vkGetInstanceProcAddr; // the host links the loader
+        return c;
+    }
 };
 
 // Sets XDG_RUNTIME_DIR when it is unset (Mesa wants one). ErrorCode::unsupported

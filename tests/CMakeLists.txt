@@ -100,7 +100,7 @@ endif()
 # Vulkan layer tests, headless, validation on. Lavapipe is forced when it is
 # installed: the goldens are lavapipe's pictures (it is deterministic).
 if(GREGFOLD_BUILD_VULKAN)
-  add_executable(gregfold_vulkan_tests vulkan/test_renderer.cpp vulkan/test_golden.cpp)
+  add_executable(gregfold_vulkan_tests vulkan/test_renderer.cpp vulkan/test_golden.cpp vulkan/test_function_loading.cpp)
   target_link_libraries(gregfold_vulkan_tests PRIVATE gregfold_headless gregfold_warnings GTest::gtest_main)
   target_compile_options(gregfold_vulkan_tests PRIVATE -Wno-missing-field-initializers)
   target_compile_definitions(gregfold_vulkan_tests PRIVATE
@@ -116,6 +116,13 @@ if(GREGFOLD_BUILD_VULKAN)
       GREGFOLD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   endif()
   gtest_discover_tests(gregfold_vulkan_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${vulkan_env}" TIMEOUT 600)
+  # The layer calls no global vk* symbol (it loads its own entry points), so
+  # an engine using volk or its own loader can link it.
+  if(GREGFOLD_READELF)
+    add_test(NAME Vulkan.LibraryReferencesNoLoaderSymbol
+      COMMAND ${CMAKE_COMMAND} -DLIBRARY=$<TARGET_FILE:gregfold_vulkan> -DREADELF=${GREGFOLD_READELF}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_vulkan_symbols.cmake)
+  endif()
 endif()
 
 # With no Vulkan driver at all the tests say so clearly instead of crashing.

@@ -2,7 +2,15 @@
 # tessellation into the host's frame. The shaders (top-level shaders/) are
 # compiled to SPIR-V at build time and embedded, so a linking engine needs no
 # files at run time.
-find_package(Vulkan REQUIRED)
+#
+# It needs the Vulkan headers only, not the loader: it calls Vulkan through
+# the entry points it loads from the host's vkGetInstanceProcAddr
+# (src/vk_functions.h). The headers' own package is preferred; FindVulkan
+# (which also wants the loader) is the fallback where it is not installed.
+find_package(VulkanHeaders CONFIG QUIET)
+if(NOT TARGET Vulkan::Headers)
+  find_package(Vulkan REQUIRED)
+endif()
 find_program(GREGFOLD_GLSLANG_VALIDATOR glslangValidator REQUIRED)
 set(shader_dir ${PROJECT_SOURCE_DIR}/shaders)
 set(spv_dir ${CMAKE_CURRENT_BINARY_DIR}/spv)
@@ -33,6 +41,7 @@ gregfold_embed_shader(cage.frag cage.frag)
 add_library(gregfold_vulkan
   src/patch_buffer.cpp
   src/renderer.cpp
+  src/vk_functions.cpp
   src/vk_util.cpp
   ${spv_headers})
 # Its headers, and the C++/GLSL headers its shaders share with it (the GPU
@@ -47,11 +56,13 @@ set_target_properties(gregfold_vulkan PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   VERSION ${PROJECT_VERSION})
 target_include_directories(gregfold_vulkan PRIVATE src ${spv_dir})
+# No global vk* declarations: a call that bypasses the loaded table does not compile.
+target_compile_definitions(gregfold_vulkan PRIVATE VK_NO_PROTOTYPES)
 # Vulkan structs are written `VkFooCreateInfo info{VK_STRUCTURE_TYPE_...};`,
 # which value-initialises the rest on purpose.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(gregfold_vulkan PRIVATE -Wno-missing-field-initializers)
 endif()
 target_link_libraries(gregfold_vulkan
-  PUBLIC gregfold_core Vulkan::Vulkan
+  PUBLIC gregfold_core Vulkan::Headers
   PRIVATE $<BUILD_INTERFACE:gregfold_warnings>)

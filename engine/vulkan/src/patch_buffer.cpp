@@ -13,24 +13,24 @@ namespace gregfold::vulkan {
 namespace {
 
 // A host-visible, host-coherent buffer, mapped.
-Status create_mapped_buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, VkBuffer& buffer,
-                            VkDeviceMemory& memory, void** mapped) {
+Status create_mapped_buffer(const detail::Functions& fn, const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage,
+                            VkBuffer& buffer, VkDeviceMemory& memory, void** mapped) {
     VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     bi.size = size;
     bi.usage = usage;
     bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-    GF_VK_TRY(vkCreateBuffer(ctx.device, &bi, ctx.allocator, &buffer));
+    GF_VK_TRY(fn.vkCreateBuffer(ctx.device, &bi, ctx.allocator, &buffer));
     VkMemoryRequirements req;
-    vkGetBufferMemoryRequirements(ctx.device, buffer, &req);
-    const int type = detail::find_memory_type(ctx.physical_device, req.memoryTypeBits,
+    fn.vkGetBufferMemoryRequirements(ctx.device, buffer, &req);
+    const int type = detail::find_memory_type(fn, ctx.physical_device, req.memoryTypeBits,
                                               VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
     if (type < 0) return Error{ErrorCode::unsupported, "no host-visible, host-coherent memory type for the patch buffer"};
     VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     ai.allocationSize = req.size;
     ai.memoryTypeIndex = std::uint32_t(type);
-    GF_VK_TRY(vkAllocateMemory(ctx.device, &ai, ctx.allocator, &memory));
-    GF_VK_TRY(vkBindBufferMemory(ctx.device, buffer, memory, 0));
-    GF_VK_TRY(vkMapMemory(ctx.device, memory, 0, VK_WHOLE_SIZE, 0, mapped));
+    GF_VK_TRY(fn.vkAllocateMemory(ctx.device, &ai, ctx.allocator, &memory));
+    GF_VK_TRY(fn.vkBindBufferMemory(ctx.device, buffer, memory, 0));
+    GF_VK_TRY(fn.vkMapMemory(ctx.device, memory, 0, VK_WHOLE_SIZE, 0, mapped));
     return {};
 }
 
@@ -81,17 +81,20 @@ Result<PatchBuffer*> create_patch_buffer(const Context& ctx, const PatchBufferCr
                                                       std::to_string(info.max_patches) + ", " +
                                                       std::to_string(info.frames_in_flight) + ")"};
     }
+    detail::Functions fn;
+    GF_TRY(detail::load_functions(ctx, "create_patch_buffer", fn));
     auto* pb = new PatchBuffer;
+    pb->fn = fn;
     pb->max_patches = info.max_patches;
     pb->frames_in_flight = info.frames_in_flight;
     pb->region_bytes = VkDeviceSize(info.max_patches) * sizeof(Patch);
     pb->stats.frames_in_flight = info.frames_in_flight;
     pb->stats.max_patches = info.max_patches;
-    Status s = create_mapped_buffer(ctx, pb->region_bytes * info.frames_in_flight, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+    Status s = create_mapped_buffer(fn, ctx, pb->region_bytes * info.frames_in_flight, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
                                     pb->buffer, pb->memory, &pb->mapped);
     void* cage_mapped = nullptr;
     if (s) {
-        s = create_mapped_buffer(ctx, VkDeviceSize(info.max_patches) * kCageIndicesPerPatch * sizeof(std::uint32_t),
+        s = create_mapped_buffer(fn, ctx, VkDeviceSize(info.max_patches) * kCageIndicesPerPatch * sizeof(std::uint32_t),
                                  VK_BUFFER_USAGE_INDEX_BUFFER_BIT, pb->cage_indices, pb->cage_memory, &cage_mapped);
     }
     if (!s) {
@@ -103,17 +106,18 @@ Result<PatchBuffer*> create_patch_buffer(const Context& ctx, const PatchBufferCr
     for (std::uint32_t p = 0; p < info.max_patches; ++p) {
         for (std::uint32_t k = 0; k < kCageIndicesPerPatch; ++k) *out++ = p * kPatchPoints + lines[k];
     }
-    vkUnmapMemory(ctx.device, pb->cage_memory);
+    fn.vkUnmapMemory(ctx.device, pb->cage_memory);
     return pb;
 }
 
 void destroy_patch_buffer(const Context& ctx, PatchBuffer* pb) {
     if (!pb) return;
-    if (pb->mapped) vkUnmapMemory(ctx.device, pb->memory);
-    vkDestroyBuffer(ctx.device, pb->buffer, ctx.allocator);
-    vkFreeMemory(ctx.device, pb->memory, ctx.allocator);
-    vkDestroyBuffer(ctx.device, pb->cage_indices, ctx.allocator);
-    vkFreeMemory(ctx.device, pb->cage_memory, ctx.allocator);
+    const detail::Functions& fn = pb->fn;
+    if (pb->mapped) fn.vkUnmapMemory(ctx.device, pb->memory);
+    fn.vkDestroyBuffer(ctx.device, pb->buffer, ctx.allocator);
+    fn.vkFreeMemory(ctx.device, pb->memory, ctx.allocator);
+    fn.vkDestroyBuffer(ctx.device, pb->cage_indices, ctx.allocator);
+    fn.vkFreeMemory(ctx.device, pb->cage_memory, ctx.allocator);
     delete pb;
 }
 

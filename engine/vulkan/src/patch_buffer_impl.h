@@ -8,6 +8,8 @@
 
 #include "gregfold/vulkan/patch_buffer.h"
 
+#include "vk_functions.h"
+
 namespace gregfold::vulkan {
 
 inline constexpr std::uint32_t kMaxFramesInFlight = 8;
@@ -16,6 +18,7 @@ inline constexpr std::uint32_t kMaxFramesInFlight = 8;
 inline constexpr std::uint32_t kCageIndicesPerPatch = 2 * 28;
 
 struct PatchBuffer {
+    detail::Functions fn; // loaded from the Context it was created with
     VkBuffer buffer = VK_NULL_HANDLE; // frames_in_flight regions of max_patches * 240 bytes
     VkDeviceMemory memory = VK_NULL_HANDLE;
     void* mapped = nullptr;

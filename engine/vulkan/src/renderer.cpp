@@ -10,6 +10,7 @@
 #include "gregfold/gpu/layout.h"
 
 #include "patch_buffer_impl.h"
+#include "vk_functions.h"
 #include "vk_util.h"
 
 // SPIR-V embedded at build time (engine/vulkan/CMakeLists.txt, glslangValidator --vn).
@@ -26,6 +27,7 @@ namespace gregfold::vulkan {
 
 struct Renderer {
     Context ctx;
+    detail::Functions fn; // loaded from ctx at creation
     Features features;
     std::uint32_t max_level = 64;
     std::uint32_t max_vertices_per_draw = 65535;
@@ -53,6 +55,7 @@ constexpr VkShaderStageFlags kPushStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADE
                                            VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
 
 struct Modules {
+    const detail::Functions* fn = nullptr;
     VkDevice device = VK_NULL_HANDLE;
     const VkAllocationCallbacks* allocator = nullptr;
     VkShaderModule vert = VK_NULL_HANDLE, tesc = VK_NULL_HANDLE, tese = VK_NULL_HANDLE, tese_capture = VK_NULL_HANDLE,
@@ -60,18 +63,17 @@ struct Modules {
                    cage_frag = VK_NULL_HANDLE;
     ~Modules() {
         for (VkShaderModule m : {vert, tesc, tese, tese_capture, tese_outline, frag, cage_vert, cage_frag}) {
-            if (m) vkDestroyShaderModule(device, m, allocator);
+            if (m) fn->vkDestroyShaderModule(device, m, allocator);
         }
     }
 };
 
 template <std::size_t N>
-Status make_module(VkDevice device, const VkAllocationCallbacks* allocator, const std::uint32_t (&code)[N],
-                   VkShaderModule& out) {
+Status make_module(const Modules& m, const std::uint32_t (&code)[N], VkShaderModule& out) {
     VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     ci.codeSize = sizeof(code);
     ci.pCode = code;
-    GF_VK_TRY(vkCreateShaderModule(device, &ci, allocator, &out));
+    GF_VK_TRY(m.fn->vkCreateShaderModule(m.device, &ci, m.allocator, &out));
     return {};
 }
 
@@ -86,7 +88,8 @@ struct PipelineDesc {
 
 bool is_reverse_z(VkCompareOp op) { return op == VK_COMPARE_OP_GREATER || op == VK_COMPARE_OP_GREATER_OR_EQUAL; }
 
-Status make_pipeline(const RendererCreateInfo& info, VkPipelineLayout layout, const PipelineDesc& d, VkPipeline& out) {
+Status make_pipeline(const detail::Functions& fn, const RendererCreateInfo& info, VkPipelineLayout layout,
+                     const PipelineDesc& d, VkPipeline& out) {
     VkPipelineShaderStageCreateInfo stages[4];
     std::uint32_t stage_count = 0;
     auto add = [&](VkShaderStageFlagBits stage, VkShaderModule m) {
@@ -185,16 +188,17 @@ Status make_pipeline(const RendererCreateInfo& info, VkPipelineLayout layout, co
     pi.layout = layout;
     pi.renderPass = info.render_pass;
     pi.subpass = info.subpass;
-    GF_VK_TRY(vkCreateGraphicsPipelines(info.context.device, info.pipeline_cache, 1, &pi, info.context.allocator, &out));
+    GF_VK_TRY(fn.vkCreateGraphicsPipelines(info.context.device, info.pipeline_cache, 1, &pi, info.context.allocator, &out));
     return {};
 }
 
 Status init(Renderer& r, const RendererCreateInfo& info) {
     const Context& ctx = info.context;
+    const detail::Functions& fn = r.fn;
     VkPhysicalDeviceProperties props;
-    vkGetPhysicalDeviceProperties(ctx.physical_device, &props);
+    fn.vkGetPhysicalDeviceProperties(ctx.physical_device, &props);
     VkPhysicalDeviceFeatures supported;
-    vkGetPhysicalDeviceFeatures(ctx.physical_device, &supported);
+    fn.vkGetPhysicalDeviceFeatures(ctx.physical_device, &supported);
     if (!supported.tessellationShader) {
         return Error{ErrorCode::unsupported, std::string("create_renderer: ") + props.deviceName +
                                                  " has no tessellation shaders"};
@@ -217,7 +221,7 @@ Status init(Renderer& r, const RendererCreateInfo& info) {
     VkDescriptorSetLayoutCreateInfo sl{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     sl.bindingCount = 1;
     sl.pBindings = &binding;
-    GF_VK_TRY(vkCreateDescriptorSetLayout(ctx.device, &sl, ctx.allocator, &r.set_layout));
+    GF_VK_TRY(fn.vkCreateDescriptorSetLayout(ctx.device, &sl, ctx.allocator, &r.set_layout));
 
     const VkPushConstantRange range{kPushStages, 0, sizeof(gpu::PushConstants)};
     VkPipelineLayoutCreateInfo pl{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
@@ -225,35 +229,36 @@ Status init(Renderer& r, const RendererCreateInfo& info) {
     pl.pSetLayouts = &r.set_layout;
     pl.pushConstantRangeCount = 1;
     pl.pPushConstantRanges = &range;
-    GF_VK_TRY(vkCreatePipelineLayout(ctx.device, &pl, ctx.allocator, &r.layout));
+    GF_VK_TRY(fn.vkCreatePipelineLayout(ctx.device, &pl, ctx.allocator, &r.layout));
 
     Modules m;
+    m.fn = &fn;
     m.device = ctx.device;
     m.allocator = ctx.allocator;
-    GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_gregory_vert, m.vert));
-    GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_gregory_tesc, m.tesc));
-    GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_gregory_tese, m.tese));
-    GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_gregory_frag, m.frag));
-    GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_gregory_outline_tese, m.tese_outline));
-    GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_cage_vert, m.cage_vert));
-    GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_cage_frag, m.cage_frag));
+    GF_TRY(make_module(m, gf_spv_gregory_vert, m.vert));
+    GF_TRY(make_module(m, gf_spv_gregory_tesc, m.tesc));
+    GF_TRY(make_module(m, gf_spv_gregory_tese, m.tese));
+    GF_TRY(make_module(m, gf_spv_gregory_frag, m.frag));
+    GF_TRY(make_module(m, gf_spv_gregory_outline_tese, m.tese_outline));
+    GF_TRY(make_module(m, gf_spv_cage_vert, m.cage_vert));
+    GF_TRY(make_module(m, gf_spv_cage_frag, m.cage_frag));
 
     const VkPrimitiveTopology patches = VK_PRIMITIVE_TOPOLOGY_PATCH_LIST;
     for (int cull = 0; cull < 2; ++cull) {
         const VkCullModeFlags mode = cull ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
-        GF_TRY(make_pipeline(info, r.layout, {m.vert, m.tesc, m.tese, m.frag, patches, VK_POLYGON_MODE_FILL, mode, false},
+        GF_TRY(make_pipeline(fn, info, r.layout, {m.vert, m.tesc, m.tese, m.frag, patches, VK_POLYGON_MODE_FILL, mode, false},
                              r.surface[cull]));
         if (info.features.fill_mode_non_solid) {
-            GF_TRY(make_pipeline(info, r.layout, {m.vert, m.tesc, m.tese, m.frag, patches, VK_POLYGON_MODE_LINE, mode, true, true},
+            GF_TRY(make_pipeline(fn, info, r.layout, {m.vert, m.tesc, m.tese, m.frag, patches, VK_POLYGON_MODE_LINE, mode, true, true},
                                  r.wireframe[cull]));
         }
     }
-    GF_TRY(make_pipeline(info, r.layout,
+    GF_TRY(make_pipeline(fn, info, r.layout,
                          {m.vert, m.tesc, m.tese_outline, m.frag, patches, VK_POLYGON_MODE_FILL, VK_CULL_MODE_NONE, false},
                          r.outline));
     if (info.features.vertex_pipeline_stores_and_atomics) {
-        GF_TRY(make_module(ctx.device, ctx.allocator, gf_spv_gregory_capture_tese, m.tese_capture));
-        GF_TRY(make_pipeline(info, r.layout,
+        GF_TRY(make_module(m, gf_spv_gregory_capture_tese, m.tese_capture));
+        GF_TRY(make_pipeline(fn, info, r.layout,
                              {m.vert, m.tesc, m.tese_capture, m.frag, patches, VK_POLYGON_MODE_FILL, VK_CULL_MODE_NONE, false},
                              r.capture));
         VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1};
@@ -261,14 +266,14 @@ Status init(Renderer& r, const RendererCreateInfo& info) {
         dp.maxSets = 1;
         dp.poolSizeCount = 1;
         dp.pPoolSizes = &size;
-        GF_VK_TRY(vkCreateDescriptorPool(ctx.device, &dp, ctx.allocator, &r.pool));
+        GF_VK_TRY(fn.vkCreateDescriptorPool(ctx.device, &dp, ctx.allocator, &r.pool));
         VkDescriptorSetAllocateInfo da{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
         da.descriptorPool = r.pool;
         da.descriptorSetCount = 1;
         da.pSetLayouts = &r.set_layout;
-        GF_VK_TRY(vkAllocateDescriptorSets(ctx.device, &da, &r.capture_set));
+        GF_VK_TRY(fn.vkAllocateDescriptorSets(ctx.device, &da, &r.capture_set));
     }
-    GF_TRY(make_pipeline(info, r.layout,
+    GF_TRY(make_pipeline(fn, info, r.layout,
                          {m.cage_vert, VK_NULL_HANDLE, VK_NULL_HANDLE, m.cage_frag, VK_PRIMITIVE_TOPOLOGY_LINE_LIST,
                           VK_POLYGON_MODE_FILL, VK_CULL_MODE_NONE, true},
                          r.cage));
@@ -279,14 +284,14 @@ Status init(Renderer& r, const RendererCreateInfo& info) {
 
 Result<Renderer*> create_renderer(const RendererCreateInfo& info) {
     const Context& ctx = info.context;
-    if (!ctx.instance || !ctx.physical_device || !ctx.device) {
-        return Error{ErrorCode::invalid_argument, "create_renderer: context needs instance, physical_device and device"};
-    }
     if (info.render_pass == VK_NULL_HANDLE && info.color_format == VK_FORMAT_UNDEFINED) {
         return Error{ErrorCode::invalid_argument, "create_renderer: color_format is required with dynamic rendering"};
     }
+    detail::Functions fn;
+    GF_TRY(detail::load_functions(ctx, "create_renderer", fn));
     auto* r = new Renderer;
     r->ctx = ctx;
+    r->fn = fn;
     r->features = info.features;
     if (Status s = init(*r, info); !s) {
         destroy_renderer(r);
@@ -299,12 +304,13 @@ void destroy_renderer(Renderer* r) {
     if (!r) return;
     const VkDevice d = r->ctx.device;
     const VkAllocationCallbacks* a = r->ctx.allocator;
+    const detail::Functions& fn = r->fn;
     for (VkPipeline p : {r->surface[0], r->surface[1], r->wireframe[0], r->wireframe[1], r->capture, r->outline, r->cage}) {
-        if (p) vkDestroyPipeline(d, p, a);
+        if (p) fn.vkDestroyPipeline(d, p, a);
     }
-    if (r->pool) vkDestroyDescriptorPool(d, r->pool, a);
-    if (r->layout) vkDestroyPipelineLayout(d, r->layout, a);
-    if (r->set_layout) vkDestroyDescriptorSetLayout(d, r->set_layout, a);
+    if (r->pool) fn.vkDestroyDescriptorPool(d, r->pool, a);
+    if (r->layout) fn.vkDestroyPipelineLayout(d, r->layout, a);
+    if (r->set_layout) fn.vkDestroyDescriptorSetLayout(d, r->set_layout, a);
     delete r;
 }
 
@@ -328,13 +334,14 @@ Status set_capture_buffer(Renderer& r, VkBuffer buffer, VkDeviceSize offset, VkD
     w.descriptorCount = 1;
     w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     w.pBufferInfo = &bi;
-    vkUpdateDescriptorSets(r.ctx.device, 1, &w, 0, nullptr);
+    r.fn.vkUpdateDescriptorSets(r.ctx.device, 1, &w, 0, nullptr);
     r.capture_bound = true;
     return {};
 }
 
 Result<DrawStats> record_draw(const Renderer& r, VkCommandBuffer cmd, const PatchBuffer& pb, std::uint64_t frame,
                               const DrawSettings& s) {
+    const detail::Functions& fn = r.fn;
     const std::uint32_t slot = std::uint32_t(frame % pb.frames_in_flight);
     if (!pb.uploaded[slot]) {
         return Error{ErrorCode::invalid_argument, "record_draw: nothing uploaded for frame " + std::to_string(frame)};
@@ -367,11 +374,11 @@ Result<DrawStats> record_draw(const Renderer& r, VkCommandBuffer cmd, const Patc
         const VkViewport viewport = whole ? VkViewport{0.0f, 0.0f, float(s.width), float(s.height), 0.0f, 1.0f} : s.viewport;
         const VkRect2D scissor{{std::max(0, std::int32_t(viewport.x)), std::max(0, std::int32_t(viewport.y))},
                                {std::uint32_t(viewport.width), std::uint32_t(viewport.height)}};
-        vkCmdSetViewport(cmd, 0, 1, &viewport);
-        vkCmdSetScissor(cmd, 0, 1, &scissor);
+        fn.vkCmdSetViewport(cmd, 0, 1, &viewport);
+        fn.vkCmdSetScissor(cmd, 0, 1, &scissor);
     }
     const VkDeviceSize offset = slot * pb.region_bytes;
-    vkCmdBindVertexBuffers(cmd, 0, 1, &pb.buffer, &offset);
+    fn.vkCmdBindVertexBuffers(cmd, 0, 1, &pb.buffer, &offset);
 
     gpu::PushConstants pc{};
     pc.view_proj = s.view_proj;
@@ -384,19 +391,19 @@ Result<DrawStats> record_draw(const Renderer& r, VkCommandBuffer cmd, const Patc
 
     const std::uint32_t per_draw = patches_per_draw(r, s.tess_level == 0.0f ? float(r.max_level) : s.tess_level);
     auto draw_patches = [&](VkPipeline pipeline) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-        vkCmdPushConstants(cmd, r.layout, kPushStages, 0, sizeof(pc), &pc);
+        fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+        fn.vkCmdPushConstants(cmd, r.layout, kPushStages, 0, sizeof(pc), &pc);
         for (std::uint32_t first = 0; first < count; first += per_draw) {
             // gl_PrimitiveID restarts at each draw: pass the first patch's id.
-            vkCmdPushConstants(cmd, r.layout, kPushStages, gpu::GF_PUSH_PATCH_BASE, sizeof(std::uint32_t), &first);
-            vkCmdDraw(cmd, std::min(per_draw, count - first) * kPatchPoints, 1, first * kPatchPoints, 0);
+            fn.vkCmdPushConstants(cmd, r.layout, kPushStages, gpu::GF_PUSH_PATCH_BASE, sizeof(std::uint32_t), &first);
+            fn.vkCmdDraw(cmd, std::min(per_draw, count - first) * kPatchPoints, 1, first * kPatchPoints, 0);
             ++stats.draw_calls;
         }
     };
     const int cull = s.cull_back_faces ? 1 : 0;
     if (s.surface || s.capture) {
         if (s.capture) {
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.layout, GF_CAPTURE_SET, 1, &r.capture_set, 0, nullptr);
+            fn.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.layout, GF_CAPTURE_SET, 1, &r.capture_set, 0, nullptr);
         }
         draw_patches(s.capture ? r.capture : r.surface[cull]);
     }
@@ -414,10 +421,10 @@ Result<DrawStats> record_draw(const Renderer& r, VkCommandBuffer cmd, const Patc
     if (s.cage) {
         pc.base_color = glm::vec4(s.cage_color, 0.0f);
         pc.misc.z = gpu::GF_SHADE_FLAT;
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.cage);
-        vkCmdPushConstants(cmd, r.layout, kPushStages, 0, sizeof(pc), &pc);
-        vkCmdBindIndexBuffer(cmd, pb.cage_indices, 0, VK_INDEX_TYPE_UINT32);
-        vkCmdDrawIndexed(cmd, count * kCageIndicesPerPatch, 1, 0, 0, 0);
+        fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.cage);
+        fn.vkCmdPushConstants(cmd, r.layout, kPushStages, 0, sizeof(pc), &pc);
+        fn.vkCmdBindIndexBuffer(cmd, pb.cage_indices, 0, VK_INDEX_TYPE_UINT32);
+        fn.vkCmdDrawIndexed(cmd, count * kCageIndicesPerPatch, 1, 0, 0, 0);
         ++stats.draw_calls;
     }
     return stats;

@@ -26,9 +26,10 @@ const char* result_name(VkResult result) {
     }
 }
 
-int find_memory_type(VkPhysicalDevice physical_device, std::uint32_t type_bits, VkMemoryPropertyFlags wanted) {
+int find_memory_type(const Functions& fn, VkPhysicalDevice physical_device, std::uint32_t type_bits,
+                     VkMemoryPropertyFlags wanted) {
     VkPhysicalDeviceMemoryProperties props;
-    vkGetPhysicalDeviceMemoryProperties(physical_device, &props);
+    fn.vkGetPhysicalDeviceMemoryProperties(physical_device, &props);
     for (std::uint32_t i = 0; i < props.memoryTypeCount; ++i) {
         if ((type_bits & (1u << i)) && (props.memoryTypes[i].propertyFlags & wanted) == wanted) return int(i);
     }

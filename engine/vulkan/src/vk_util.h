@@ -9,6 +9,8 @@
 
 #include "gregfold/result.h"
 
+#include "vk_functions.h"
+
 namespace gregfold::vulkan::detail {
 
 const char* result_name(VkResult result);
@@ -24,7 +26,8 @@ inline Error vk_error(const char* call, VkResult result) {
 }
 
 // Memory type with all `wanted` properties among those `type_bits` allows, or -1.
-int find_memory_type(VkPhysicalDevice physical_device, std::uint32_t type_bits, VkMemoryPropertyFlags wanted);
+int find_memory_type(const Functions& fn, VkPhysicalDevice physical_device, std::uint32_t type_bits,
+                     VkMemoryPropertyFlags wanted);
 
 } // namespace gregfold::vulkan::detail
 

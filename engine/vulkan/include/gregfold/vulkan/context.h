@@ -5,9 +5,14 @@
 // Context the host fills in, records into the host's command buffers, and is
 // destroyed explicitly. Several renderers and patch buffers can live side by
 // side on one device.
+//
+// Function loading: the library calls no global vk* symbol and does not link
+// the Vulkan loader. Each Renderer and PatchBuffer loads the entry points it
+// uses, when it is created, through the host's get_instance_proc_addr (and
+// get_device_proc_addr for device-level ones), and keeps its own table. A
+// host linking the loader passes vkGetInstanceProcAddr; one using volk passes
+// volk's vkGetInstanceProcAddr (set by volkInitialize()).
 #pragma once
-
-#include <cstdint>
 
 #include <vulkan/vulkan.h>
 
@@ -20,8 +25,14 @@ struct Context {
     // tessellationShader feature, and optionally fillModeNonSolid (wireframe)
     // and vertexPipelineStoresAndAtomics (capture); say which in Features.
     VkDevice device = VK_NULL_HANDLE;
-    VkQueue queue = VK_NULL_HANDLE; // the queue the host submits Gregfold's recordings on
-    std::uint32_t queue_family = 0;
+    // Required: creating a renderer or patch buffer without it is an
+    // invalid_argument error. Instance-level entry points are loaded with it
+    // from `instance`.
+    PFN_vkGetInstanceProcAddr get_instance_proc_addr = nullptr;
+    // Optional: device-level entry points are loaded with it from `device`;
+    // when null, it is itself loaded through get_instance_proc_addr. An entry
+    // point either cannot give is an unsupported error naming it.
+    PFN_vkGetDeviceProcAddr get_device_proc_addr = nullptr;
     const VkAllocationCallbacks* allocator = nullptr;
 };
 
