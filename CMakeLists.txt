@@ -4,7 +4,7 @@ project(Gregfold VERSION 0.1.0 DESCRIPTION "Gregory-patch garments with anime fo
 option(GREGFOLD_BUILD_TESTS "Build Gregfold's tests" ${PROJECT_IS_TOP_LEVEL})
 option(GREGFOLD_BUILD_SAMPLES "Build Gregfold's samples" ${PROJECT_IS_TOP_LEVEL})
 option(GREGFOLD_BUILD_BENCHMARKS "Build Gregfold's benchmarks (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
-option(GREGFOLD_BUILD_VULKAN "Build gregfold::vulkan (needs the Vulkan headers and loader, glslang)" ON)
+option(GREGFOLD_BUILD_VULKAN "Build gregfold::vulkan (needs the Vulkan headers and glslang; its host, tests and samples also the loader)" ON)
 option(GREGFOLD_BUILD_GLTF "Build gregfold::gltf (needs tinygltf)" ON)
 option(GREGFOLD_INSTALL "Generate Gregfold's install rules" ${PROJECT_IS_TOP_LEVEL})
 
