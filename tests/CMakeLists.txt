@@ -233,6 +233,11 @@ if(TARGET gregfold_gltf)
   target_sources(gregfold_gltf_tests PRIVATE gltf/test_gltf_animation.cpp)
   target_compile_definitions(gregfold_gltf_tests PRIVATE GREGFOLD_SAMPLE_SLEEVE="${PROJECT_SOURCE_DIR}/samples/shoulder/sleeve.gltf")
   gtest_discover_tests(gregfold_gltf_tests DISCOVERY_TIMEOUT 60)
+  # Quad recovery and the limit surface (checked against OpenSubdiv where the build has it).
+  add_executable(gregfold_limit_surface_tests gltf/test_limit_surface.cpp)
+  target_link_libraries(gregfold_limit_surface_tests PRIVATE gregfold::gltf gregfold_warnings GTest::gtest_main)
+  target_include_directories(gregfold_limit_surface_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(gregfold_limit_surface_tests DISCOVERY_TIMEOUT 60)
   # Posing a skin allocates nothing with a reused scratch (every operator new counted).
   add_executable(gregfold_gltf_allocation_tests gltf/test_gltf_animation_allocations.cpp)
   target_link_libraries(gregfold_gltf_allocation_tests PRIVATE gregfold::gltf gregfold_warnings GTest::gtest_main)

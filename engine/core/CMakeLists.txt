@@ -28,6 +28,7 @@ add_library(gregfold_core
   src/skinning.cpp
   src/sleeve.cpp
   src/sleeve_kernels.cpp
+  src/triangle_matching.cpp
 )
 file(GLOB core_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/gregfold/*.h)
 target_sources(gregfold_core PUBLIC FILE_SET HEADERS BASE_DIRS include FILES ${core_headers})

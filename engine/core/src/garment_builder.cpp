@@ -1,4 +1,5 @@
 #include "gregfold/garment_builder.h"
+#include "gregfold/quad_recovery.h"
 
 #include <algorithm>
 #include <array>
@@ -9,6 +10,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "triangle_matching.h"
+
 namespace gregfold {
 namespace {
 
@@ -17,6 +20,7 @@ using dvec3 = glm::dvec3;
 struct Face {
     std::vector<std::uint32_t> v;  // welded vertex ids, counter-clockwise (3 or 4)
     std::vector<glm::vec3> n;      // the face's normal at each corner
+    std::array<std::uint32_t, 4> src{}; // the mesh index of each corner (paired faces only)
 };
 
 std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
@@ -44,22 +48,31 @@ double angle_deg(const dvec3& a, const dvec3& b) {
     return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)) * 57.29577951308232;
 }
 
-// Quality of the quad p0..p3 (lower is better), or a negative value when it is
-// not acceptable (non-convex, too sharp, too far from planar).
-double quad_quality(const std::array<dvec3, 4>& p, const dvec3& n1, const dvec3& n2) {
-    const dvec3 n = glm::normalize(n1 + n2);
+// The quad oa, x, ob, y of the triangles (x, y, oa) and (y, x, ob), judged
+// unfolded about their shared diagonal x-y, so that the non-planar quad of a
+// draped cloth is judged by its shape in the cloth: its quality (lower is
+// better; negative when no corner may be there) and the dihedral between
+// the two triangles.
+struct QuadShape {
+    double quality = -1.0;
+    double dihedral = 0.0;
+};
+
+QuadShape quad_shape(const std::array<dvec3, 4>& p, const dvec3& n1, const dvec3& n2) {
+    const dvec3 &oa = p[0], &x = p[1], &ob = p[2], &y = p[3];
+    const double corner[4] = {angle_deg(x - oa, y - oa), angle_deg(oa - x, y - x) + angle_deg(ob - x, y - x),
+                              angle_deg(y - ob, x - ob), angle_deg(x - y, oa - y) + angle_deg(x - y, ob - y)};
     double worst = 0.0;
-    for (int i = 0; i < 4; ++i) {
-        const dvec3 prev = p[(i + 3) % 4] - p[i], next = p[(i + 1) % 4] - p[i];
-        if (glm::dot(glm::cross(next, prev), n) <= 0.0) return -1.0; // reflex or degenerate corner
-        const double a = angle_deg(next, prev);
-        if (a < 25.0 || a > 155.0) return -1.0;
+    for (double a : corner) {
+        if (!(a >= 25.0 && a <= 155.0)) return {};
         worst = std::max(worst, std::abs(a - 90.0));
     }
     const double dihedral = angle_deg(n1, n2);
-    if (dihedral > 40.0) return -1.0;
-    return worst + 0.5 * dihedral;
+    if (!(dihedral <= 150.0)) return {}; // folded back onto itself
+    return {worst + 0.25 * dihedral, dihedral};
 }
+
+constexpr double kSharpDihedral = 60.0; // pairs over it are matched only where no other pairing is perfect
 
 struct EdgeUse {
     std::uint32_t face;
@@ -279,6 +292,7 @@ struct Candidate {
     double quality;
     std::uint32_t t1, t2;
     int k1, k2;
+    bool sharp;
 };
 
 // Every pair of triangles that makes an acceptable quad, best quality first.
@@ -301,8 +315,10 @@ std::vector<Candidate> quad_candidates(const std::vector<Face>& tris, const std:
         const std::uint32_t x = a.v[std::size_t(ka)], y = a.v[std::size_t((ka + 1) % 3)];
         const std::uint32_t oa = a.v[std::size_t((ka + 2) % 3)], ob = b.v[std::size_t((kb + 2) % 3)];
         const std::array<dvec3, 4> q = {dvec3(pos[oa]), dvec3(pos[x]), dvec3(pos[ob]), dvec3(pos[y])};
-        const double quality = quad_quality(q, dvec3(face_normal(pos, a.v)), dvec3(face_normal(pos, b.v)));
-        if (quality >= 0.0) candidates.push_back({quality, uses[0].face, uses[1].face, ka, kb});
+        const QuadShape shape = quad_shape(q, dvec3(face_normal(pos, a.v)), dvec3(face_normal(pos, b.v)));
+        if (shape.quality >= 0.0) {
+            candidates.push_back({shape.quality, uses[0].face, uses[1].face, ka, kb, shape.dihedral > kSharpDihedral});
+        }
     }
     std::sort(candidates.begin(), candidates.end(), [](const Candidate& l, const Candidate& r) {
         return l.quality != r.quality ? l.quality < r.quality : std::pair(l.t1, l.t2) < std::pair(r.t1, r.t2);
@@ -313,24 +329,32 @@ std::vector<Candidate> quad_candidates(const std::vector<Face>& tris, const std:
 struct Pairing {
     std::vector<Face> quads;
     std::vector<Face> leftovers; // the triangles no quad took, in input order
+    std::size_t sharp_quads = 0;
 };
 
-// 2. Best-first matching: a candidate whose triangles a better quad took is skipped.
+// 2. A maximum matching (best-first, then augmenting paths), over smooth
+// pairs first and sharp ones only for the triangles those leave over.
 Pairing pair_triangles(const std::vector<Face>& tris, const std::vector<glm::vec3>& pos) {
     Pairing out;
-    std::vector<bool> used(tris.size(), false);
-    for (const Candidate& c : quad_candidates(tris, pos)) {
-        if (used[c.t1] || used[c.t2]) continue;
-        used[c.t1] = used[c.t2] = true;
+    const std::vector<Candidate> candidates = quad_candidates(tris, pos);
+    std::vector<detail::MatchCandidate> graph(candidates.size());
+    for (std::size_t i = 0; i < candidates.size(); ++i) graph[i] = {candidates[i].t1, candidates[i].t2, candidates[i].sharp ? 1 : 0};
+    const std::vector<std::int32_t> mate = detail::maximum_matching(tris.size(), graph, 2);
+    for (std::uint32_t t = 0; t < tris.size(); ++t) {
+        if (mate[t] < 0) {
+            out.leftovers.push_back(tris[t]);
+            continue;
+        }
+        const Candidate& c = candidates[std::size_t(mate[t])];
+        if (c.t1 != t) continue; // the quad is made once, at its first triangle
         const Face &a = tris[c.t1], &b = tris[c.t2];
         const std::size_t ka = std::size_t(c.k1), kb = std::size_t(c.k2);
         Face q;
         q.v = {a.v[(ka + 2) % 3], a.v[ka], b.v[(kb + 2) % 3], a.v[(ka + 1) % 3]};
         q.n = {a.n[(ka + 2) % 3], a.n[ka], b.n[(kb + 2) % 3], a.n[(ka + 1) % 3]};
+        q.src = {a.src[(ka + 2) % 3], a.src[ka], b.src[(kb + 2) % 3], a.src[(ka + 1) % 3]};
+        out.sharp_quads += c.sharp;
         out.quads.push_back(std::move(q));
-    }
-    for (std::uint32_t t = 0; t < tris.size(); ++t) {
-        if (!used[t]) out.leftovers.push_back(tris[t]);
     }
     return out;
 }
@@ -385,8 +409,7 @@ struct Splitter {
 
 // The quads of the patch mesh: the paired quads as they are when every
 // triangle paired up, else every face split, so there are no T-junctions.
-std::vector<Face> all_quads(const std::vector<Face>& tris, Vertices& verts, GarmentBuildReport& rep) {
-    Pairing paired = pair_triangles(tris, verts.pos);
+std::vector<Face> all_quads(Pairing paired, Vertices& verts, GarmentBuildReport& rep) {
     rep.quads_paired = paired.quads.size();
     if (paired.leftovers.empty()) return std::move(paired.quads);
     rep.triangles_split = paired.leftovers.size();
@@ -666,25 +689,97 @@ NetworkFoldDesc fold_seam(const TriangleMesh& mesh, const std::vector<std::uint3
     return fold;
 }
 
-} // namespace
+// Steps 1 and 2: the welded vertices and the triangles paired into quads.
+struct Paired {
+    Weld weld;
+    Pairing pairing;
+};
 
-Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildOptions& options) {
+Result<Paired> weld_and_pair(const TriangleMesh& mesh, bool skinned, GarmentBuildReport& rep) {
     if (Status s = check_sizes(mesh); !s) return s.error();
-    GarmentBuild out;
-    GarmentBuildReport& rep = out.report;
     rep.triangles = mesh.indices.size() / 3;
-    const bool skinned = has_skin(mesh);
-
     Result<Weld> welding = weld_positions(mesh, skinned);
     if (!welding) return welding.error();
-    Weld& weld = welding.value();
-    Result<std::vector<Face>> welded = welded_triangles(mesh, weld);
+    Paired out{std::move(welding.value()), {}};
+    Result<std::vector<Face>> welded = welded_triangles(mesh, out.weld);
     if (!welded) return welded.error();
     KeptTriangles kept = drop_repeated_triangles(std::move(welded.value()), mesh, rep);
-    add_corner_normals(kept.tris, kept.source, mesh, weld.verts.pos);
+    add_corner_normals(kept.tris, kept.source, mesh, out.weld.verts.pos);
+    for (std::size_t t = 0; t < kept.tris.size(); ++t) {
+        for (int k = 0; k < 3; ++k) kept.tris[t].src[std::size_t(k)] = mesh.indices[3 * kept.source[t] + std::size_t(k)];
+    }
+    out.pairing = pair_triangles(kept.tris, out.weld.verts.pos);
+    return out;
+}
+
+CageFace cage_face(const Face& f) {
+    CageFace c;
+    c.corners = std::uint8_t(f.v.size());
+    for (std::size_t k = 0; k < f.v.size(); ++k) {
+        c.v[k] = f.v[k];
+        c.normal[k] = f.n[k];
+        c.source[k] = f.src[k];
+    }
+    return c;
+}
+
+std::string renamed(std::string message) {
+    const std::string from = "build_garment:";
+    if (message.rfind(from, 0) == 0) message.replace(0, from.size(), "recover_quads:");
+    return message;
+}
+
+} // namespace
+
+Result<QuadCage> recover_quads(const TriangleMesh& mesh) {
+    GarmentBuildReport rep;
+    Result<Paired> paired = weld_and_pair(mesh, false, rep);
+    if (!paired) return Error{paired.error().code, renamed(paired.error().message)};
+    QuadCage cage;
+    cage.positions = std::move(paired.value().weld.verts.pos);
+    cage.welded = std::move(paired.value().weld.of);
+    const Pairing& p = paired.value().pairing;
+    for (const Face& f : p.quads) cage.faces.push_back(cage_face(f));
+    for (const Face& f : p.leftovers) cage.faces.push_back(cage_face(f));
+    if (has_skin(mesh)) {
+        cage.joints.assign(cage.positions.size(), glm::uvec4(0u));
+        cage.weights.assign(cage.positions.size(), glm::vec4(0.0f));
+        std::vector<bool> seen(cage.positions.size(), false);
+        for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+            const std::uint32_t v = cage.welded[i];
+            if (seen[v]) continue;
+            seen[v] = true;
+            cage.joints[v] = mesh.joints[i];
+            cage.weights[v] = mesh.weights[i];
+        }
+    }
+    if (!mesh.fold.empty()) {
+        cage.fold.assign(cage.positions.size(), 0.0f);
+        for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+            const float w = std::isfinite(mesh.fold[i]) ? std::clamp(mesh.fold[i], 0.0f, 1.0f) : 0.0f;
+            cage.fold[cage.welded[i]] = std::max(cage.fold[cage.welded[i]], w);
+        }
+    }
+    QuadRecoveryReport& r = cage.report;
+    r.triangles = rep.triangles;
+    r.duplicate_triangles = rep.duplicate_triangles;
+    r.quads = p.quads.size();
+    r.sharp_quads = p.sharp_quads;
+    r.triangles_left = p.leftovers.size();
+    for (std::string& w : rep.warnings) r.warnings.push_back(renamed(std::move(w)));
+    return cage;
+}
+
+Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildOptions& options) {
+    GarmentBuild out;
+    GarmentBuildReport& rep = out.report;
+    const bool skinned = has_skin(mesh);
+    Result<Paired> paired = weld_and_pair(mesh, skinned, rep);
+    if (!paired) return paired.error();
+    Weld& weld = paired.value().weld;
 
     Vertices& verts = weld.verts;
-    const std::vector<Face> faces = all_quads(kept.tris, verts, rep);
+    const std::vector<Face> faces = all_quads(std::move(paired.value().pairing), verts, rep);
     rep.patches = faces.size();
     const EdgeMap edges = classify_edges(faces);
     count_edges(edges, rep);

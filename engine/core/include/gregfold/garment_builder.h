@@ -4,9 +4,11 @@
 // 1. Positions are welded (bitwise-equal positions are one vertex). A
 //    triangle on the same three vertices as an earlier one (a duplicate, or
 //    the back of a two-sided copy) is dropped with a warning in the report.
-// 2. Triangle pairs are recombined into quads by a best-first matching on
-//    quality (planarity and how close the quad's angles are to 90 degrees;
-//    only convex quads). If every triangle pairs up the quads are kept as
+// 2. Triangle pairs are recombined into quads by a maximum matching
+//    (gregfold/quad_recovery.h: best-first on quality, how close the quad's
+//    angles unfolded about its diagonal are to 90 degrees and how flat it is,
+//    then augmenting paths; sharp pairs only where smooth ones leave
+//    triangles over). If every triangle pairs up the quads are kept as
 //    they are (a quad mesh exported as triangles comes back as its quads);
 //    otherwise every quad is split into 4 and every leftover triangle into 3
 //    at edge midpoints and face centres, so the result is all quads with no
@@ -44,6 +46,10 @@ struct GarmentBuildReport {
     std::size_t triangles_split = 0;   // leftover triangles split into 3 quads each
     std::size_t quads_subdivided = 0;  // quads split into 4 because some triangle was left over
     std::size_t patches = 0;
+    // build_limit_surface only (gregfold/limit_surface.h): patches that are
+    // Gregory end caps (at extraordinary vertices, irregular boundaries and
+    // around triangles); the rest are the limit surface's exact bicubics.
+    std::size_t gregory_patches = 0;
     std::size_t boundary_edges = 0;    // open edges (neckline, hem, cuffs)
     std::size_t non_manifold_edges = 0; // edges of three or more triangles: left unjoined
     std::size_t crease_edges = 0;      // split-normal edges kept as creases

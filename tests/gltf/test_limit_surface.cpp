@@ -1,0 +1,394 @@
+// Quad recovery (gregfold/quad_recovery.h) and the Catmull-Clark limit
+// surface (gregfold/limit_surface.h) over cages made here
+// (tests/gltf/cages.h): a triangulated quad tube, a 40 x 40 grid with tight
+// non-planar folds, a UV sphere with fan poles. The limit surface is checked
+// against OpenSubdiv's own evaluation of the same cage.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numeric>
+#include <random>
+#include <set>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include <gregfold/evaluate.h>
+#include <gregfold/garment_builder.h>
+#include <gregfold/limit_surface.h>
+#include <gregfold/network.h>
+#include <gregfold/network_fold.h>
+#include <gregfold/quad_recovery.h>
+
+#if GREGFOLD_HAVE_OPENSUBDIV
+#include <opensubdiv/far/patchMap.h>
+#include <opensubdiv/far/patchTableFactory.h>
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#endif
+
+#include "gltf/cages.h"
+
+using namespace gregfold;
+using namespace gregfold_test;
+
+namespace {
+
+constexpr int kGrid = 40;
+
+// The recovered quads of a grid mesh are its cells: each has the four
+// vertices of one cell (indices j * (side + 1) + i), each cell once.
+std::size_t cells_recovered(const QuadCage& cage, int side) {
+    std::set<std::uint32_t> cells;
+    for (const CageFace& f : cage.faces) {
+        if (f.corners != 4) continue;
+        std::array<std::uint32_t, 4> v = f.v;
+        std::sort(v.begin(), v.end());
+        const std::uint32_t w = std::uint32_t(side + 1);
+        const std::uint32_t i = v[0] % w, j = v[0] / w;
+        const std::array<std::uint32_t, 4> cell = {v[0], v[0] + 1, v[0] + w, v[0] + w + 1};
+        if (v == cell && i < std::uint32_t(side) && j < std::uint32_t(side)) cells.insert(v[0]);
+    }
+    return cells.size();
+}
+
+TriangleMesh shuffled_triangles(TriangleMesh m, unsigned seed) {
+    std::vector<std::size_t> order(m.indices.size() / 3);
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), std::mt19937(seed));
+    std::vector<std::uint32_t> idx;
+    for (std::size_t t : order) idx.insert(idx.end(), m.indices.begin() + std::ptrdiff_t(3 * t), m.indices.begin() + std::ptrdiff_t(3 * t + 3));
+    m.indices = std::move(idx);
+    return m;
+}
+
+// The largest angle between the two triangles of a cell (how non-planar the drape's quads are).
+double max_cell_dihedral_degrees(const TriangleMesh& m) {
+    double worst = 0.0;
+    for (std::size_t t = 0; t + 5 < m.indices.size(); t += 6) {
+        auto normal = [&](std::size_t k) {
+            const glm::vec3 a = m.positions[m.indices[k]], b = m.positions[m.indices[k + 1]], c = m.positions[m.indices[k + 2]];
+            return glm::normalize(glm::cross(b - a, c - a));
+        };
+        worst = std::max(worst, std::acos(std::clamp(double(glm::dot(normal(t), normal(t + 3))), -1.0, 1.0)) * 57.29577951308232);
+    }
+    return worst;
+}
+
+TEST(QuadRecovery, TriangulatedTubeRecoversEveryQuad) {
+    Result<QuadCage> c = recover_quads(quad_tube(24, 12, 3.0f));
+    ASSERT_TRUE(c) << c.error().message;
+    EXPECT_EQ(c.value().report.quads, 24u * 12u);
+    EXPECT_EQ(c.value().report.triangles_left, 0u);
+}
+
+TEST(QuadRecovery, FoldedGridRecoversEveryCellAlongEitherDiagonal) {
+    const TriangleMesh grid = folded_grid(kGrid, 0.025f);
+    std::printf("folded grid: cells up to %.1f degrees out of plane across their diagonal\n", max_cell_dihedral_degrees(grid));
+    Result<QuadCage> c = recover_quads(grid);
+    ASSERT_TRUE(c) << c.error().message;
+    std::printf("folded grid: %zu quads, %zu of them over 60 degrees\n", c.value().report.quads, c.value().report.sharp_quads);
+    EXPECT_EQ(c.value().report.triangles_left, 0u);
+    EXPECT_EQ(cells_recovered(c.value(), kGrid), std::size_t(kGrid * kGrid));
+}
+
+TEST(QuadRecovery, FoldedGridRecoversEveryCellWhateverTheTriangleOrder) {
+    Result<QuadCage> c = recover_quads(shuffled_triangles(folded_grid(kGrid, 0.025f), 7));
+    ASSERT_TRUE(c) << c.error().message;
+    EXPECT_EQ(cells_recovered(c.value(), kGrid), std::size_t(kGrid * kGrid));
+}
+
+TEST(QuadRecovery, SpherePolesStayTriangles) {
+    Result<QuadCage> c = recover_quads(uv_sphere(32, 16));
+    ASSERT_TRUE(c) << c.error().message;
+    EXPECT_EQ(c.value().report.quads, 32u * 14u);
+    EXPECT_EQ(c.value().report.triangles_left, 64u);
+    for (const CageFace& f : c.value().faces) {
+        if (f.corners == 3) {
+            EXPECT_TRUE(f.v[0] == 0 || f.v[0] == c.value().positions.size() - 1) << "a triangle off the poles";
+        }
+    }
+}
+
+TEST(QuadRecovery, InterpolatingBuildKeepsTheFoldedGridsQuads) {
+    Result<GarmentBuild> b = build_garment(folded_grid(kGrid, 0.025f), {false});
+    ASSERT_TRUE(b) << b.error().message;
+    EXPECT_EQ(b.value().report.quads_paired, std::size_t(kGrid * kGrid));
+    EXPECT_EQ(b.value().report.triangles_split, 0u);
+    EXPECT_EQ(b.value().report.patches, std::size_t(kGrid * kGrid));
+}
+
+#if GREGFOLD_HAVE_OPENSUBDIV
+
+namespace Far = OpenSubdiv::Far;
+namespace Sdc = OpenSubdiv::Sdc;
+
+struct OsdPoint {
+    glm::dvec3 p{0.0};
+    void Clear(void* = nullptr) { p = glm::dvec3(0.0); }
+    void AddWithWeight(const OsdPoint& s, float w) { p += double(w) * s.p; }
+};
+
+// OpenSubdiv's own evaluation of the cage the build's patches are the faces of.
+struct Reference {
+    LimitCage cage;
+    std::unique_ptr<Far::TopologyRefiner> refiner;
+    std::unique_ptr<Far::PatchTable> table;
+    std::vector<OsdPoint> points; // the refiner's vertices at every level, then local points
+    std::unique_ptr<Far::PatchMap> map;
+    std::vector<glm::dvec3> limit; // of the cage's vertices
+
+    glm::dvec3 at(int face, double u, double v) const {
+        const Far::PatchTable::PatchHandle* h = map->FindPatch(face, u, v);
+        double w[20];
+        table->EvaluateBasis(*h, u, v, w);
+        const Far::ConstIndexArray cv = table->GetPatchVertices(*h);
+        glm::dvec3 p(0.0);
+        for (int k = 0; k < cv.size(); ++k) p += w[k] * points[std::size_t(cv[k])].p;
+        return p;
+    }
+};
+
+std::unique_ptr<Reference> reference(const TriangleMesh& mesh, int isolation) {
+    auto r = std::make_unique<Reference>();
+    r->cage = limit_cage(recover_quads(mesh).value()).value();
+    std::vector<int> counts(r->cage.faces.size(), 4), idx, pairs;
+    for (const auto& f : r->cage.faces) idx.insert(idx.end(), f.begin(), f.end());
+    for (const auto& c : r->cage.creases) pairs.insert(pairs.end(), {int(c[0]), int(c[1])});
+    std::vector<float> sharp(r->cage.creases.size(), Sdc::Crease::SHARPNESS_INFINITE);
+    Far::TopologyDescriptor d;
+    d.numVertices = int(r->cage.positions.size());
+    d.numFaces = int(counts.size());
+    d.numVertsPerFace = counts.data();
+    d.vertIndicesPerFace = idx.data();
+    d.numCreases = int(sharp.size());
+    d.creaseVertexIndexPairs = pairs.data();
+    d.creaseWeights = sharp.data();
+    Sdc::Options sdc;
+    sdc.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+    using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+    r->refiner.reset(Factory::Create(d, Factory::Options(Sdc::SCHEME_CATMARK, sdc)));
+    std::vector<OsdPoint> base(r->cage.positions.size());
+    for (std::size_t v = 0; v < base.size(); ++v) base[v].p = glm::dvec3(r->cage.positions[v]);
+    {
+        // The limit positions, on the unrefined cage.
+        std::unique_ptr<Far::TopologyRefiner> flat(Factory::Create(d, Factory::Options(Sdc::SCHEME_CATMARK, sdc)));
+        std::vector<OsdPoint> lim(base.size());
+        OsdPoint* out = lim.data();
+        Far::PrimvarRefiner(*flat).Limit(base.data(), out);
+        for (const OsdPoint& p : lim) r->limit.push_back(p.p);
+    }
+    Far::PatchTableFactory::Options options(isolation);
+    options.useInfSharpPatch = true;
+    options.SetEndCapType(Far::PatchTableFactory::Options::ENDCAP_GREGORY_BASIS);
+    r->refiner->RefineAdaptive(options.GetRefineAdaptiveOptions());
+    r->table.reset(Far::PatchTableFactory::Create(*r->refiner, options));
+    r->points.resize(std::size_t(r->refiner->GetNumVerticesTotal() + r->table->GetNumLocalPoints()));
+    std::copy(base.begin(), base.end(), r->points.begin());
+    Far::PrimvarRefiner primvar(*r->refiner);
+    OsdPoint* src = r->points.data();
+    for (int level = 1; level <= r->refiner->GetMaxLevel(); ++level) {
+        OsdPoint* dst = src + r->refiner->GetLevel(level - 1).GetNumVertices();
+        primvar.Interpolate(level, src, dst);
+        src = dst;
+    }
+    r->table->ComputeLocalPointValues(r->points.data(), r->points.data() + r->refiner->GetNumVerticesTotal());
+    r->map = std::make_unique<Far::PatchMap>(*r->table);
+    return r;
+}
+
+// A patch whose four neighbours are exact bicubics too keeps the exact limit
+// (connect_all only touches the edges of end caps).
+std::vector<bool> away_from_end_caps(const GarmentBuild& b) {
+    std::vector<bool> regular(b.network.patches.size());
+    for (std::size_t p = 0; p < regular.size(); ++p) regular[p] = is_bezier(b.network.patches[p]);
+    std::vector<bool> away = regular;
+    for (const SharedEdge& e : b.network.edges) {
+        if (!regular[e.b]) away[e.a] = false;
+        if (!regular[e.a]) away[e.b] = false;
+    }
+    return away;
+}
+
+struct Figures {
+    double corner = 0.0;  // largest patch corner distance to OpenSubdiv's limit position
+    double regular = 0.0; // largest distance to OpenSubdiv's surface, patches away from end caps
+    double capped = 0.0;  // the same, on and beside end caps
+    double own = 0.0;     // OpenSubdiv's own error there: its isolation-0 end caps to the deep limit
+    double size = 0.0;    // the cage's bounding box diagonal
+};
+
+Figures compare(const GarmentBuild& b, const Reference& r, const Reference& end_caps) {
+    Figures f;
+    glm::dvec3 lo(1e30), hi(-1e30);
+    for (const glm::vec3& p : r.cage.positions) {
+        lo = glm::min(lo, glm::dvec3(p));
+        hi = glm::max(hi, glm::dvec3(p));
+    }
+    f.size = glm::length(hi - lo);
+    const std::vector<bool> away = away_from_end_caps(b);
+    for (std::size_t p = 0; p < b.network.patches.size(); ++p) {
+        const Patch& patch = b.network.patches[p];
+        const auto& q = r.cage.faces[p];
+        const int corner_index[4] = {0, 3, 15, 12};
+        for (int k = 0; k < 4; ++k) f.corner = std::max(f.corner, glm::length(glm::dvec3(patch.points[std::size_t(corner_index[k])]) - r.limit[q[std::size_t(k)]]));
+        for (int j = 1; j < 4; ++j) {
+            for (int i = 1; i < 4; ++i) {
+                const double u = i / 4.0, v = j / 4.0;
+                const double d = glm::length(evaluate_precise(patch, u, v).position - r.at(int(p), u, v));
+                (away[p] ? f.regular : f.capped) = std::max(away[p] ? f.regular : f.capped, d);
+                if (!away[p]) f.own = std::max(f.own, glm::length(end_caps.at(int(p), u, v) - r.at(int(p), u, v)));
+            }
+        }
+    }
+    return f;
+}
+
+// Neighbouring samples of a patch (9 x 9) whose normals turn by more than
+// 60 degrees: a cusp or a fold-over.
+std::size_t cusps(const PatchNetwork& net) {
+    std::size_t n = 0;
+    for (const Patch& p : net.patches) {
+        glm::dvec3 normal[9][9];
+        for (int j = 0; j < 9; ++j) {
+            for (int i = 0; i < 9; ++i) normal[i][j] = evaluate_precise(p, i / 8.0, j / 8.0).normal;
+        }
+        for (int j = 0; j < 9; ++j) {
+            for (int i = 0; i < 9; ++i) {
+                if (i + 1 < 9 && glm::dot(normal[i][j], normal[i + 1][j]) < 0.5) ++n;
+                if (j + 1 < 9 && glm::dot(normal[i][j], normal[i][j + 1]) < 0.5) ++n;
+            }
+        }
+    }
+    return n;
+}
+
+struct Case {
+    const char* name;
+    TriangleMesh mesh;
+};
+
+void expect_limit_surface(const Case& c) {
+    Result<GarmentBuild> built = build_limit_surface(c.mesh);
+    ASSERT_TRUE(built) << built.error().message;
+    const GarmentBuild& b = built.value();
+    const GarmentBuildReport& rep = b.report;
+    // Watertight: every interior cage edge is one bitwise-shared boundary curve.
+    ASSERT_TRUE(validate(b.network)) << validate(b.network).error().message;
+    EXPECT_EQ(find_shared_edges(b.network.patches).edges.size(), b.network.edges.size() + rep.crease_edges);
+    EXPECT_LT(rep.max_g1_error_degrees, 0.01);
+    EXPECT_EQ(cusps(b.network), 0u);
+    const std::unique_ptr<Reference> level0 = reference(c.mesh, 0);
+    const std::unique_ptr<Reference> deep = reference(c.mesh, 6);
+    const Figures f0 = compare(b, *level0, *level0), f6 = compare(b, *deep, *level0);
+    std::printf("%s: %zu patches (%zu Gregory), G1 %.2e deg; to OpenSubdiv: corners %.2e from Limit(), %.2e away from end caps; "
+                "on and beside end caps %.2e from its end caps and %.2e from its level-6 limit, where its own end caps are %.2e "
+                "off (cage size %.3f)\n",
+                c.name, rep.patches, rep.gregory_patches, rep.max_g1_error_degrees, f0.corner, f0.regular, f0.capped, f6.capped,
+                f6.own, f0.size);
+    EXPECT_LT(f0.corner, 1e-6 * f0.size);
+    EXPECT_LT(f0.regular, 1e-6 * f0.size);
+    // Where the limit has no bicubic form: no further from it than twice
+    // OpenSubdiv's own Gregory end caps are.
+    EXPECT_LE(f6.capped, 2.0 * f6.own + 1e-6 * f0.size);
+}
+
+TEST(LimitSurface, TubeIsTheWatertightG1LimitSurface) { expect_limit_surface({"tube", quad_tube(24, 12, 3.0f)}); }
+TEST(LimitSurface, FoldedGridIsTheWatertightG1LimitSurface) { expect_limit_surface({"folded grid", folded_grid(kGrid, 0.025f)}); }
+TEST(LimitSurface, SphereWithFanPolesIsTheWatertightG1LimitSurface) { expect_limit_surface({"sphere", uv_sphere(32, 16)}); }
+
+// Three triangles on one edge (a fin): no limit surface; the error names the edge.
+TEST(LimitSurface, NonManifoldCageIsAnErrorNamingTheEdge) {
+    TriangleMesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0.5f, 1, 0}, {0.5f, -1, 0}, {0.5f, 0, 1}};
+    m.indices = {0, 1, 2, 1, 0, 3, 0, 1, 4};
+    Result<GarmentBuild> b = build_limit_surface(m);
+    ASSERT_FALSE(b);
+    EXPECT_EQ(b.error().code, ErrorCode::invalid_argument);
+    EXPECT_NE(b.error().message.find("build_limit_surface: the cage edge between vertices 0 and 1 has 3 faces"), std::string::npos)
+        << b.error().message;
+}
+
+// A flat grid bent 90 degrees along its middle column, each side with its
+// own normals there (split normals, a hard edge): the edge stays sharp.
+TEST(LimitSurface, SplitNormalsStayASharpCrease) {
+    const int side = 8;
+    TriangleMesh m;
+    auto vertex = [&](int i, int j, bool right) {
+        const float x = float(i - side / 2);
+        m.positions.emplace_back(x <= 0.0f ? x : 0.0f, float(j), x <= 0.0f ? 0.0f : x);
+        m.normals.push_back(right ? glm::vec3(-1, 0, 0) : glm::vec3(0, 0, 1));
+        return std::uint32_t(m.positions.size() - 1);
+    };
+    for (int j = 0; j < side; ++j) {
+        for (int i = 0; i < side; ++i) {
+            const bool right = i >= side / 2;
+            put_quad(m.indices, vertex(i, j, right), vertex(i + 1, j, right), vertex(i + 1, j + 1, right), vertex(i, j + 1, right), coin(std::uint32_t(i), std::uint32_t(j)));
+        }
+    }
+    Result<GarmentBuild> built = build_limit_surface(m);
+    ASSERT_TRUE(built) << built.error().message;
+    const GarmentBuild& b = built.value();
+    EXPECT_EQ(b.report.crease_edges, std::size_t(side));
+    EXPECT_EQ(find_shared_edges(b.network.patches).edges.size(), b.network.edges.size() + b.report.crease_edges);
+    EXPECT_LT(b.report.max_g1_error_degrees, 0.01);
+    // The crease curve is the cage's fold line x = z = 0, and the two sides
+    // meet there at the cage's 90 degrees.
+    double off_line = 0.0, off_plane = 0.0;
+    std::size_t crease_curves = 0;
+    for (const Patch& p : b.network.patches) {
+        for (Edge e : {Edge::u0, Edge::u1, Edge::v0, Edge::v1}) {
+            const CubicBezier c = boundary_curve(p, e);
+            bool on_fold = true;
+            for (const glm::vec3& q : c.points) on_fold = on_fold && std::abs(q.x) < 1e-6f && std::abs(q.z) < 1e-6f;
+            if (!on_fold) continue;
+            ++crease_curves;
+            for (int k = 0; k <= 8; ++k) {
+                const UV uv = edge_uv(e, float(k) / 8.0f);
+                const SurfacePointD s = evaluate_precise(p, uv.u, uv.v);
+                off_line = std::max(off_line, std::hypot(s.position.x, s.position.z));
+                off_plane = std::max(off_plane, 1.0 - std::max(std::abs(s.normal.x), std::abs(s.normal.z)));
+            }
+        }
+    }
+    EXPECT_EQ(crease_curves, std::size_t(2 * side)); // each crease edge, from either side
+    EXPECT_LT(off_line, 1e-6);
+    EXPECT_LT(off_plane, 1e-9) << "a side's normal at the crease is not its cage plane's";
+}
+
+TEST(LimitSurface, FoldSeamAndSkinSurviveTheRefinementAroundTriangles) {
+    TriangleMesh m = uv_sphere(32, 16);
+    m.fold.assign(m.positions.size(), 0.0f);
+    m.joints.assign(m.positions.size(), glm::uvec4(0, 1, 0, 0));
+    m.weights.resize(m.positions.size());
+    for (std::size_t v = 0; v < m.positions.size(); ++v) {
+        const float t = 0.5f * (m.positions[v].z + 1.0f);
+        m.weights[v] = glm::vec4(1.0f - t, t, 0.0f, 0.0f);
+        if (std::abs(m.positions[v].z) < 1e-4f) m.fold[v] = 1.0f; // the equator ring
+    }
+    Result<GarmentBuild> built = build_limit_surface(m, {false});
+    ASSERT_TRUE(built) << built.error().message;
+    const GarmentBuild& b = built.value();
+    // The sphere is refined once (it has triangles): each of the 32 ring edges is two.
+    EXPECT_EQ(b.fold.seam.size(), 64u);
+    EXPECT_TRUE(make_network_fold(b.network, b.fold)) << "the seam is not one chain or ring";
+    ASSERT_EQ(b.skin.size(), b.network.patches.size() * kPatchPoints);
+    for (std::size_t p = 0; p < b.network.patches.size(); ++p) {
+        for (int k = 0; k < kPatchPoints; ++k) {
+            const PointSkin& s = b.skin[p * kPatchPoints + std::size_t(k)];
+            const float z = b.network.patches[p].points[std::size_t(k)].z;
+            EXPECT_NEAR(s.weights[0] + s.weights[1] + s.weights[2] + s.weights[3], 1.0f, 1e-5f);
+            const float upper = s.joints[0] == 1 ? s.weights[0] : s.weights[1];
+            if (std::abs(z) > 0.1f) {
+                EXPECT_EQ(upper > 0.5f, z > 0.0f) << "patch " << p << " point " << k;
+            }
+        }
+    }
+}
+
+#endif
+
+} // namespace
