@@ -230,8 +230,9 @@ gtest_discover_tests(gregfold_fold_measure_allocation_tests DISCOVERY_TIMEOUT 60
 if(TARGET gregfold_gltf)
   add_executable(gregfold_gltf_tests test_gltf.cpp gltf/test_gltf_hostile.cpp)
   target_link_libraries(gregfold_gltf_tests PRIVATE gregfold::gltf gregfold_warnings GTest::gtest_main)
-  target_sources(gregfold_gltf_tests PRIVATE gltf/test_gltf_animation.cpp)
-  target_compile_definitions(gregfold_gltf_tests PRIVATE GREGFOLD_SAMPLE_SLEEVE="${PROJECT_SOURCE_DIR}/samples/shoulder/sleeve.gltf")
+  target_sources(gregfold_gltf_tests PRIVATE gltf/test_gltf_animation.cpp gltf/test_gltf_fold_driver.cpp)
+  target_compile_definitions(gregfold_gltf_tests PRIVATE GREGFOLD_SAMPLE_SLEEVE="${PROJECT_SOURCE_DIR}/samples/shoulder/sleeve.gltf"
+                             GREGFOLD_GLTF_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(gregfold_gltf_tests DISCOVERY_TIMEOUT 60)
   # Quad recovery and the limit surface (checked against OpenSubdiv where the build has it).
   add_executable(gregfold_limit_surface_tests gltf/test_limit_surface.cpp)
@@ -266,6 +267,46 @@ if(TARGET gregfold-import)
     COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:gregfold-import> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/missing.glb
             -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/missing.json -DEXPECT_EXIT=1 "-DEXPECT_TEXT=missing.glb: no such file"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_import_cli.cmake)
+  # Posed along the file's own clip (docs/gltf.md#command-line): the skinned
+  # sleeve keeps its area and edge lengths; the _FOLD sleeve with triangles folds.
+  set(import_clip -DTOOL=$<TARGET_FILE:gregfold-import> -DEXPECT_EXIT=0 -DFRAMES=9 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_import_cli.cmake)
+  add_test(NAME Tools.ImportPosesTheSkinnedSleeveAlongItsClipKeepingAreaAndLengths
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/skinned_sleeve.gltf -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/skinned_sleeve.json
+            -DANIMATION=raise_arm -DDUMP_DIR=${CMAKE_CURRENT_BINARY_DIR}/skinned_sleeve_frames "-DEXPECT_TEXT=clip 0 'raise_arm'.*frame 008"
+            -DMAX_AREA_DRIFT=1 -DMAX_STRETCH=10 ${import_clip})
+  add_test(NAME Tools.ImportFoldsThePaintedAllQuadSleeveByItsFileDriver
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/fold_sleeve_quads.gltf -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/fold_sleeve_quads.json
+            -DANIMATION=raise_arm -DDUMP_DIR=${CMAKE_CURRENT_BINARY_DIR}/fold_sleeve_quads_frames
+            "-DEXPECT_TEXT=fold: joint 'upper_arm' against 'shoulder'" -DMIN_LAYERED=0 -DMAX_AREA_DRIFT=1 ${import_clip})
+  # build_garment splits every face of a mesh with a triangle, and its new
+  # vertices carry no _FOLD weight, so the seam survives only in the
+  # limit-surface build (which interpolates the weights along painted edges).
+  if(GREGFOLD_WITH_OPENSUBDIV AND GREGFOLD_OSD_INCLUDE_DIR AND GREGFOLD_OSD_CPU_LIBRARY)
+    add_test(NAME Tools.ImportFoldsThePaintedSleeveWithTrianglesByItsFileDriver
+      COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/fold_sleeve.gltf -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/fold_sleeve.json
+              -DSURFACE=limit -DANIMATION=0 -DDUMP_DIR=${CMAKE_CURRENT_BINARY_DIR}/fold_sleeve_frames
+              "-DEXPECT_TEXT=fold: joint 'upper_arm' against 'shoulder'" -DMIN_LAYERED=0 ${import_clip})
+  endif()
+  add_test(NAME Tools.ImportOfAnUnknownClipNamesTheClipsThereAre
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:gregfold-import> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/skinned_sleeve.gltf
+            -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/unknown_clip.json -DANIMATION=wave -DFRAMES=2 -DDUMP_DIR=${CMAKE_CURRENT_BINARY_DIR}/unknown_clip
+            -DEXPECT_EXIT=1 "-DEXPECT_TEXT=skinned_sleeve.gltf: no animation named 'wave' moves the skin \\(the clips that do: 0 'raise_arm'\\)"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_import_cli.cmake)
+  add_test(NAME Tools.ImportOfAClipIndexOutOfRangeSaysSo
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:gregfold-import> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/skinned_sleeve.gltf
+            -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/clip_index.json -DANIMATION=3 -DFRAMES=2 -DDUMP_DIR=${CMAKE_CURRENT_BINARY_DIR}/clip_index
+            -DEXPECT_EXIT=1 "-DEXPECT_TEXT=animation index 3 is out of range" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_import_cli.cmake)
+  add_test(NAME Tools.ImportOfAClipOnAnUnskinnedMeshSaysThereIsNoSkin
+    COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:gregfold-import> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/tube.gltf
+            -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/tube.json -DANIMATION=0 -DFRAMES=2 -DDUMP_DIR=${CMAKE_CURRENT_BINARY_DIR}/tube_frames
+            -DEXPECT_EXIT=1 "-DEXPECT_TEXT=tube.gltf: --animation needs a skinned mesh, and the file has no skin"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_import_cli.cmake)
+endif()
+
+# The glTF fixtures in tests/data are what their script writes (docs/gltf.md#fixtures).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Gltf.FixturesAreWhatTheirScriptWrites COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gltf/make_fixtures.py --check)
 endif()
 
 # The fuzz harnesses replayed over their seeds and kept regression inputs

@@ -34,6 +34,14 @@ Result<NetworkFold> make_network_fold(const PatchNetwork& net, const NetworkFold
     NetworkFold fold;
     fold.lift_ratio = desc.lift_ratio;
     fold.max_fold = desc.max_fold;
+    fold.unit = desc.unit;
+    if (!std::isfinite(desc.max_fold) || desc.max_fold < 0.0f) {
+        return Error{ErrorCode::invalid_argument, "make_network_fold: max_fold " + std::to_string(desc.max_fold) + " is not a finite amount >= 0"};
+    }
+    if (!std::isfinite(desc.lift_ratio)) return Error{ErrorCode::invalid_argument, "make_network_fold: lift_ratio is not finite"};
+    if (desc.unit != FoldUnit::crossing_edge && desc.unit != FoldUnit::length) {
+        return Error{ErrorCode::invalid_argument, "make_network_fold: unknown unit"};
+    }
     if (desc.seam.empty()) return Error{ErrorCode::invalid_argument, "make_network_fold: the seam has no edges"};
     std::map<Key, std::size_t> index; // seam vertex position -> fold.vertices
     std::vector<int> seam_edges_at;   // per vertex: how many seam edges meet there
@@ -111,7 +119,9 @@ Status apply_fold(PatchNetwork& net, const NetworkFold& fold, double drive) {
         const glm::vec3 patch_normal = evaluate(lp, v.v.point % 4 == 0 ? 0.0f : 1.0f, v.v.point < 4 ? 0.0f : 1.0f).normal;
         if (glm::dot(n, patch_normal) < 0.0f) n = -n;
         const glm::vec3 d = glm::normalize(across - glm::dot(across, n) * n);
-        const glm::vec3 moved = A + amount * v.weight * glm::length(A - V) * (d + fold.lift_ratio * n);
+        // docs/fold.md#fold-amount: the crossing edge's |A - V| is the unit, or the garment's own.
+        const float unit = fold.unit == FoldUnit::length ? 1.0f : glm::length(A - V);
+        const glm::vec3 moved = A + amount * v.weight * unit * (d + fold.lift_ratio * n);
         for (const PointRef& r : v.a) at(net, r) = moved;
         const glm::vec3 mirrored = 2.0f * V - moved; // b0 = -a0: the seam correction
         for (const PointRef& r : v.b) at(net, r) = mirrored;

@@ -348,6 +348,106 @@ Status read_skin(Import& im) {
     return read_animations(im.reader, out, im.out.animations, im.out.warnings);
 }
 
+// Joint `name`'s index in the skin (docs/gltf.md#extras).
+Result<std::uint32_t> fold_joint(const Import& im, const FoldExtras& f, const char* key, const std::string& name) {
+    const std::vector<std::string>& names = im.out.skin.joint_names;
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it != names.end()) return std::uint32_t(it - names.begin());
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "'" : ", '") + n + "'";
+    return fail(im.path, f.where + " " + key + " '" + name + "' is not a joint of skin " + std::to_string(im.out.skin.skin) + " (its joints: " +
+                             list + ")");
+}
+
+// Rest world transforms of the skeleton's nodes (parents come first).
+std::vector<glm::mat4> rest_worlds(const GltfSkinInfo& skin) {
+    std::vector<glm::mat4> world(skin.nodes.size());
+    for (std::size_t n = 0; n < skin.nodes.size(); ++n) {
+        const std::int32_t p = skin.nodes[n].parent;
+        world[n] = p >= 0 ? world[std::size_t(p)] * skin.nodes[n].local : skin.nodes[n].local;
+    }
+    return world;
+}
+
+// The joint's bone at rest, in the imported positions' space: towards its
+// first child joint, else its local +y (Blender's bone axis).
+Result<glm::vec3> rest_bone(const Import& im, const FoldExtras& f, std::uint32_t joint) {
+    const GltfSkinInfo& skin = im.out.skin;
+    const std::vector<glm::mat4> world = rest_worlds(skin);
+    const std::uint32_t node = skin.joint_nodes[joint];
+    const glm::vec3 at(world[node][3]);
+    glm::vec3 bone(0.0f);
+    for (std::uint32_t j = 0; j < skin.joint_nodes.size() && bone == glm::vec3(0.0f); ++j) {
+        if (skin.nodes[skin.joint_nodes[j]].parent == std::int32_t(node)) bone = glm::vec3(world[skin.joint_nodes[j]][3]) - at;
+    }
+    if (!(glm::length(bone) > 1e-6f * std::max(1.0f, glm::length(at)))) bone = glm::mat3(world[node]) * glm::vec3(0.0f, 1.0f, 0.0f);
+    const float l = glm::length(bone);
+    if (!std::isfinite(l) || !(l > 0.0f)) return fail(im.path, f.where + ": joint '" + f.joint + "' has no bone direction at rest; give \"bone\"");
+    return bone / l;
+}
+
+// The reference joint when relative_to is absent: the nearest ancestor that is a joint.
+Result<std::uint32_t> parent_joint(const Import& im, const FoldExtras& f, std::uint32_t joint) {
+    const GltfSkinInfo& skin = im.out.skin;
+    for (std::int32_t n = skin.nodes[skin.joint_nodes[joint]].parent; n >= 0; n = skin.nodes[std::size_t(n)].parent) {
+        const auto it = std::find(skin.joint_nodes.begin(), skin.joint_nodes.end(), std::uint32_t(n));
+        if (it != skin.joint_nodes.end()) return std::uint32_t(it - skin.joint_nodes.begin());
+    }
+    return fail(im.path, f.where + " has no relative_to, and joint '" + f.joint + "' has no parent joint to measure against");
+}
+
+// docs/gltf.md#extras: the names resolved, the bone found, the driver made.
+Result<GltfFoldDriver> resolve_fold(const Import& im, const FoldExtras& f) {
+    if (im.out.skin.skin < 0) return fail(im.path, f.where + " names joint '" + f.joint + "', but no imported mesh is skinned");
+    GltfFoldDriver out;
+    out.given = true;
+    out.source = f.where.substr(0, f.where.size() - std::string(" extras.gregfold_fold").size());
+    Result<std::uint32_t> joint = fold_joint(im, f, "joint", f.joint);
+    if (!joint) return joint.error();
+    Result<std::uint32_t> reference = f.relative_to.empty() ? parent_joint(im, f, joint.value()) : fold_joint(im, f, "relative_to", f.relative_to);
+    if (!reference) return reference.error();
+    if (reference.value() == joint.value()) return fail(im.path, f.where + " relative_to is the joint itself ('" + f.joint + "')");
+    Result<glm::vec3> bone = f.has_bone ? Result<glm::vec3>(glm::vec3(glm::normalize(f.bone))) : rest_bone(im, f, joint.value());
+    if (!bone) return bone.error();
+    out.joint_name = f.joint;
+    out.reference_name = im.out.skin.joint_names[reference.value()];
+    JointAngleDriver& d = out.driver;
+    d.joint = joint.value();
+    d.reference_joint = reference.value();
+    d.bone = d.reference = bone.value(); // the raise relative to the reference joint: 0 at rest (docs/fold.md#fold-drivers)
+    d.angle_from = float(glm::radians(f.from_degrees));
+    d.angle_to = float(glm::radians(f.to_degrees));
+    d.curve = f.curve == "smoothstep" ? DriveCurve::smoothstep : f.curve == "ease_out" ? DriveCurve::ease_out : DriveCurve::linear;
+    out.max_fold = float(f.max_fold);
+    out.lift_ratio = float(f.lift_ratio);
+    out.lift_side = f.has_lift_side ? glm::vec3(glm::normalize(f.lift_side)) : -bone.value();
+    if (Status s = validate_driver(d); !s) return fail(im.path, f.where + ": " + s.error().message);
+    return out;
+}
+
+// The first imported node, or else its mesh, that gives a fold driver;
+// others are ignored with a warning.
+Status read_fold_driver(Import& im, const std::vector<FoldExtras>& folds, const std::vector<MeshInstance>& instances) {
+    const FoldExtras* chosen = nullptr;
+    for (const MeshInstance& inst : instances) {
+        for (const FoldExtras& f : folds) {
+            if (!(f.node >= 0 && f.node == inst.node) && !(f.mesh >= 0 && f.mesh == inst.mesh)) continue;
+            if (!f.error.empty()) return Error{ErrorCode::parse, f.error};
+            if (!chosen) {
+                chosen = &f;
+            } else if (&f != chosen) {
+                im.out.warnings.push_back(im.path.string() + ": " + f.where + " is ignored: " + chosen->where + " drives the fold");
+            }
+        }
+    }
+    if (!chosen) return {};
+    for (const std::string& w : chosen->warnings) im.out.warnings.push_back(w);
+    Result<GltfFoldDriver> d = resolve_fold(im, *chosen);
+    if (!d) return d.error();
+    im.out.fold_driver = std::move(d.value());
+    return {};
+}
+
 // A required extension that changes where the geometry is cannot be ignored.
 Status check_required_extensions(const tinygltf::Model& model, const fs::path& path) {
     for (const std::string& e : model.extensionsRequired) {
@@ -386,10 +486,19 @@ Result<GltfMesh> load(const fs::path& path, const GltfOptions& options) {
     }
     keep_attributes(im);
     if (Status s = read_skin(im); !s) return s.error();
+    if (Status s = read_fold_driver(im, parsed.value().folds, instances.value()); !s) return s.error();
     return std::move(im.out);
 }
 
 } // namespace
+
+void use_fold_driver(const GltfFoldDriver& file_driver, NetworkFoldDesc& seam) {
+    if (!file_driver.given) return;
+    seam.max_fold = file_driver.max_fold;
+    seam.unit = FoldUnit::length;
+    seam.lift_ratio = file_driver.lift_ratio;
+    seam.lift_side = file_driver.lift_side;
+}
 
 Result<GltfMesh> load_gltf(const fs::path& path, const GltfOptions& options) {
     // The budget keeps an import's allocations bounded; this catches the

@@ -1,6 +1,8 @@
 #include "json_check.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <utility>
 
@@ -283,6 +285,99 @@ Status check_animations(const fs::path& file, const json& root) {
     });
 }
 
+// One number of a gregfold_fold object: finite and in [lo, hi] (the
+// message says `rule`); `out` keeps its default when the key is absent.
+Status fold_number(const fs::path& file, const json& o, const char* key, const FoldExtras& f, bool required, double lo, double hi,
+                   const char* rule, double& out) {
+    const json* v = member(o, key);
+    if (!v) return required ? fail(file, f.where + " has no " + key) : Status{};
+    if (!v->is_number() || !std::isfinite(v->get<double>()) || v->get<double>() < lo || v->get<double>() > hi) {
+        return fail(file, f.where + " " + key + " is " + shown(*v) + ", not " + rule);
+    }
+    out = v->get<double>();
+    return {};
+}
+
+Status fold_string(const fs::path& file, const json& o, const char* key, const FoldExtras& f, bool required, std::string& out) {
+    const json* v = member(o, key);
+    if (!v) return required ? fail(file, f.where + " has no " + key) : Status{};
+    if (!v->is_string() || v->get<std::string>().empty()) return fail(file, f.where + " " + key + " is " + shown(*v) + ", not a joint name (a string)");
+    out = v->get<std::string>();
+    return {};
+}
+
+// Three finite numbers, not all zero.
+Status fold_direction(const fs::path& file, const json& o, const char* key, const FoldExtras& f, bool& given, glm::dvec3& out) {
+    const json* v = member(o, key);
+    if (!v) return {};
+    bool ok = v->is_array() && v->size() == 3;
+    for (std::size_t k = 0; ok && k < 3; ++k) {
+        ok = (*v)[k].is_number() && std::isfinite((*v)[k].get<double>());
+        if (ok) out[int(k)] = (*v)[k].get<double>();
+    }
+    if (!ok || out == glm::dvec3(0.0)) return fail(file, f.where + " " + key + " is " + shown(*v) + ", not a direction (three finite numbers, not all 0)");
+    given = true;
+    return {};
+}
+
+// docs/gltf.md#extras: every key's type and range.
+Result<FoldExtras> read_fold(const fs::path& file, const json& o, const std::string& where) {
+    FoldExtras f;
+    f.where = where;
+    if (!o.is_object()) return fail(file, where + " is " + shown(o) + ", not a JSON object");
+    constexpr double kMaxLength = 1e8; // the importer's coordinate limit (docs/gltf.md#limits)
+    if (Status s = fold_string(file, o, "joint", f, true, f.joint); !s) return s.error();
+    if (Status s = fold_string(file, o, "relative_to", f, false, f.relative_to); !s) return s.error();
+    if (Status s = fold_number(file, o, "from_degrees", f, false, 0.0, 180.0, "an angle from 0 to 180 degrees", f.from_degrees); !s) return s.error();
+    if (Status s = fold_number(file, o, "to_degrees", f, false, 0.0, 180.0, "an angle from 0 to 180 degrees", f.to_degrees); !s) return s.error();
+    if (f.from_degrees == f.to_degrees) return fail(file, where + " from_degrees equals to_degrees (" + number(f.to_degrees) + "): the curve has no span");
+    if (Status s = fold_number(file, o, "max_fold", f, true, 0.0, kMaxLength, "a length from 0 to 1e8", f.max_fold); !s) return s.error();
+    if (Status s = fold_number(file, o, "lift_ratio", f, false, 0.0, 10.0, "a ratio from 0 to 10", f.lift_ratio); !s) return s.error();
+    if (const json* c = member(o, "curve")) {
+        if (!c->is_string() || (*c != "linear" && *c != "smoothstep" && *c != "ease_out")) {
+            return fail(file, where + " curve is " + shown(*c) + ", not \"linear\", \"smoothstep\" or \"ease_out\"");
+        }
+        f.curve = c->get<std::string>();
+    }
+    if (Status s = fold_direction(file, o, "lift_side", f, f.has_lift_side, f.lift_side); !s) return s.error();
+    if (Status s = fold_direction(file, o, "bone", f, f.has_bone, f.bone); !s) return s.error();
+    for (auto it = o.begin(); it != o.end(); ++it) {
+        static const char* const known[] = {"joint", "relative_to", "from_degrees", "to_degrees", "max_fold", "lift_ratio", "curve", "lift_side", "bone"};
+        if (std::find(std::begin(known), std::end(known), it.key()) == std::end(known)) {
+            f.warnings.push_back(file.string() + ": " + where + ": unknown key '" + it.key() + "' ignored");
+        }
+    }
+    return f;
+}
+
+// Every node's and mesh's extras.gregfold_fold (docs/gltf.md#extras). A
+// bad one is kept with its error, which fails the load only if the node or
+// mesh is imported.
+Status read_folds(const fs::path& file, const json& root, PreparedJson& out) {
+    for (const bool nodes : {true, false}) {
+        Status s = each(file, root, nodes ? "nodes" : "meshes", nodes ? "node" : "mesh",
+                        [&](const json& o, std::size_t i, const std::string& what) -> Status {
+            const json* extras = member(o, "extras");
+            const json* fold = extras && extras->is_object() ? member(*extras, "gregfold_fold") : nullptr;
+            if (!fold) return {};
+            const json* name = member(o, "name");
+            const std::string named = name && name->is_string() ? " '" + name->get<std::string>() + "'" : "";
+            const std::string where = what + named + " extras.gregfold_fold";
+            Result<FoldExtras> f = read_fold(file, *fold, where);
+            FoldExtras kept = f ? std::move(f.value()) : FoldExtras{};
+            if (!f) {
+                kept.where = where;
+                kept.error = f.error().message;
+            }
+            (nodes ? kept.node : kept.mesh) = int(i);
+            out.folds.push_back(std::move(kept));
+            return {};
+        });
+        if (!s) return s;
+    }
+    return {};
+}
+
 // Indices accessors without a bufferView, taken out of their primitives.
 void hide_indices_without_view(json& root, PreparedJson& prepared) {
     const json* accessors = member(root, "accessors");
@@ -337,6 +432,7 @@ Result<PreparedJson> prepare_json(const fs::path& file, std::string_view text, b
     if (Status s = check_meshes(file, root); !s) return s.error();
     if (Status s = check_nodes_scenes_skins(file, root); !s) return s.error();
     if (Status s = check_animations(file, root); !s) return s.error();
+    if (Status s = read_folds(file, root, out); !s) return s.error();
     out.text = for_tinygltf(root, out);
     return out;
 }

@@ -185,6 +185,7 @@ Result<Parsed> parse_file(const fs::path& path, const GltfOptions& options, Budg
     Parsed out;
     if (Status s = run_tinygltf(path, in.value(), options, out); !s) return s.error();
     out.buffer_missing = std::move(in.value().json.buffer_missing);
+    out.folds = std::move(in.value().json.folds);
     for (const PreparedJson::Indices& h : in.value().json.hidden_indices) {
         // The JSON check makes tinygltf keep every mesh and primitive, in order; checked all the same.
         if (std::size_t(h.mesh) >= out.model.meshes.size() || std::size_t(h.primitive) >= out.model.meshes[std::size_t(h.mesh)].primitives.size()) {

@@ -8,6 +8,7 @@
 
 #include "gregfold/gltf.h"
 #include "import_detail.h"
+#include "json_check.h"
 #include "tinygltf_include.h"
 
 namespace gregfold::gltf_detail {
@@ -16,6 +17,7 @@ struct Parsed {
     tinygltf::Model model;
     std::vector<bool> buffer_missing; // buffers the file gives no data for
     std::string warning;              // tinygltf's, if any
+    std::vector<FoldExtras> folds;    // extras.gregfold_fold of nodes and meshes, checked
 };
 
 Result<Parsed> parse_file(const fs::path& path, const GltfOptions& options, Budget& budget);

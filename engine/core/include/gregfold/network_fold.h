@@ -8,7 +8,11 @@
 // tucking side's: A moves by t |A - V| (d + lift_ratio n) from where it is
 // before the fold, d the unit cross-seam tangent from the lifting side into
 // the tucking side, n the surface normal; then B = 2V - A (the seam
-// correction). t = max_fold * drive * weight(V). Every copy of A and B (the
+// correction). t = max_fold * drive * weight(V) with max_fold in units of
+// |A - V| (FoldUnit::crossing_edge, the seed's), or A moves by
+// t (d + lift_ratio n) with max_fold a length in the garment's own units
+// (FoldUnit::length: the same distance however finely the garment is
+// divided; docs/fold.md#fold-amount). Every copy of A and B (the
 // patches on both sides of each crossing edge) moves alike, so the network
 // stays watertight. Call connect_all afterwards (a plan made once serves
 // every frame).
@@ -30,12 +34,23 @@ struct FoldWeight {
     float weight;       // its share of the fold, 0..1
 };
 
+// What NetworkFoldDesc::max_fold is measured in (docs/fold.md#fold-amount).
+// crossing_edge keeps the sleeve's and the seed's figures; a garment whose
+// patches are finer folds less in it, so a file's fold is a length.
+// Conversion: max_fold(length) = max_fold(crossing_edge) * |A - V|, |A - V|
+// a third of the crossing edge for the builder's patches.
+enum class FoldUnit : std::uint8_t {
+    crossing_edge, // units of |A - V|, measured each frame
+    length,        // the garment's units (metres for a Blender file)
+};
+
 struct NetworkFoldDesc {
     std::vector<std::uint32_t> seam;  // indices into network.edges, a chain or a ring
     glm::vec3 lift_side{0, 1, 0};     // of each seam edge's two patches, the one whose centre lies further this way lifts
     std::vector<FoldWeight> weights;  // seam vertices not listed get weight 1
     float lift_ratio = 0.2f;          // the seed's 5 : 1
-    float max_fold = 2.0f;            // fold amount at drive 1, in units of |A - V|
+    float max_fold = 2.0f;            // fold amount at drive 1, in `unit`s
+    FoldUnit unit = FoldUnit::crossing_edge;
 };
 
 struct PointRef {
@@ -53,11 +68,13 @@ struct NetworkFold {
     std::vector<Vertex> vertices;
     float lift_ratio = 0.2f;
     float max_fold = 2.0f;
+    FoldUnit unit = FoldUnit::crossing_edge;
 };
 
 // Finds the seam vertices and the copies of their crossing points. Errors
 // name the seam edge at fault (out of range, not a chain, a vertex without
-// crossing points on one side).
+// crossing points on one side), or the field (max_fold or lift_ratio not
+// finite, max_fold negative, an unknown unit).
 Result<NetworkFold> make_network_fold(const PatchNetwork& network, const NetworkFoldDesc& desc);
 
 // Steps 1-2 of the fold on the network's current points (drive clamped to

@@ -18,7 +18,9 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "gregfold/fold_driver.h"
 #include "gregfold/mesh.h"
+#include "gregfold/network_fold.h"
 #include "gregfold/result.h"
 
 namespace gregfold {
@@ -91,10 +93,30 @@ struct GltfAnimation {
     std::vector<GltfChannel> channels;
 };
 
+// The fold's driver as the file gives it: extras.gregfold_fold on an
+// imported node or its mesh (docs/gltf.md#extras). Directions are in the
+// space of the imported positions (the scene's: node transforms applied),
+// max_fold a length in its units (FoldUnit::length).
+struct GltfFoldDriver {
+    bool given = false;            // false: the file gives none (the API's driver applies)
+    std::string source;            // "node <n> '<name>'" or "mesh <m> '<name>'"
+    std::string joint_name, reference_name;
+    JointAngleDriver driver;       // joint indices into GltfSkinInfo::joint_names; angles in radians
+    float max_fold = 0.0f;
+    float lift_ratio = 0.2f;
+    glm::vec3 lift_side{0.0f, 1.0f, 0.0f};
+};
+
+// The file's fold amount and lifting side on a seam (the seam and its
+// weights are the builder's, from _FOLD): max_fold as a length, lift_ratio,
+// lift_side. A driver that is not given leaves the seam as it is.
+void use_fold_driver(const GltfFoldDriver& file_driver, NetworkFoldDesc& seam);
+
 struct GltfMesh {
     TriangleMesh mesh;       // all imported primitives, node transforms applied, world space
     std::size_t primitives = 0;
     GltfSkinInfo skin;       // empty when no imported node is skinned
+    GltfFoldDriver fold_driver; // given when the file has one (docs/gltf.md#extras)
     std::vector<GltfAnimation> animations; // every clip that moves skin.nodes (none without a skin)
     std::vector<std::string> warnings;
 };
@@ -133,6 +155,10 @@ struct GltfMesh {
 // below the skin's joint count; animation samplers are checked whole (key
 // times finite and strictly increasing, outputs of the right type and
 // count, finite, quaternions not zero).
+//
+// The fold's driver (docs/gltf.md#extras): extras.gregfold_fold on an
+// imported node or its mesh, every value checked from the raw JSON and its
+// joints resolved against the skin, in GltfMesh::fold_driver.
 Result<GltfMesh> load_gltf(const std::filesystem::path& path, const GltfOptions& options = {});
 
 // What posing a skeleton works in: one entry per skeleton node. Sized on

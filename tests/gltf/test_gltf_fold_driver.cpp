@@ -1,0 +1,231 @@
+// The fold's driver from the file (extras.gregfold_fold, docs/gltf.md#extras)
+// and the fold amount as a length (docs/fold.md#fold-amount).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include <gregfold/evaluate.h>
+#include <gregfold/garment_builder.h>
+#include <gregfold/gltf.h>
+#include <gregfold/network.h>
+#include <gregfold/network_fold.h>
+
+#include "assets.h"
+#include "rig.h"
+
+using namespace gregfold;
+using namespace gregfold_test;
+
+namespace {
+
+constexpr auto npos = std::string::npos;
+
+const fs::path kFoldSleeve = fs::path(GREGFOLD_GLTF_FIXTURES) / "fold_sleeve.gltf";
+
+// shoulder (node 1) > upper_arm (node 2, 1 down) > forearm (node 3, 1 further down): joints 0, 1, 2.
+Rig arm_rig(const std::string& fold_json) {
+    Rig rig;
+    rig.mesh_node = R"({"mesh":0,"skin":0,"extras":{"gregfold_fold":)" + fold_json + "}}";
+    rig.nodes = {R"({"name":"shoulder","children":[2]})", R"({"name":"upper_arm","translation":[0,-1,0],"children":[3]})",
+                 R"({"name":"forearm","translation":[0,-1,0]})"};
+    rig.skin = R"({"joints":[1,2,3]})";
+    return rig;
+}
+
+std::string rig_error(const std::string& name, const Rig& rig) {
+    const std::string e = load_error(write_rig(name, rig));
+    EXPECT_NE(e.find(name + ".gltf: "), npos) << e;
+    return e;
+}
+
+} // namespace
+
+TEST(GltfFoldDriver, TheFixturesDriverIsReadWithItsJointsResolved) {
+    Result<GltfMesh> m = load_gltf(kFoldSleeve);
+    ASSERT_TRUE(m) << m.error().message;
+    const GltfFoldDriver& d = m.value().fold_driver;
+    ASSERT_TRUE(d.given);
+    EXPECT_EQ(d.source, "mesh 0 'sleeve'");
+    EXPECT_EQ(m.value().skin.joint_names[d.driver.joint], "upper_arm");
+    EXPECT_EQ(m.value().skin.joint_names[d.driver.reference_joint], "shoulder");
+    EXPECT_EQ(d.driver.curve, DriveCurve::ease_out);
+    EXPECT_NEAR(d.driver.angle_from, glm::radians(20.0f), 1e-6f);
+    EXPECT_NEAR(d.driver.angle_to, glm::radians(120.0f), 1e-6f);
+    EXPECT_FLOAT_EQ(d.max_fold, 0.008f);
+    EXPECT_EQ(d.lift_side, glm::vec3(0.0f, 1.0f, 0.0f));
+}
+
+// The bone, from upper_arm to its child forearm at rest, points down the arm.
+TEST(GltfFoldDriver, TheBoneRunsFromTheJointToItsChildJointAtRest) {
+    Result<GltfMesh> m = load_gltf(write_rig("fd_bone", arm_rig(R"({"joint":"upper_arm","relative_to":"shoulder","max_fold":0.1})")));
+    ASSERT_TRUE(m) << m.error().message;
+    const JointAngleDriver& d = m.value().fold_driver.driver;
+    EXPECT_NEAR(glm::length(d.bone - glm::vec3(0.0f, -1.0f, 0.0f)), 0.0f, 1e-6f);
+    EXPECT_EQ(d.reference, d.bone);
+    EXPECT_NEAR(glm::length(m.value().fold_driver.lift_side - glm::vec3(0.0f, 1.0f, 0.0f)), 0.0f, 1e-6f) << "default: up the bone";
+}
+
+TEST(GltfFoldDriver, WithoutRelativeToTheParentJointIsTheReference) {
+    Result<GltfMesh> m = load_gltf(write_rig("fd_parent", arm_rig(R"({"joint":"forearm","max_fold":0.1})")));
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_EQ(m.value().fold_driver.reference_name, "upper_arm");
+}
+
+// Posed by the file's own clip (the fixture's upper_arm at 0, 60 and 120
+// degrees at 0, 1 and 2 s), the drive follows the file's curve.
+TEST(GltfFoldDriver, TheDriveAlongTheFixturesClipFollowsItsCurve) {
+    Result<GltfMesh> m = load_gltf(kFoldSleeve);
+    ASSERT_TRUE(m) << m.error().message;
+    ASSERT_EQ(m.value().animations.size(), 1u);
+    const GltfFoldDriver& d = m.value().fold_driver;
+    std::vector<glm::mat4> joints(m.value().skin.joint_names.size());
+    GltfPoseScratch scratch;
+    for (auto [time, degrees] : {std::pair{0.0, 0.0}, {0.5, 30.0}, {1.0, 60.0}, {2.0, 120.0}}) {
+        ASSERT_TRUE(animated_joint_matrices(m.value().skin, m.value().animations[0], time, scratch, joints));
+        Result<double> drive = drive_from_pose(d.driver, joints);
+        ASSERT_TRUE(drive) << drive.error().message;
+        const double x = std::clamp((degrees - 20.0) / 100.0, 0.0, 1.0);
+        EXPECT_NEAR(drive.value(), x * (2.0 - x), 1e-5) << "at " << time << " s";
+    }
+}
+
+TEST(GltfFoldDriver, HostileValuesAreErrorsNamingTheFileTheNodeAndTheKey) {
+    const std::pair<const char*, const char*> cases[] = {
+        {R"({"joint":"upper_arm","max_fold":-1})", "node 0 extras.gregfold_fold max_fold is -1, not a length from 0 to 1e8"},
+        {R"({"joint":"upper_arm","max_fold":"0.1"})", "node 0 extras.gregfold_fold max_fold is \"0.1\", not a length"},
+        {R"({"joint":"upper_arm","max_fold":1e30})", "max_fold is 1e+30, not a length"},
+        {R"({"joint":"upper_arm"})", "node 0 extras.gregfold_fold has no max_fold"},
+        {R"({"max_fold":0.1})", "node 0 extras.gregfold_fold has no joint"},
+        {R"({"joint":5,"max_fold":0.1})", "node 0 extras.gregfold_fold joint is 5, not a joint name"},
+        {R"({"joint":"elbow","max_fold":0.1})", "joint 'elbow' is not a joint of skin 0 (its joints: 'shoulder', 'upper_arm', 'forearm')"},
+        {R"({"joint":"upper_arm","relative_to":"upper_arm","max_fold":0.1})", "relative_to is the joint itself ('upper_arm')"},
+        {R"({"joint":"shoulder","max_fold":0.1})", "has no relative_to, and joint 'shoulder' has no parent joint"},
+        // 4294967316 is 20 as a 32-bit int, which is what tinygltf's copy of extras would hold.
+        {R"({"joint":"upper_arm","from_degrees":4294967316,"max_fold":0.1})", "from_degrees is 4294967316, not an angle from 0 to 180 degrees"},
+        {R"({"joint":"upper_arm","from_degrees":90,"to_degrees":90,"max_fold":0.1})", "from_degrees equals to_degrees (90)"},
+        {R"({"joint":"upper_arm","curve":"bouncy","max_fold":0.1})", "curve is \"bouncy\", not \"linear\", \"smoothstep\" or \"ease_out\""},
+        {R"({"joint":"upper_arm","lift_side":[0,0,0],"max_fold":0.1})", "lift_side is [0,0,0], not a direction"},
+        {R"({"joint":"upper_arm","lift_side":[0,null,1],"max_fold":0.1})", "lift_side is [0,null,1], not a direction"},
+        {R"({"joint":"upper_arm","bone":[1,2],"max_fold":0.1})", "bone is [1,2], not a direction"},
+        {R"({"joint":"upper_arm","lift_ratio":-0.5,"max_fold":0.1})", "lift_ratio is -0.5, not a ratio from 0 to 10"},
+        {R"([1,2,3])", "node 0 extras.gregfold_fold is [1,2,3], not a JSON object"},
+    };
+    int k = 0;
+    for (const auto& [json, expected] : cases) {
+        const std::string e = rig_error("fd_hostile_" + std::to_string(k++), arm_rig(json));
+        EXPECT_NE(e.find(expected), npos) << json << "\n" << e;
+    }
+}
+
+// Only an imported node's or mesh's driver can apply, so only theirs are errors.
+TEST(GltfFoldDriver, ABadDriverOnANodeThatIsNotImportedIsNoError) {
+    Rig rig = arm_rig(R"({"joint":"upper_arm","max_fold":0.1})");
+    rig.nodes[0] = R"({"name":"shoulder","children":[2],"extras":{"gregfold_fold":{"joint":"upper_arm","max_fold":-1}}})";
+    Result<GltfMesh> m = load_gltf(write_rig("fd_not_imported", rig));
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_EQ(m.value().fold_driver.source, "node 0");
+}
+
+TEST(GltfFoldDriver, ADriverOnAMeshWithoutASkinIsAnError) {
+    const std::string e =
+        load_error(write_gltf("fd_no_skin", grid_asset(2, 2, 2, "fd_no_skin.bin", R"(,"name":"cloth","extras":{"gregfold_fold":{"joint":"arm","max_fold":1}})")));
+    EXPECT_NE(e.find("fd_no_skin.gltf: node 0 'cloth' extras.gregfold_fold names joint 'arm', but no imported mesh is skinned"), npos) << e;
+}
+
+TEST(GltfFoldDriver, TheNodesDriverOverridesItsMeshsWithAWarning) {
+    Asset a = arm_rig(R"({"joint":"upper_arm","max_fold":0.1})").asset("fd_both.bin");
+    replace_once(a, R"({"name":"quad",)", R"({"name":"quad","extras":{"gregfold_fold":{"joint":"forearm","max_fold":0.5}},)");
+    Result<GltfMesh> m = load_gltf(write_gltf("fd_both", a));
+    ASSERT_TRUE(m) << m.error().message;
+    EXPECT_EQ(m.value().fold_driver.joint_name, "upper_arm");
+    EXPECT_EQ(m.value().fold_driver.source, "node 0");
+    bool warned = false;
+    for (const std::string& w : m.value().warnings) warned = warned || w.find("mesh 0 'quad' extras.gregfold_fold is ignored") != npos;
+    EXPECT_TRUE(warned);
+}
+
+TEST(GltfFoldDriver, UnknownKeysAreIgnoredWithAWarning) {
+    Result<GltfMesh> m = load_gltf(write_rig("fd_unknown", arm_rig(R"({"joint":"upper_arm","max_fold":0.1,"max_fld":3})")));
+    ASSERT_TRUE(m) << m.error().message;
+    bool warned = false;
+    for (const std::string& w : m.value().warnings) warned = warned || w.find("extras.gregfold_fold: unknown key 'max_fld' ignored") != npos;
+    EXPECT_TRUE(warned);
+}
+
+namespace {
+
+// A tube of radius 1 and length 3 along -y, `around` x `rows` quads, _FOLD
+// painted on the ring one unit down (rows a multiple of 3).
+TriangleMesh painted_tube(int around, int rows) {
+    TriangleMesh m;
+    for (int r = 0; r <= rows; ++r) {
+        for (int k = 0; k < around; ++k) {
+            const float a = 2.0f * std::numbers::pi_v<float> * float(k) / float(around);
+            m.positions.push_back({std::cos(a), -3.0f * float(r) / float(rows), std::sin(a)});
+            m.normals.push_back({std::cos(a), 0.0f, std::sin(a)});
+            m.fold.push_back(r == rows / 3 ? 1.0f : 0.0f);
+        }
+    }
+    for (int r = 0; r < rows; ++r) {
+        for (int k = 0; k < around; ++k) {
+            const auto at = [&](int rr, int kk) { return std::uint32_t(rr * around + kk % around); };
+            m.indices.insert(m.indices.end(), {at(r, k), at(r, k + 1), at(r + 1, k + 1), at(r, k), at(r + 1, k + 1), at(r + 1, k)});
+        }
+    }
+    return m;
+}
+
+// The largest distance a surface point moves (each patch on a 9 x 9 grid)
+// when the seam folds at drive 1 and the network is reconnected.
+double fold_distance(const TriangleMesh& mesh, FoldUnit unit, float max_fold) {
+    Result<GarmentBuild> b = build_garment(mesh);
+    EXPECT_TRUE(b) << b.error().message;
+    NetworkFoldDesc desc = b.value().fold;
+    EXPECT_FALSE(desc.seam.empty());
+    desc.unit = unit;
+    desc.max_fold = max_fold;
+    Result<NetworkFold> fold = make_network_fold(b.value().network, desc);
+    EXPECT_TRUE(fold) << fold.error().message;
+    PatchNetwork folded = b.value().network;
+    EXPECT_TRUE(apply_fold(folded, fold.value(), 1.0));
+    EXPECT_TRUE(connect_all(folded));
+    double worst = 0.0;
+    for (std::size_t p = 0; p < folded.patches.size(); ++p) {
+        for (int i = 0; i <= 8; ++i) {
+            for (int j = 0; j <= 8; ++j) {
+                const glm::vec3 a = evaluate(b.value().network.patches[p], float(i) / 8.0f, float(j) / 8.0f).position;
+                const glm::vec3 c = evaluate(folded.patches[p], float(i) / 8.0f, float(j) / 8.0f).position;
+                worst = std::max(worst, double(glm::length(c - a)));
+            }
+        }
+    }
+    return worst;
+}
+
+} // namespace
+
+// docs/fold.md#fold-amount: the same tube divided twice as finely each way
+// folds by the same distance when max_fold is a length (within 3%: the
+// finer tube's rings are rounder), where in crossing-edge units it folds
+// half as far.
+TEST(NetworkFoldAmount, ALengthFoldsAGarmentDividedTwiceAsFinelyByTheSameDistance) {
+    const double coarse = fold_distance(painted_tube(12, 6), FoldUnit::length, 0.3f);
+    const double fine = fold_distance(painted_tube(24, 12), FoldUnit::length, 0.3f);
+    RecordProperty("distances", std::to_string(coarse) + " " + std::to_string(fine));
+    EXPECT_GT(coarse, 0.1);
+    EXPECT_NEAR(fine / coarse, 1.0, 0.03) << coarse << " " << fine;
+}
+
+TEST(NetworkFoldAmount, InCrossingEdgeUnitsAFinerGarmentFoldsLess) {
+    const double coarse = fold_distance(painted_tube(12, 6), FoldUnit::crossing_edge, 1.0f);
+    const double fine = fold_distance(painted_tube(24, 12), FoldUnit::crossing_edge, 1.0f);
+    RecordProperty("distances", std::to_string(coarse) + " " + std::to_string(fine));
+    EXPECT_NEAR(fine / coarse, 0.5, 0.05) << coarse << " " << fine;
+}
