@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -17,6 +18,7 @@
 #include <gregfold/garment.h>
 #include <gregfold/measure.h>
 
+#include "../engine/core/src/garment_surface.h"
 #include "geometry_util.h"
 #include "test_pool.h"
 
@@ -344,6 +346,157 @@ TEST(Garment, OnAJobSystemEveryFrameIsBitwiseTheOneThreadFrame) {
         EXPECT_GT(pool.runs.load(), 0) << "the job system was used";
         EXPECT_GT(counts.area_evaluations, int(motion().size())) << "the area step ran trials past the first";
     }
+}
+
+// A patch lying on a cylinder about the y axis: its 4 x 4 grid at radius
+// `radius` over `span` radians from `start`, `length` along -y from y0, each
+// point moved by up to `noise` (twins equal: the bicubic patch of the grid).
+Patch cylinder_patch(std::mt19937& rng, glm::vec3 origin, float radius, float start, float span, float y0, float length, float noise) {
+    std::uniform_real_distribution<float> jitter(-noise, noise);
+    Patch p;
+    for (int j = 0; j < 4; ++j) {
+        for (int i = 0; i < 4; ++i) {
+            const float a = start + span * float(i) / 3.0f;
+            p.at(i, j) = origin + glm::vec3(radius * std::cos(a) + jitter(rng), y0 - length * float(j) / 3.0f + jitter(rng),
+                                            radius * std::sin(a) + jitter(rng));
+        }
+    }
+    for (int j = 1; j <= 2; ++j) {
+        for (int i = 1; i <= 2; ++i) p.at(i, j, 1) = p.at(i, j, 0);
+    }
+    return p;
+}
+
+// A 100 x 6 sleeve: patches narrow enough (3.6 degrees round the arm) that
+// the hull bound is within 0.001 of the nearest sample, in two chunks.
+Garment fine_sleeve_garment(BodyConstraintDesc body = arm_and_shoulder()) {
+    SleeveDesc d;
+    d.length *= 6.0f / float(d.along);
+    d.around = 100;
+    d.along = 6;
+    body.capsules[0].b.y *= 2.0f;
+    return garment_from_sleeve(make_sleeve(d).value(), body).value();
+}
+
+// The surface figure by brute force: every sample of every pair (patch,
+// capsule) the check looks at (the sphere about the patch's centre holding
+// its control points within the clearance of the capsule), none skipped.
+double nearest_sample_of_every_looked_at_patch(const Garment& g) {
+    const int n = g.body.surface_samples;
+    const GridBasis basis = make_grid_basis(n, n).value();
+    std::vector<glm::vec3> positions(std::size_t(n * n)), normals(positions.size());
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const Patch& patch : g.network.patches) {
+        glm::vec3 centre(0.0f);
+        for (const glm::vec3& q : patch.points) centre += q;
+        centre /= float(kPatchPoints);
+        float reach = 0.0f;
+        for (const glm::vec3& q : patch.points) reach = std::max(reach, signed_distance(PosedCapsule{centre, centre, 0.0f}, q));
+        EXPECT_TRUE(evaluate_grid(basis, std::span(&patch, 1), positions, normals));
+        for (const PosedCapsule& c : g.posed_body) {
+            if (double(signed_distance(c, centre) - reach) > double(g.body.clearance)) continue;
+            for (const glm::vec3& s : positions) nearest = std::min(nearest, double(signed_distance(c, s)));
+        }
+    }
+    return nearest;
+}
+
+TEST(Garment, SurfaceBoundIsNeverAboveASampleAndOnNarrowPatchesWithinASagOfTheNearest) {
+    // docs/fold.md#surface-bound: patches on, inside and outside an arm
+    // capsule and a shoulder sphere, near the origin and 100 units from it
+    // (where the slack covers float rounding), narrow and wide, smooth and
+    // rough. The bound must be at most every sample's distance on the
+    // check's 8 x 8 grid and on a 33 x 33 one; on narrow smooth patches near
+    // the origin, along the arm's side, it must be within 0.002 of the
+    // nearest (so a bound wrongly raised by that much fails here).
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    const GridBasis coarse = make_grid_basis(8, 8).value(), fine = make_grid_basis(33, 33).value();
+    std::vector<glm::vec3> positions(33 * 33), normals(positions.size());
+    int bounded = 0, tight = 0;
+    for (float offset : {0.0f, 100.0f}) {
+        const glm::vec3 o(offset, -0.5f * offset, 0.25f * offset);
+        const std::array<PosedCapsule, 2> body = {PosedCapsule{o, o + glm::vec3(0.0f, -4.4f, 0.0f), kArmRadius},
+                                                  PosedCapsule{o, o, 0.8f}};
+        for (int n = 0; n < 400; ++n) {
+            const bool narrow = n % 2 == 0, smooth = n % 4 < 2;
+            const float span = narrow ? 0.0628f : 0.2f + 0.6f * unit(rng);
+            const float radius = kArmRadius + (-0.05f + 0.15f * unit(rng));
+            const float y0 = 0.3f - 4.0f * unit(rng), length = 0.1f + 1.4f * unit(rng);
+            const bool along_the_side = y0 <= 0.0f && y0 - length >= -4.4f; // not round an end of the arm
+            const Patch patch = cylinder_patch(rng, o, radius, 6.2832f * unit(rng), span, y0, length, smooth ? 0.0f : 0.01f);
+            double bounds[2];
+            ASSERT_EQ(detail::surface_bounds(&patch, 1, body, 0.02f, bounds), 1u);
+            for (std::size_t k = 0; k < body.size(); ++k) {
+                if (!std::isfinite(bounds[k])) continue;
+                ++bounded;
+                double nearest = std::numeric_limits<double>::infinity();
+                for (const GridBasis* basis : {&coarse, &fine}) {
+                    const std::size_t count = std::size_t(basis->nu * basis->nv);
+                    ASSERT_TRUE(evaluate_grid(*basis, std::span(&patch, 1), std::span(positions).first(count),
+                                              std::span(normals).first(count)));
+                    for (std::size_t i = 0; i < count; ++i) {
+                        const double d = double(signed_distance(body[k], positions[i]));
+                        ASSERT_LE(bounds[k], d) << "patch " << n << " capsule " << k << " offset " << offset;
+                        nearest = std::min(nearest, d);
+                    }
+                }
+                if (narrow && smooth && along_the_side && offset == 0.0f && k == 0) {
+                    ++tight;
+                    EXPECT_LT(nearest - bounds[k], 0.002) << "patch " << n;
+                }
+            }
+        }
+    }
+    EXPECT_GT(bounded, 400);
+    EXPECT_GT(tight, 50);
+}
+
+TEST(Garment, SurfaceFigureIsTheNearestOfEverySampleAlthoughMostPatchesAreNotSampled) {
+    // The check samples only pairs whose hull bound can matter
+    // (docs/fold.md#surface-bound); over the motion, with frames where
+    // samples fall below the clearance and margins are raised, its figure is
+    // the brute-force minimum to the bit, on one chunk and on several.
+    for (bool long_sleeve : {false, true}) {
+        Garment g = long_sleeve ? fine_sleeve_garment() : sleeve_garment();
+        int raised_frames = 0;
+        for (double deg : motion()) {
+            Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(deg)));
+            ASSERT_TRUE(f);
+            raised_frames += f.value().surface_iterations > 0 ? 1 : 0;
+            EXPECT_EQ(f.value().min_surface_clearance, nearest_sample_of_every_looked_at_patch(g))
+                << (long_sleeve ? "100 x 6" : "8 x 3") << " at " << deg << " deg";
+        }
+        if (!long_sleeve) {
+            EXPECT_GT(raised_frames, 0) << "some frames re-ran steps 3-5 for samples nearer than the clearance";
+        }
+    }
+}
+
+TEST(Garment, SurfaceFigureFindsSamplesInsideTheClearanceAsTheArmGrowsThroughTheCloth) {
+    // No re-runs: the check only measures, so samples nearer than the
+    // clearance (and inside the arm) stay; as the arm grows past the
+    // cloth the bound must never skip the patch holding the nearest one,
+    // on the sleeve's wide patches and on narrow ones, whose bounds are
+    // within 0.001 of their nearest samples.
+    int inside = 0, outside = 0;
+    for (bool fine : {false, true}) {
+        for (float radius : {0.70f, 0.74f, 0.78f, 0.82f, 0.86f, 0.90f, 0.95f}) {
+            BodyConstraintDesc body = arm_and_shoulder();
+            body.capsules[0].radius = radius;
+            body.surface_iterations = 0;
+            Garment g = fine ? fine_sleeve_garment(body) : sleeve_garment(body);
+            for (double deg : {0.0, 60.0, 120.0, 180.0}) {
+                Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(deg)));
+                ASSERT_TRUE(f);
+                EXPECT_EQ(f.value().min_surface_clearance, nearest_sample_of_every_looked_at_patch(g))
+                    << (fine ? "100 x 6" : "8 x 3") << ", radius " << radius << " at " << deg;
+                (f.value().min_surface_clearance < double(body.clearance) ? inside : outside) += 1;
+            }
+        }
+    }
+    EXPECT_GT(inside, 0) << "some frames have samples nearer than the clearance";
+    EXPECT_GT(outside, 0) << "and some have none";
 }
 
 TEST(Garment, RegionTrialsGiveTheFramesOfWholeTrials) {

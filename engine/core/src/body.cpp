@@ -139,8 +139,10 @@ constexpr std::size_t kPushBlock = 64;
 // push_out's two sweeps on up to kPushBlock points held as coordinates
 // (x, y, z), each capsule's test and move as a select over the block: the
 // same operations in the same order, so the same bits with every clone
-// (this file does not contract). A sweep that moves nothing leaves the
-// next one nothing to move, so running both (push_out stops) changes nothing.
+// (this file does not contract). A capsule none of the block's points is
+// inside moves none of them, so its move is skipped; and a sweep that moves
+// nothing leaves the next one nothing to move, so it ends the block as it
+// ends push_out.
 GREGFOLD_ISA_CLONES
 void push_block(const PosedCapsule* body, std::size_t capsules, const glm::vec3* normals, float clearance, const float* margins,
                 float* x, float* y, float* z, std::size_t n) {
@@ -149,15 +151,17 @@ void push_block(const PosedCapsule* body, std::size_t capsules, const glm::vec3*
         const float base = body[i].radius + clearance;
         for (std::size_t j = 0; j < n; ++j) holds[i][j] = base + (margins != nullptr ? margins[j * capsules + i] : 0.0f);
     }
+    float cxs[kPushBlock], cys[kPushBlock], czs[kPushBlock], ds[kPushBlock];
     for (int sweep = 0; sweep < 2; ++sweep) {
+        bool moved = false;
         for (std::size_t i = 0; i < capsules; ++i) {
             const PosedCapsule& c = body[i];
             const float ax = c.a.x, ay = c.a.y, az = c.a.z;
             const float abx = c.b.x - ax, aby = c.b.y - ay, abz = c.b.z - az;
             const float len2 = abx * abx + aby * aby + abz * abz;
             const bool segment = len2 > 0.0f;
-            const float nx = normals[i].x, ny = normals[i].y, nz = normals[i].z;
             const float* hold_of = holds[i];
+            int inside_any = 0;
             for (std::size_t j = 0; j < n; ++j) {
                 const float dx = x[j] - ax, dy = y[j] - ay, dz = z[j] - az;
                 float t = (dx * abx + dy * aby + dz * abz) / len2;
@@ -165,6 +169,18 @@ void push_block(const PosedCapsule* body, std::size_t capsules, const glm::vec3*
                 const float cx = segment ? ax + t * abx : ax, cy = segment ? ay + t * aby : ay, cz = segment ? az + t * abz : az;
                 const float ox = x[j] - cx, oy = y[j] - cy, oz = z[j] - cz;
                 const float d = std::sqrt(ox * ox + oy * oy + oz * oz);
+                cxs[j] = cx;
+                cys[j] = cy;
+                czs[j] = cz;
+                ds[j] = d;
+                inside_any |= !(d >= hold_of[j]) ? 1 : 0;
+            }
+            if (inside_any == 0) continue;
+            moved = true;
+            const float nx = normals[i].x, ny = normals[i].y, nz = normals[i].z;
+            for (std::size_t j = 0; j < n; ++j) {
+                const float cx = cxs[j], cy = cys[j], cz = czs[j], d = ds[j];
+                const float ox = x[j] - cx, oy = y[j] - cy, oz = z[j] - cz;
                 const float hold = hold_of[j];
                 const bool along = d > 1e-12f * hold;
                 const float ux = along ? ox / d : nx, uy = along ? oy / d : ny, uz = along ? oz / d : nz;
@@ -174,6 +190,7 @@ void push_block(const PosedCapsule* body, std::size_t capsules, const glm::vec3*
                 z[j] = inside ? cz + hold * uz : z[j];
             }
         }
+        if (!moved) break;
     }
 }
 

@@ -343,6 +343,7 @@ Status size_buffers(Garment& g) {
     const std::size_t samples = detail::garment_patch_chunks(g.rest.patches.size()) * g.sampler.positions.size();
     g.chunk_positions.resize(samples);
     g.chunk_normals.resize(samples);
+    g.surface_bounds.resize(g.rest.patches.size() * g.body.capsules.size());
     g.patch_areas.resize(g.rest.patches.size());
     return {};
 }

@@ -16,6 +16,8 @@
 #include "garment_area.h"
 #include "connect_kernels.h"
 #include "garment_chunks.h"
+#include "garment_surface.h"
+#include "isa_clones.h"
 #include "skinning_detail.h"
 
 namespace gregfold {
@@ -437,71 +439,277 @@ NearestSample nearest_sample(const float* distance, std::size_t n, float clearan
 }
 
 struct SurfaceChunk {
-    double nearest = std::numeric_limits<double>::infinity();
+    double nearest = std::numeric_limits<double>::infinity(); // of the samples this chunk took
+    double least = std::numeric_limits<double>::infinity();   // the lowest bound of a pair not sampled yet
+    std::size_t least_patch = 0;
     std::uint32_t failed = PointGroups::kNoGroup; // the first patch evaluate_grid refused
 };
 
-// Patches [first, last) of the surface check, on chunk c's sample buffers.
-SurfaceChunk check_surface_chunk(Garment& g, bool raise, std::size_t c, std::size_t first, std::size_t last) {
-    SurfaceChunk out;
-    const int n = g.body.surface_samples;
+// No coordinate infinite or NaN (what evaluate_grid refuses).
+bool finite_patch(const Patch& patch) {
+    for (const glm::vec3& q : patch.points) {
+        if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) return false;
+    }
+    return true;
+}
+
+// Of the scale of a patch's and a capsule's coordinates: about ten times
+// what evaluate_grid's 6 ulps on a sample, signed_distances' rounding of it
+// and the bound's own float rounding can take off (docs/fold.md#surface-bound).
+constexpr float kSurfaceBoundSlack = 1e-5f;
+constexpr std::size_t kBoundLanes = 16, kPatchFloats = kPatchPoints * 3;
+
+struct BoundLanes {
+    float x[kPatchPoints][kBoundLanes], y[kPatchPoints][kBoundLanes], z[kPatchPoints][kBoundLanes]; // point j of lane l
+};
+
+// kBoundLanes patches' points, lane by lane.
+void transpose_lanes(const float* points, BoundLanes& out) {
+    for (std::size_t j = 0; j < std::size_t(kPatchPoints); ++j) {
+        for (std::size_t l = 0; l < kBoundLanes; ++l) {
+            out.x[j][l] = points[l * kPatchFloats + j * 3];
+            out.y[j][l] = points[l * kPatchFloats + j * 3 + 1];
+            out.z[j][l] = points[l * kPatchFloats + j * 3 + 2];
+        }
+    }
+}
+
+// The surface check's bounds of kBoundLanes patches against capsule c
+// (docs/fold.md#surface-bound), lanes being patches so the loops vectorise:
+// +infinity where the sphere about the patch's centre holding its control
+// points is clear of the capsule by more than the clearance (`aim`), the
+// pairs the figure does not look at (the centre summed in order and
+// divided by 20, the sphere's radius the largest |q - centre| as
+// signed_distances gives it for a sphere of radius 0: the square root is
+// monotone, so the root of the largest square is the largest root, and
+// the centre's distance as signed_distance gives it: the same bits). Else
+// the surface lies in the control points' hull and the distance to the
+// axis is convex, so every sample is at least the centre's distance plus
+// the gradient n (axis to centre) times the hull's reach along n, less the
+// slack; where the axis comes within a quarter of the sphere's radius of
+// the centre, the sphere's bound.
+GREGFOLD_ISA_CLONES
+void bound_lanes(const BoundLanes& lanes, const PosedCapsule& c, float aim, float* centre_x, float* centre_y, float* centre_z,
+                 float* reach, float* scale, bool spheres_done, double* bounds, std::size_t stride) {
+    const auto& x = lanes.x;
+    const auto& y = lanes.y;
+    const auto& z = lanes.z;
+    if (!spheres_done) {
+        float sx[kBoundLanes] = {}, sy[kBoundLanes] = {}, sz[kBoundLanes] = {}, big[kBoundLanes] = {}, wide[kBoundLanes] = {};
+        for (int j = 0; j < kPatchPoints; ++j) {
+            for (std::size_t l = 0; l < kBoundLanes; ++l) {
+                sx[l] += x[j][l];
+                sy[l] += y[j][l];
+                sz[l] += z[j][l];
+            }
+        }
+        for (int j = 0; j < kPatchPoints; ++j) {
+            for (std::size_t l = 0; l < kBoundLanes; ++l) {
+                const float ax = std::abs(x[j][l]), ay = std::abs(y[j][l]), az = std::abs(z[j][l]);
+                const float m = ax > ay ? ax : ay;
+                const float n = m > az ? m : az;
+                big[l] = big[l] > n ? big[l] : n;
+            }
+        }
+        for (std::size_t l = 0; l < kBoundLanes; ++l) {
+            sx[l] /= float(kPatchPoints);
+            sy[l] /= float(kPatchPoints);
+            sz[l] /= float(kPatchPoints);
+        }
+        for (int j = 0; j < kPatchPoints; ++j) {
+            for (std::size_t l = 0; l < kBoundLanes; ++l) {
+                const float dx = x[j][l] - sx[l], dy = y[j][l] - sy[l], dz = z[j][l] - sz[l];
+                wide[l] = std::max(wide[l], dx * dx + dy * dy + dz * dz);
+            }
+        }
+        for (std::size_t l = 0; l < kBoundLanes; ++l) {
+            centre_x[l] = sx[l];
+            centre_y[l] = sy[l];
+            centre_z[l] = sz[l];
+            reach[l] = std::sqrt(wide[l]);
+            scale[l] = big[l];
+        }
+    }
+    const float abx = c.b.x - c.a.x, aby = c.b.y - c.a.y, abz = c.b.z - c.a.z;
+    const float len2 = abx * abx + aby * aby + abz * abz;
+    const float size = std::max({c.radius, std::abs(c.a.x), std::abs(c.a.y), std::abs(c.a.z), std::abs(c.b.x), std::abs(c.b.y), std::abs(c.b.z)});
+    float nx[kBoundLanes], ny[kBoundLanes], nz[kBoundLanes], distance[kBoundLanes], low[kBoundLanes];
+    bool tangent[kBoundLanes];
+    for (std::size_t l = 0; l < kBoundLanes; ++l) { // closest_point_on_axis, then signed_distance, in their order
+        float t = ((centre_x[l] - c.a.x) * abx + (centre_y[l] - c.a.y) * aby + (centre_z[l] - c.a.z) * abz) / len2;
+        t = t < 0.0f ? 0.0f : (1.0f < t ? 1.0f : t);
+        if (!(len2 > 0.0f)) t = 0.0f;
+        const float px = len2 > 0.0f ? c.a.x + t * abx : c.a.x, py = len2 > 0.0f ? c.a.y + t * aby : c.a.y,
+                    pz = len2 > 0.0f ? c.a.z + t * abz : c.a.z;
+        const float ex = centre_x[l] - px, ey = centre_y[l] - py, ez = centre_z[l] - pz;
+        const float axis = std::sqrt(ex * ex + ey * ey + ez * ez);
+        distance[l] = axis - c.radius;
+        tangent[l] = axis > 0.25f * reach[l]; // n then rounds by at most a tenth of the slack over the ball
+        const float inv = tangent[l] ? 1.0f / axis : 0.0f;
+        nx[l] = ex * inv;
+        ny[l] = ey * inv;
+        nz[l] = ez * inv;
+        low[l] = 0.0f;
+    }
+    int looked_at = 0;
+    for (std::size_t l = 0; l < kBoundLanes; ++l) looked_at |= double(distance[l] - reach[l]) > double(aim) ? 0 : 1;
+    if (looked_at == 0) { // every lane clear of the capsule (a far sphere, most often): no bound to take
+        for (std::size_t l = 0; l < kBoundLanes; ++l) bounds[l * stride] = std::numeric_limits<double>::infinity();
+        return;
+    }
+    for (int j = 0; j < kPatchPoints; ++j) {
+        for (std::size_t l = 0; l < kBoundLanes; ++l) {
+            low[l] = std::min(low[l], nx[l] * (x[j][l] - centre_x[l]) + ny[l] * (y[j][l] - centre_y[l]) + nz[l] * (z[j][l] - centre_z[l]));
+        }
+    }
+    for (std::size_t l = 0; l < kBoundLanes; ++l) {
+        const float hull = tangent[l] ? std::max(low[l], -reach[l]) : -reach[l];
+        const double bound = double(distance[l] + hull) - double(kSurfaceBoundSlack * std::max(size, scale[l]));
+        bounds[l * stride] = double(distance[l] - reach[l]) > double(aim) ? std::numeric_limits<double>::infinity() : bound;
+    }
+}
+
+} // namespace
+
+std::size_t detail::surface_bounds(const Patch* patches, std::size_t count, std::span<const PosedCapsule> body, float clearance,
+                                   double* bounds) {
+    const std::size_t capsules = body.size();
+    float cx[kBoundLanes], cy[kBoundLanes], cz[kBoundLanes], reach[kBoundLanes], scale[kBoundLanes];
+    Patch short_block[kBoundLanes]; // the last patches, then the last one again
+    double spare[kBoundLanes];
+    BoundLanes transposed;
+    for (std::size_t block = 0; block < count; block += kBoundLanes) {
+        const std::size_t n = std::min(kBoundLanes, count - block);
+        const Patch* lanes = patches + block;
+        if (n < kBoundLanes) {
+            for (std::size_t l = 0; l < kBoundLanes; ++l) short_block[l] = lanes[std::min(l, n - 1)];
+            lanes = short_block;
+        }
+        static_assert(sizeof(Patch) == kPatchFloats * sizeof(float));
+        transpose_lanes(&lanes[0].points[0].x, transposed);
+        for (std::size_t k = 0; k < capsules; ++k) {
+            double* out = bounds + block * capsules + k;
+            if (n == kBoundLanes) {
+                bound_lanes(transposed, body[k], clearance, cx, cy, cz, reach, scale, k > 0, out, capsules);
+                continue;
+            }
+            bound_lanes(transposed, body[k], clearance, cx, cy, cz, reach, scale, k > 0, spare, 1);
+            for (std::size_t l = 0; l < n; ++l) out[l * capsules] = spare[l];
+        }
+        for (std::size_t l = 0; l < n; ++l) { // a non-finite point leaves the centre non-finite
+            if (!std::isfinite(cx[l] + cy[l] + cz[l]) && !finite_patch(patches[block + l])) return block + l;
+        }
+    }
+    return count;
+}
+
+namespace {
+
+// Patches [first, last)'s bounds against each capsule (detail::surface_bounds),
+// into g.surface_bounds. The first patch with a non-finite point fails the
+// chunk, as evaluate_grid would have.
+void bound_surface_chunk(Garment& g, std::size_t first, std::size_t last, SurfaceChunk& out) {
+    const std::size_t capsules = g.posed_body.size();
+    const std::size_t bad_patch = detail::surface_bounds(g.network.patches.data() + first, last - first, g.posed_body,
+                                                         g.body.clearance, g.surface_bounds.data() + first * capsules);
+    if (bad_patch < last - first) out.failed = std::uint32_t(first + bad_patch);
+}
+
+// Samples patch p on chunk c's buffers against every capsule whose bound is
+// below `limit`, and marks those pairs done (bound +infinity). Where raising,
+// each sample nearer than the clearance raises its patch's margins
+// (docs/fold.md#body-constraint). False when evaluate_grid refuses the patch.
+bool sample_patch(Garment& g, bool raise, std::size_t c, std::size_t p, double limit, double& nearest) {
+    const std::size_t capsules = g.posed_body.size();
     const std::size_t per_patch = g.sampler.positions.size();
     const std::span<glm::vec3> positions(g.chunk_positions.data() + c * per_patch, per_patch);
     const std::span<glm::vec3> normals(g.chunk_normals.data() + c * per_patch, per_patch);
-    float distance[64 * 64];
+    const int n = g.body.surface_samples;
     const double aim = g.body.clearance;
-    for (std::uint32_t p = std::uint32_t(first); p < last; ++p) {
-        const Patch& patch = g.network.patches[p];
-        glm::vec3 centre(0.0f);
-        for (const glm::vec3& q : patch.points) centre += q;
-        centre /= float(kPatchPoints);
-        // |q - centre| of every point: a sphere of radius 0's signed distance, the same bits.
-        float to_centre[kPatchPoints];
-        signed_distances(PosedCapsule{centre, centre, 0.0f}, patch.points, to_centre);
-        float reach = 0.0f;
-        for (float d : to_centre) reach = std::max(reach, d);
-        bool sampled = false;
-        for (std::size_t k = 0; k < g.posed_body.size(); ++k) {
-            const PosedCapsule& capsule = g.posed_body[k];
-            if (double(signed_distance(capsule, centre) - reach) > aim) continue;
-            if (!sampled) {
-                if (!evaluate_grid(g.sampler.basis, std::span(&patch, 1), positions, normals)) {
-                    out.failed = p;
-                    return out;
-                }
-                sampled = true;
-            }
-            signed_distances(capsule, positions, std::span<float>(distance, per_patch));
-            const NearestSample near = nearest_sample(distance, per_patch, g.body.clearance);
-            out.nearest = std::min(out.nearest, double(near.distance));
-            if (!raise || !near.below) continue;
-            for (int s = 0; s < n * n; ++s) {
-                const double d = double(distance[s]);
-                if (d < aim) raise_margins(g, p, double(s % n) / double(n - 1), double(s / n) / double(n - 1), k, aim - d);
-            }
+    float distance[64 * 64];
+    bool sampled = false;
+    for (std::size_t k = 0; k < capsules; ++k) {
+        double& bound = g.surface_bounds[p * capsules + k];
+        if (!(bound < limit)) continue;
+        bound = std::numeric_limits<double>::infinity();
+        if (!sampled) {
+            if (!evaluate_grid(g.sampler.basis, std::span(&g.network.patches[p], 1), positions, normals)) return false;
+            sampled = true;
+        }
+        signed_distances(g.posed_body[k], positions, std::span<float>(distance, per_patch));
+        const NearestSample near = nearest_sample(distance, per_patch, g.body.clearance);
+        nearest = std::min(nearest, double(near.distance));
+        if (!raise || !near.below) continue;
+        for (int s = 0; s < n * n; ++s) {
+            const double d = double(distance[s]);
+            if (d < aim) raise_margins(g, std::uint32_t(p), double(s % n) / double(n - 1), double(s / n) / double(n - 1), k, aim - d);
         }
     }
-    return out;
+    return true;
 }
 
-// The surface against the body: patches whose control hull (inside a
-// sphere about their centre) is clear of a capsule by the clearance are
-// not sampled for it. Returns the smallest signed distance of a sample.
+// Patches [first, last): every pair with a bound below `limit` (and below
+// the chunk's nearest sample so far, when `to_nearest`), sampled. The chunk's
+// lowest remaining bound is kept for the next pass.
+void sample_surface_chunk(Garment& g, bool raise, std::size_t c, std::size_t first, std::size_t last, double limit, bool to_nearest,
+                          SurfaceChunk& out) {
+    const std::size_t capsules = g.posed_body.size();
+    out.least = std::numeric_limits<double>::infinity();
+    for (std::size_t p = first; p < last; ++p) {
+        if (!sample_patch(g, raise, c, p, to_nearest ? std::min(limit, out.nearest) : limit, out.nearest)) {
+            out.failed = std::uint32_t(p);
+            return;
+        }
+        for (std::size_t k = 0; k < capsules; ++k) {
+            if (g.surface_bounds[p * capsules + k] < out.least) {
+                out.least = g.surface_bounds[p * capsules + k];
+                out.least_patch = p;
+            }
+        }
+    }
+}
+
+// evaluate_grid's error for patch p again, with its message.
+Error surface_error(Garment& g, std::uint32_t p) {
+    const Status ok = evaluate_grid(g.sampler.basis, std::span(&g.network.patches[p], 1), g.sampler.positions, g.sampler.normals);
+    return bad(ok ? ErrorCode::degenerate : ok.error().code,
+               "patch " + std::to_string(p) + ": " + (ok ? "evaluate_grid refused, then accepted it" : ok.error().message));
+}
+
+// The surface against the body (docs/fold.md#surface-bound): the samples
+// of the pairs (patch, capsule) the figure looks at, less those a hull bound
+// shows cannot matter. Passes over chunks of patches: the bounds and every
+// pair whose bound is below the clearance (all that can raise a margin or
+// fall below half the clearance); then each chunk's lowest-bound pair below
+// the nearest sample so far; then every pair whose bound is below it. A
+// pair left out has no sample below the nearest taken, so the minimum is
+// that of sampling every pair. Returns it.
 Result<double> check_surface(Garment& g, bool raise) {
     SurfaceChunk chunks[detail::kGarmentMaxChunks];
-    for_chunks(g, g.network.patches.size(), detail::kGarmentPatchGrain,
-               [&](std::size_t c, std::size_t lo, std::size_t hi) { chunks[c] = check_surface_chunk(g, raise, c, lo, hi); });
-    double nearest = std::numeric_limits<double>::infinity();
-    for (std::size_t c = 0; c < detail::garment_patch_chunks(g.network.patches.size()); ++c) {
-        if (chunks[c].failed != PointGroups::kNoGroup) { // evaluate_grid gives its error again, with its message
-            const std::uint32_t p = chunks[c].failed;
-            const Status ok = evaluate_grid(g.sampler.basis, std::span(&g.network.patches[p], 1), g.sampler.positions, g.sampler.normals);
-            return bad(ok ? ErrorCode::degenerate : ok.error().code, "patch " + std::to_string(p) + ": " +
-                                                                         (ok ? "evaluate_grid refused, then accepted it" : ok.error().message));
+    const std::size_t count = detail::garment_patch_chunks(g.network.patches.size());
+    const double aim = g.body.clearance;
+    for_chunks(g, g.network.patches.size(), detail::kGarmentPatchGrain, [&](std::size_t c, std::size_t lo, std::size_t hi) {
+        chunks[c] = SurfaceChunk{};
+        bound_surface_chunk(g, lo, hi, chunks[c]);
+        if (chunks[c].failed == PointGroups::kNoGroup) sample_surface_chunk(g, raise, c, lo, hi, aim, false, chunks[c]);
+    });
+    for (int pass = 0;; ++pass) {
+        double nearest = std::numeric_limits<double>::infinity();
+        for (std::size_t c = 0; c < count; ++c) {
+            if (chunks[c].failed != PointGroups::kNoGroup) return surface_error(g, chunks[c].failed);
+            nearest = std::min(nearest, chunks[c].nearest);
         }
-        nearest = std::min(nearest, chunks[c].nearest);
+        if (pass == 2) return nearest;
+        for_chunks(g, g.network.patches.size(), detail::kGarmentPatchGrain, [&](std::size_t c, std::size_t lo, std::size_t hi) {
+            SurfaceChunk& chunk = chunks[c];
+            if (!(chunk.least < nearest)) return;
+            if (pass == 1) {
+                sample_surface_chunk(g, false, c, lo, hi, nearest, true, chunk);
+            } else if (!sample_patch(g, false, c, chunk.least_patch, nearest, chunk.nearest)) {
+                chunk.failed = std::uint32_t(chunk.least_patch);
+            }
+        });
     }
-    return nearest;
 }
 
 // The smallest signed distance of any control point to the body.

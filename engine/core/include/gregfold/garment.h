@@ -174,6 +174,7 @@ struct Garment {
     // The surface check's samples, one patch's worth per chunk of patches
     // (chunks run at once on the host's threads).
     std::vector<glm::vec3> chunk_positions, chunk_normals;
+    std::vector<double> surface_bounds;       // patch * capsules + capsule: the surface check's bound (+infinity: done or not looked at)
     std::vector<double> patch_areas;          // per entry of area.held_patches or area.free_patches, this trial
     std::vector<double> drives, fold_amounts; // per seam, this frame
 };
@@ -222,8 +223,10 @@ struct GarmentFrame {
     double area_drift_percent = 0.0;    // whole garment, (area - rest) / rest
     double held_area_drift_percent = 0.0; // the area step's patches, what it solves for
     // Smallest signed distances to the proxy's surface (negative: inside), of
-    // any control point and of any surface sample the check took (patches
-    // whose control hull is clear by the clearance are not sampled).
+    // any control point and of any surface sample of the pairs (patch,
+    // capsule) the check looks at: those where the ball about the patch's
+    // centre holding its control points comes within the clearance. Exact,
+    // though most of those pairs are bounded, not sampled (docs/fold.md#surface-bound).
     double min_point_clearance = std::numeric_limits<double>::infinity();
     double min_surface_clearance = std::numeric_limits<double>::infinity();
     double slide = 0.0;                 // the area step's solution

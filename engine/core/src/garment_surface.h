@@ -1,0 +1,23 @@
+// Internal to the core: the surface check's bound (docs/fold.md#surface-bound),
+// for update_garment and its tests.
+#pragma once
+
+#include <cstddef>
+#include <span>
+
+#include "gregfold/body.h"
+#include "gregfold/patch.h"
+
+namespace gregfold::detail {
+
+// bounds[p * body.size() + k], for each of `count` patches and each capsule:
+// +infinity where the ball about the patch's centre (the mean of its 20
+// points) holding its points is clear of the capsule by more than
+// `clearance`, the pairs the surface figure does not look at; else a lower
+// bound on the signed distance to the capsule of every point of the
+// patch's surface as evaluate_grid samples it. Returns the first patch with
+// a non-finite point (its bounds are not to be used), or `count`.
+std::size_t surface_bounds(const Patch* patches, std::size_t count, std::span<const PosedCapsule> body, float clearance,
+                           double* bounds);
+
+} // namespace gregfold::detail
