@@ -5,10 +5,12 @@ add_executable(gregfold_core_tests
   test_body.cpp
   test_connect.cpp
   test_evaluate.cpp
+  test_fair_build.cpp
   test_fold.cpp
   test_fold_on_body.cpp
   test_garment.cpp
   test_garment_builder.cpp
+  test_garment_uvs.cpp
   test_measure.cpp
   test_network.cpp
   test_network_json.cpp

@@ -6,6 +6,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <gregfold/evaluate.h>
 #include <gregfold/garment_builder.h>
 
 using namespace gregfold;
@@ -79,7 +80,7 @@ TEST(GarmentBuilder, CurvedGarmentIsG1OverEveryInteriorEdgeAndWatertight) {
     }
 }
 
-TEST(GarmentBuilder, LeftoverTrianglesMakeAllQuadsWithoutTJunctions) {
+TEST(GarmentBuilder, LeftoverTriangleIsSplitLocallyWithoutTJunctions) {
     // A grid with one extra triangle fanning off its edge: it cannot pair.
     TriangleMesh mesh = curved_grid(3, 3, false);
     const std::uint32_t apex = std::uint32_t(mesh.positions.size());
@@ -90,10 +91,26 @@ TEST(GarmentBuilder, LeftoverTrianglesMakeAllQuadsWithoutTJunctions) {
     const GarmentBuildReport& r = b.value().report;
     EXPECT_EQ(r.triangles_split, 1u);
     EXPECT_EQ(r.quads_paired, 9u);
-    EXPECT_EQ(r.patches, 9u * 4u + 3u);
+    // The triangle's T-junction on its quad runs straight up that quad's
+    // column to the grid's far open edge (turning to the open edge beside it
+    // would make slivers): 3 quads split in 2, the other 6 kept.
+    EXPECT_EQ(r.quads_subdivided, 3u);
+    EXPECT_EQ(r.patches, 6u + 2u * 3u + 3u);
     EXPECT_TRUE(validate(b.value().network));
     EXPECT_TRUE(shared_points_bitwise_equal(b.value().network));
     EXPECT_LT(r.max_g1_error_degrees, 0.01);
+    // No T-junction: no patch corner sits halfway along another patch's open edge.
+    const PatchNetwork& net = b.value().network;
+    std::size_t t_junctions = 0;
+    for (const Patch& p : net.patches) {
+        for (Edge e : {Edge::u0, Edge::u1, Edge::v0, Edge::v1}) {
+            const glm::vec3 half = evaluate(p, edge_uv(e, 0.5f).u, edge_uv(e, 0.5f).v).position;
+            for (const Patch& q : net.patches) {
+                for (int c : {0, 3, 12, 15}) t_junctions += glm::length(glm::vec3(q.points[std::size_t(c)]) - half) < 1e-5f;
+            }
+        }
+    }
+    EXPECT_EQ(t_junctions, 0u);
 }
 
 TEST(GarmentBuilder, SplitNormalsStayACrease) {

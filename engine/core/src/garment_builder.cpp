@@ -5,10 +5,15 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <queue>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <glm/geometric.hpp>
+
+#include "gregfold/evaluate.h"
 
 #include "triangle_matching.h"
 
@@ -21,6 +26,9 @@ struct Face {
     std::vector<std::uint32_t> v;  // welded vertex ids, counter-clockwise (3 or 4)
     std::vector<glm::vec3> n;      // the face's normal at each corner
     std::array<std::uint32_t, 4> src{}; // the mesh index of each corner (paired faces only)
+    // The mesh's UV (TEXCOORD_0) at each corner: per face corner, so UV
+    // seams survive the weld. Empty when the mesh has none.
+    std::vector<glm::vec2> uv;
 };
 
 std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
@@ -133,6 +141,10 @@ Status check_sizes(const TriangleMesh& mesh) {
         return Error{ErrorCode::invalid_argument, "build_garment: " + std::to_string(mesh.normals.size()) +
                                                       " normals for " + std::to_string(mesh.positions.size()) + " positions"};
     }
+    if (!mesh.uvs.empty() && mesh.uvs.size() != mesh.positions.size()) {
+        return Error{ErrorCode::invalid_argument, "build_garment: " + std::to_string(mesh.uvs.size()) + " uvs for " +
+                                                      std::to_string(mesh.positions.size()) + " positions"};
+    }
     if (mesh.indices.empty()) return Error{ErrorCode::invalid_argument, "build_garment: the mesh has no triangles"};
     if (!mesh.fold.empty() && mesh.fold.size() != mesh.positions.size()) {
         return Error{ErrorCode::invalid_argument, "build_garment: " + std::to_string(mesh.fold.size()) + " fold weights for " +
@@ -141,10 +153,11 @@ Status check_sizes(const TriangleMesh& mesh) {
     return {};
 }
 
-// The patch mesh's vertices: the welded positions, then subdivision's new ones.
+// The patch mesh's vertices: the welded positions, then the local split's new ones.
 struct Vertices {
     std::vector<glm::vec3> pos;
     std::vector<SkinMix> skin; // one per vertex when the mesh has a skin, else empty
+    std::vector<float> fold;   // one per vertex when the mesh has fold weights, else empty
 };
 
 struct Weld {
@@ -359,67 +372,30 @@ Pairing pair_triangles(const std::vector<Face>& tris, const std::vector<glm::vec
     return out;
 }
 
-// Splits faces at their edge midpoints and centres, adding those vertices.
-struct Splitter {
-    Vertices& verts;
-    std::unordered_map<std::uint64_t, std::uint32_t> midpoint;
-
-    std::uint32_t mid(std::uint32_t a, std::uint32_t b) {
-        const std::uint64_t k = edge_key(a, b);
-        auto it = midpoint.find(k);
-        if (it != midpoint.end()) return it->second;
-        const std::uint32_t id = std::uint32_t(verts.pos.size());
-        // From the ordered pair, so both faces compute the same point.
-        verts.pos.push_back(0.5f * (verts.pos[std::min(a, b)] + verts.pos[std::max(a, b)]));
-        if (!verts.skin.empty()) {
-            SkinMix m;
-            m.add(verts.skin[a], 0.5f);
-            m.add(verts.skin[b], 0.5f);
-            verts.skin.push_back(m);
+// Without NORMAL, the vertex normals of the recovered faces by Max's
+// weights (docs/gltf.md#welding, (max-normal)): each face corner adds
+// e1 x e2 / (|e1|^2 |e2|^2) of its two edges. Exact where a vertex and its
+// edge neighbours lie on a sphere, and, unlike the area-weighted normals of
+// the triangles, blind to which diagonal each quad was cut along (those tilt
+// a tube's normals by up to 2.5 degrees, the cel-shaded fluting).
+void set_face_normals(Pairing& paired, const std::vector<glm::vec3>& pos) {
+    std::vector<dvec3> sum(pos.size(), dvec3(0.0));
+    auto corners = [&](auto&& visit) {
+        for (std::vector<Face>* list : {&paired.quads, &paired.leftovers}) {
+            for (Face& f : *list) {
+                const std::size_t n = f.v.size();
+                for (std::size_t i = 0; i < n; ++i) visit(f, i, n);
+            }
         }
-        midpoint.emplace(k, id);
-        return id;
-    }
-
-    // A face of n corners becomes n quads around its centre.
-    void split(const Face& f, std::vector<Face>& out) {
-        const std::size_t n = f.v.size();
-        glm::vec3 centre(0.0f), centre_normal(0.0f);
-        for (std::size_t i = 0; i < n; ++i) {
-            centre += verts.pos[f.v[i]];
-            centre_normal += f.n[i];
-        }
-        const std::uint32_t c = std::uint32_t(verts.pos.size());
-        verts.pos.push_back(centre / float(n));
-        if (!verts.skin.empty()) {
-            SkinMix m;
-            for (std::size_t i = 0; i < n; ++i) m.add(verts.skin[f.v[i]], 1.0f / float(n));
-            verts.skin.push_back(m);
-        }
-        centre_normal = glm::normalize(centre_normal);
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::size_t prev = (i + n - 1) % n, next = (i + 1) % n;
-            Face q;
-            q.v = {f.v[i], mid(f.v[i], f.v[next]), c, mid(f.v[prev], f.v[i])};
-            q.n = {f.n[i], glm::normalize(f.n[i] + f.n[next]), centre_normal, glm::normalize(f.n[prev] + f.n[i])};
-            out.push_back(std::move(q));
-        }
-    }
-};
-
-// The quads of the patch mesh: the paired quads as they are when every
-// triangle paired up, else every face split, so there are no T-junctions.
-std::vector<Face> all_quads(Pairing paired, Vertices& verts, GarmentBuildReport& rep) {
-    rep.quads_paired = paired.quads.size();
-    if (paired.leftovers.empty()) return std::move(paired.quads);
-    rep.triangles_split = paired.leftovers.size();
-    rep.quads_subdivided = paired.quads.size();
-    std::vector<Face> faces = std::move(paired.quads);
-    for (Face& l : paired.leftovers) faces.push_back(std::move(l));
-    Splitter splitter{verts, {}};
-    std::vector<Face> split;
-    for (const Face& f : faces) splitter.split(f, split);
-    return split;
+    };
+    corners([&](const Face& f, std::size_t i, std::size_t n) {
+        const dvec3 p(pos[f.v[i]]), e1 = dvec3(pos[f.v[(i + 1) % n]]) - p, e2 = dvec3(pos[f.v[(i + n - 1) % n]]) - p;
+        sum[f.v[i]] += glm::cross(e1, e2) / (glm::dot(e1, e1) * glm::dot(e2, e2));
+    });
+    corners([&](Face& f, std::size_t i, std::size_t) {
+        const double l = glm::length(sum[f.v[i]]);
+        if (l > 0.0) f.n[i] = glm::vec3(sum[f.v[i]] / l);
+    });
 }
 
 enum class Kind { interior, boundary, crease, non_manifold };
@@ -438,9 +414,10 @@ Kind edge_kind(const std::vector<Face>& faces, const std::vector<EdgeUse>& uses)
     const std::size_t ka = std::size_t(uses[0].local), kb = std::size_t(uses[1].local);
     const std::uint32_t a0 = a.v[ka];
     // b's normals at the same two vertices, whichever way b runs the edge.
-    const glm::vec3 bn_at_a0 = b.v[kb] == a0 ? b.n[kb] : b.n[(kb + 1) % 4];
-    const glm::vec3 bn_at_a1 = b.v[kb] == a0 ? b.n[(kb + 1) % 4] : b.n[kb];
-    if (!same_normal(a.n[ka], bn_at_a0) || !same_normal(a.n[(ka + 1) % 4], bn_at_a1)) return Kind::crease;
+    const std::size_t na = a.v.size(), nb = b.v.size();
+    const glm::vec3 bn_at_a0 = b.v[kb] == a0 ? b.n[kb] : b.n[(kb + 1) % nb];
+    const glm::vec3 bn_at_a1 = b.v[kb] == a0 ? b.n[(kb + 1) % nb] : b.n[kb];
+    if (!same_normal(a.n[ka], bn_at_a0) || !same_normal(a.n[(ka + 1) % na], bn_at_a1)) return Kind::crease;
     return Kind::interior;
 }
 
@@ -448,8 +425,9 @@ Kind edge_kind(const std::vector<Face>& faces, const std::vector<EdgeUse>& uses)
 EdgeMap classify_edges(const std::vector<Face>& faces) {
     EdgeMap edges;
     for (std::uint32_t f = 0; f < faces.size(); ++f) {
-        for (int k = 0; k < 4; ++k) {
-            edges[edge_key(faces[f].v[std::size_t(k)], faces[f].v[std::size_t((k + 1) % 4)])].uses.push_back({f, k});
+        const std::size_t n = faces[f].v.size();
+        for (std::size_t k = 0; k < n; ++k) {
+            edges[edge_key(faces[f].v[k], faces[f].v[(k + 1) % n])].uses.push_back({f, int(k)});
         }
     }
     for (auto& [key, e] : edges) e.kind = edge_kind(faces, e.uses);
@@ -474,7 +452,7 @@ VertexFrames vertex_frames(const std::vector<Face>& faces, const EdgeMap& edges,
     out.normal.assign(vertex_count, glm::vec3(0.0f));
     out.boundary_neighbours.resize(vertex_count);
     for (const Face& f : faces) {
-        for (std::size_t i = 0; i < 4; ++i) out.normal[f.v[i]] += f.n[i];
+        for (std::size_t i = 0; i < f.v.size(); ++i) out.normal[f.v[i]] += f.n[i];
     }
     for (const auto& [key, e] : edges) {
         if (e.kind != Kind::boundary) continue;
@@ -502,7 +480,7 @@ glm::vec3 crease_tangent(const QuadMesh& m, const Face& f, const QuadEdge& e, st
                          const glm::vec3& d) {
     const Face& other = m.faces[e.uses[0].face].v == f.v ? m.faces[e.uses[1].face] : m.faces[e.uses[0].face];
     glm::vec3 n_other = n;
-    for (std::size_t k = 0; k < 4; ++k) {
+    for (std::size_t k = 0; k < other.v.size(); ++k) {
         if (other.v[k] == a) n_other = other.n[k];
     }
     // Order the pair so both faces compute the same direction.
@@ -523,13 +501,25 @@ glm::vec3 boundary_tangent(const QuadMesh& m, std::uint32_t a, std::uint32_t b, 
     return t;
 }
 
-// 3. A third of the way along the edge v[i] -> v[j], in the tangent plane of
+// The distance of an edge point from its vertex: the handle of the cubic
+// nearest the circular arc that leaves the vertex along `t` and reaches the
+// edge's far end, |d| / (3 cos^2(alpha / 2)) with alpha the angle between the
+// chord and `t` (docs/gltf.md#edge-points, (arc-handle)); a third of the chord
+// on a straight edge. The angle is capped at 45 degrees (a quarter circle):
+// at 60 the tight folds of tests/data/folded_grid.gltf showed 6 cusps, not 3.
+float handle_length(const glm::vec3& d, const glm::vec3& t) {
+    const float len = glm::length(d);
+    if (!(len > 0.0f)) return 0.0f;
+    const float cos_alpha = std::clamp(glm::dot(d, t) / len, 0.70710678f, 1.0f);
+    return len / (1.5f * (1.0f + cos_alpha)); // 3 cos^2(alpha/2) = 1.5 (1 + cos alpha)
+}
+
+// 3. Along the edge v[i] -> v[j] by handle_length, in the tangent plane of
 //    the face's side of the vertex; computed per directed edge so that both
 //    faces of an edge get bitwise the same point.
 glm::vec3 edge_point(const QuadMesh& m, const Face& f, std::size_t i, std::size_t j) {
     const std::uint32_t a = f.v[i], b = f.v[j];
     const glm::vec3 pa = m.pos[a], d = m.pos[b] - pa;
-    const float third = glm::length(d) / 3.0f;
     const QuadEdge& e = m.edges.at(edge_key(a, b));
     const bool crease_vertex = !same_normal(f.n[i], m.frames.normal[a]);
     const glm::vec3 n = crease_vertex ? f.n[i] : m.frames.normal[a];
@@ -542,7 +532,27 @@ glm::vec3 edge_point(const QuadMesh& m, const Face& f, std::size_t i, std::size_
         t = d - glm::dot(d, n) * n;
         t = glm::length(t) > 0.0f ? glm::normalize(t) : glm::normalize(d);
     }
-    return pa + third * t;
+    return pa + handle_length(d, t) * t;
+}
+
+// The interior points of the bicubic Coons patch of the four boundary curves
+// (docs/gltf.md#edge-points, (coons-interior)), both twins equal: exact on a
+// cylinder, as the parallelogram rule is, and bulging with the boundary on a
+// doubly curved surface where the parallelogram rule leaves the interior flat.
+// Shared edges get their twins from connect_all; open and crease edges keep these.
+void set_coons_interior(Patch& p) {
+    auto b = [&](int i, int j) { return glm::vec3(p.at(i, j)); };
+    for (int cj = 0; cj < 2; ++cj) {
+        for (int ci = 0; ci < 2; ++ci) {
+            // Corner (ci, cj) in the patch's local frame: index r(i) runs from that corner inwards.
+            auto at = [&](int i, int j) { return b(ci ? 3 - i : i, cj ? 3 - j : j); };
+            const glm::vec3 q = (-4.0f * at(0, 0) + 6.0f * (at(0, 1) + at(1, 0)) - 2.0f * (at(0, 3) + at(3, 0)) +
+                                 3.0f * (at(3, 1) + at(1, 3)) - at(3, 3)) / 9.0f;
+            const int i = ci ? 2 : 1, j = cj ? 2 : 1;
+            p.at(i, j, 0) = q;
+            p.at(i, j, 1) = q;
+        }
+    }
 }
 
 Patch make_patch(const QuadMesh& m, const Face& f) {
@@ -559,13 +569,7 @@ Patch make_patch(const QuadMesh& m, const Face& f) {
     p.at(1, 3) = edge_point(m, f, 3, 2);
     p.at(0, 2) = edge_point(m, f, 3, 0);
     p.at(0, 1) = edge_point(m, f, 0, 3);
-    // Interior points by the parallelogram rule; shared edges get theirs from connect_all.
-    for (int k = 0; k < 2; ++k) {
-        p.at(1, 1, k) = p.at(1, 0) + p.at(0, 1) - p.at(0, 0);
-        p.at(2, 1, k) = p.at(2, 0) + p.at(3, 1) - p.at(3, 0);
-        p.at(1, 2, k) = p.at(0, 2) + p.at(1, 3) - p.at(0, 3);
-        p.at(2, 2, k) = p.at(2, 3) + p.at(3, 2) - p.at(3, 3);
-    }
+    set_coons_interior(p);
     return p;
 }
 
@@ -573,6 +577,306 @@ std::vector<Patch> make_patches(const QuadMesh& m) {
     std::vector<Patch> patches(m.faces.size());
     for (std::size_t fi = 0; fi < m.faces.size(); ++fi) patches[fi] = make_patch(m, m.faces[fi]);
     return patches;
+}
+
+// 2b. Which edges are split where triangles are left over (docs/gltf.md#local-split):
+// every edge of a leftover triangle (it becomes 3 quads), then, so that no
+// quad keeps an odd number of split edges (a T-junction no quad can close),
+// strips of quads from each such quad to the nearest other one or to an open
+// boundary, each strip's crossed edges toggled (a T-join of the odd quads,
+// paired greedily by shortest paths). A strip goes straight through a quad
+// (two quads) for 1 and turns (three quads round a new centre) for 9 plus 3
+// per unit of the quad's aspect ratio over 1: the turned quads' 45 and 135
+// degree corners put the interpolated normal up to 4.7 degrees off on a
+// sphere where straight strips keep it within 0.07, so strips turn only
+// where going straight is much longer, and least in long thin quads.
+// Empty when some quad cannot be paired: the caller then splits every edge.
+class SplitEdges {
+public:
+    SplitEdges(const std::vector<Face>& faces, std::size_t quad_count, const EdgeMap& edges, const std::vector<glm::vec3>& pos)
+        : faces_(faces), quads_(quad_count), edges_(edges), turn_(quad_count), from_(4 * quad_count),
+          stamp_of_(4 * quad_count, 0) {
+        for (std::size_t f = 0; f < quads_; ++f) {
+            const Face& q = faces[f];
+            auto len = [&](std::size_t k) { return glm::length(pos[q.v[(k + 1) % 4]] - pos[q.v[k]]); };
+            const float a = len(0) + len(2), b = len(1) + len(3);
+            const float aspect = std::min(a, b) > 0.0f ? std::max(a, b) / std::min(a, b) : 100.0f;
+            turn_[f] = 8.0f + 3.0f * (std::min(aspect, 100.0f) - 1.0f);
+        }
+    }
+
+    std::unordered_set<std::uint64_t> find() {
+        for (std::size_t f = quads_; f < faces_.size(); ++f) {
+            for (std::size_t k = 0; k < 3; ++k) marked_.insert(key(f, k));
+        }
+        odd_.assign(quads_, 0);
+        for (std::size_t f = 0; f < quads_; ++f) {
+            for (std::size_t k = 0; k < 4; ++k) odd_[f] ^= int(marked_.count(key(f, k)));
+        }
+        for (std::uint32_t f = 0; f < quads_; ++f) {
+            if (odd_[f] && !close(f)) return {};
+        }
+        return std::move(marked_);
+    }
+
+private:
+    static constexpr std::uint32_t kStart = ~0u;
+    struct Step {
+        float cost;
+        std::uint32_t state;    // quad * 4 + the edge the strip entered it by
+        std::uint32_t from;     // the state before, or kStart
+        std::uint64_t boundary; // != 0: the strip ends through this open edge of `from`'s quad
+        bool end;               // `state`'s quad is the odd quad that ends the strip
+        bool operator>(const Step& o) const { return cost > o.cost; }
+    };
+
+    std::uint64_t key(std::size_t f, std::size_t k) const {
+        const Face& face = faces_[f];
+        return edge_key(face.v[k], face.v[(k + 1) % face.v.size()]);
+    }
+    void toggle(std::uint64_t k) {
+        if (!marked_.erase(k)) marked_.insert(k);
+    }
+    // The extra cost of a strip crossing quad f by edges k1 and k2 (k1 < 0:
+    // it starts or ends in f, turning against f's one split edge, if any).
+    float turn(std::uint32_t f, int k1, int k2) const {
+        if (k1 < 0) {
+            int marks = 0, mark = 0;
+            for (int k = 0; k < 4; ++k) {
+                if (marked_.count(key(f, std::size_t(k)))) ++marks, mark = k;
+            }
+            k1 = marks == 1 ? mark : k2;
+        }
+        return (k1 - k2 + 4) % 2 ? turn_[f] : 0.0f;
+    }
+    // Where a strip in quad f (entered by `in`, or starting there) goes next.
+    void expand(std::uint32_t f, int in, std::uint32_t state, float cost, std::uint32_t origin,
+                std::priority_queue<Step, std::vector<Step>, std::greater<Step>>& queue) const {
+        for (int k = 0; k < 4; ++k) {
+            if (k == in) continue;
+            const float c = cost + 1.0f + turn(f, in, k);
+            const std::uint64_t e = key(f, std::size_t(k));
+            const QuadEdge& qe = edges_.at(e);
+            if (qe.kind == Kind::boundary) {
+                queue.push({c, state, state, e, false});
+                continue;
+            }
+            if (qe.uses.size() != 2) continue;
+            const EdgeUse& other = qe.uses[0].face == f ? qe.uses[1] : qe.uses[0];
+            if (other.face >= quads_ || other.face == origin) continue; // triangles' edges stay split
+            const std::uint32_t next = 4 * other.face + std::uint32_t(other.local);
+            if (stamp_of_[next] == stamp_) continue;
+            if (odd_[other.face]) queue.push({c + turn(other.face, -1, other.local), next, state, 0, true});
+            queue.push({c, next, state, 0, false});
+        }
+    }
+    // The cheapest strip from odd quad `from` to another odd quad or an open
+    // boundary: its edges toggled, both ends made even. False when there is none.
+    bool close(std::uint32_t from) {
+        ++stamp_;
+        std::priority_queue<Step, std::vector<Step>, std::greater<Step>> queue;
+        expand(from, -1, kStart, 0.0f, from, queue);
+        while (!queue.empty()) {
+            const Step s = queue.top();
+            queue.pop();
+            if (s.end || s.boundary != 0) {
+                finish(s);
+                odd_[from] = 0;
+                return true;
+            }
+            if (stamp_of_[s.state] == stamp_) continue;
+            stamp_of_[s.state] = stamp_;
+            from_[s.state] = s.from;
+            expand(s.state / 4, int(s.state % 4), s.state, s.cost, from, queue);
+        }
+        return false;
+    }
+    void finish(const Step& s) {
+        if (s.boundary != 0) {
+            toggle(s.boundary);
+        } else {
+            toggle(key(s.state / 4, s.state % 4));
+            odd_[s.state / 4] = 0;
+        }
+        for (std::uint32_t p = s.from; p != kStart; p = from_[p]) toggle(key(p / 4, p % 4));
+    }
+
+    const std::vector<Face>& faces_;
+    std::size_t quads_;
+    const EdgeMap& edges_;
+    std::vector<float> turn_;
+    std::vector<std::uint32_t> from_;
+    std::vector<std::uint32_t> stamp_of_;
+    std::uint32_t stamp_ = 0;
+    std::unordered_set<std::uint64_t> marked_;
+    std::vector<int> odd_;
+};
+
+// The new vertices of a local split, on the surface the unsplit faces would
+// make (docs/gltf.md#local-split): an edge's midpoint on its boundary cubic, a
+// quad's centre on its patch, a triangle's centre on the cubic triangle of
+// its edge points; their skins and fold weights interpolated (a fold weight
+// only between painted vertices, so a seam one vertex wide stays one).
+class Refiner {
+public:
+    Refiner(const QuadMesh& coarse, Vertices& verts) : m_(coarse), verts_(verts) {}
+
+    // The midpoint of face f's edge from corner i, and f's normal there.
+    std::pair<std::uint32_t, glm::vec3> mid(const Face& f, std::size_t i) {
+        const std::size_t j = (i + 1) % f.v.size();
+        const bool lo_first = f.v[i] < f.v[j];
+        const std::size_t lo = lo_first ? i : j, hi = lo_first ? j : i;
+        const std::uint32_t a = f.v[lo], b = f.v[hi];
+        const glm::vec3 p1 = edge_point(m_, f, lo, hi), p2 = edge_point(m_, f, hi, lo);
+        glm::vec3 tangent = m_.pos[b] + p2 - p1 - m_.pos[a];
+        tangent = glm::length(tangent) > 0.0f ? glm::normalize(tangent) : tangent;
+        glm::vec3 n = f.n[lo] + f.n[hi];
+        n -= glm::dot(n, tangent) * tangent;
+        n = glm::length(n) > 0.0f ? glm::normalize(n) : f.n[lo];
+        const auto [it, added] = midpoint_.emplace(edge_key(a, b), std::uint32_t(verts_.pos.size()));
+        if (added) {
+            add_vertex(0.125f * (m_.pos[a] + 3.0f * (p1 + p2) + m_.pos[b]), {a, b}, {0.5f, 0.5f});
+        }
+        return {it->second, n};
+    }
+
+    // The centre of a quad (its patch at (1/2, 1/2)) or a triangle, and the normal there.
+    std::pair<std::uint32_t, glm::vec3> centre(const Face& f) {
+        const std::uint32_t id = std::uint32_t(verts_.pos.size());
+        if (f.v.size() == 4) {
+            const SurfacePoint s = evaluate(make_patch(m_, f), 0.5f, 0.5f);
+            add_vertex(s.position, {f.v[0], f.v[1], f.v[2], f.v[3]}, {0.25f, 0.25f, 0.25f, 0.25f});
+            return {id, s.normal};
+        }
+        // The cubic triangle of the six edge points (docs/gltf.md#local-split, (triangle-centre)).
+        glm::vec3 corners(0.0f), edge(0.0f), n(0.0f);
+        for (std::size_t i = 0; i < 3; ++i) {
+            corners += m_.pos[f.v[i]];
+            edge += edge_point(m_, f, i, (i + 1) % 3) + edge_point(m_, f, (i + 1) % 3, i);
+            n += f.n[i];
+        }
+        const glm::vec3 b111 = 0.25f * edge - corners / 6.0f; // E + (E - V) / 2 with E = edge / 6, V = corners / 3
+        const float third = 1.0f / 3.0f;
+        add_vertex((corners + 3.0f * edge + 6.0f * b111) / 27.0f, {f.v[0], f.v[1], f.v[2]}, {third, third, third});
+        return {id, glm::normalize(n)};
+    }
+
+private:
+    void add_vertex(const glm::vec3& p, std::initializer_list<std::uint32_t> from, std::initializer_list<float> share) {
+        verts_.pos.push_back(p);
+        if (!verts_.skin.empty()) {
+            SkinMix mix;
+            auto w = share.begin();
+            for (std::uint32_t v : from) mix.add(verts_.skin[v], *w++);
+            verts_.skin.push_back(mix);
+        }
+        if (!verts_.fold.empty()) {
+            float fold = 0.0f;
+            bool painted = true;
+            auto w = share.begin();
+            for (std::uint32_t v : from) {
+                painted = painted && verts_.fold[v] > 0.0f;
+                fold += *w++ * verts_.fold[v];
+            }
+            verts_.fold.push_back(painted ? fold : 0.0f);
+        }
+    }
+
+    const QuadMesh& m_;
+    Vertices& verts_;
+    std::unordered_map<std::uint64_t, std::uint32_t> midpoint_;
+};
+
+Face quad_face(std::array<std::pair<std::uint32_t, glm::vec3>, 4> c) {
+    Face q;
+    for (const auto& [v, n] : c) {
+        q.v.push_back(v);
+        q.n.push_back(n);
+    }
+    return q;
+}
+
+// One face by its split edges: kept (none), two quads (two opposite), three
+// around a new centre (two adjacent, turning the strip), n around the centre
+// (all).
+void split_face(const Face& f, const std::unordered_set<std::uint64_t>& marked, Refiner& r, std::vector<Face>& out) {
+    const std::size_t n = f.v.size();
+    std::array<bool, 4> cut{};
+    int cuts = 0;
+    for (std::size_t k = 0; k < n; ++k) cuts += (cut[k] = marked.count(edge_key(f.v[k], f.v[(k + 1) % n])) > 0);
+    auto corner = [&](std::size_t k) { return std::pair(f.v[k % n], f.n[k % n]); };
+    // The pieces' UVs: a corner keeps its own, a new vertex takes the mean
+    // of this face's corners it lies between (this face's: a seam stays one).
+    const bool has_uv = !f.uv.empty();
+    std::vector<std::pair<std::uint32_t, glm::vec2>> uv_of;
+    glm::vec2 mean_uv(0.0f);
+    for (std::size_t k = 0; k < n && has_uv; ++k) {
+        uv_of.emplace_back(f.v[k], f.uv[k]);
+        mean_uv += f.uv[k] / float(n);
+    }
+    auto mid = [&](std::size_t k) {
+        const auto m = r.mid(f, k);
+        if (has_uv) uv_of.emplace_back(m.first, 0.5f * (f.uv[k % n] + f.uv[(k + 1) % n]));
+        return m;
+    };
+    auto centre = [&] {
+        const auto c = r.centre(f);
+        if (has_uv) uv_of.emplace_back(c.first, mean_uv);
+        return c;
+    };
+    const std::size_t first_piece = out.size();
+    if (cuts == 0) {
+        out.push_back(f);
+    } else if (cuts == 2 && cut[0] == cut[2]) {
+        const std::size_t k = cut[0] ? 0 : 1; // the cut edges are k and k + 2
+        const auto m0 = mid(k), m2 = mid(k + 2);
+        out.push_back(quad_face({corner(k), m0, m2, corner(k + 3)}));
+        out.push_back(quad_face({m0, corner(k + 1), corner(k + 2), m2}));
+    } else if (cuts == 2) {
+        const std::size_t k = cut[0] && cut[1] ? 0 : (cut[1] && cut[2] ? 1 : (cut[2] && cut[3] ? 2 : 3)); // cut: k, k + 1
+        const auto m1 = mid(k), m2 = mid((k + 1) % 4), x = centre();
+        out.push_back(quad_face({m1, corner(k + 1), m2, x}));
+        out.push_back(quad_face({x, m2, corner(k + 2), corner(k + 3)}));
+        out.push_back(quad_face({corner(k), m1, x, corner(k + 3)}));
+    } else {
+        const auto c = centre();
+        for (std::size_t i = 0; i < n; ++i) {
+            out.push_back(quad_face({corner(i), mid(i), c, mid((i + n - 1) % n)}));
+        }
+    }
+    for (std::size_t q = first_piece; q < out.size() && has_uv; ++q) {
+        out[q].uv.clear();
+        for (std::uint32_t v : out[q].v) {
+            const auto it = std::find_if(uv_of.begin(), uv_of.end(), [v](const auto& e) { return e.first == v; });
+            out[q].uv.push_back(it != uv_of.end() ? it->second : mean_uv);
+        }
+    }
+}
+
+// The quads of the patch mesh: the paired quads as they are when every
+// triangle paired up, else the triangles and the strips of SplitEdges split
+// (every face, if some T-junction cannot be closed).
+std::vector<Face> all_quads(Pairing paired, Vertices& verts, GarmentBuildReport& rep) {
+    rep.quads_paired = paired.quads.size();
+    if (paired.leftovers.empty()) return std::move(paired.quads);
+    rep.triangles_split = paired.leftovers.size();
+    std::vector<Face> faces = std::move(paired.quads);
+    for (Face& l : paired.leftovers) faces.push_back(std::move(l));
+    const EdgeMap edges = classify_edges(faces);
+    const VertexFrames frames = vertex_frames(faces, edges, verts.pos.size());
+    const QuadMesh coarse{verts.pos, faces, edges, frames};
+    std::unordered_set<std::uint64_t> marked = SplitEdges(faces, rep.quads_paired, edges, verts.pos).find();
+    if (marked.empty()) {
+        for (const auto& [key, e] : edges) marked.insert(key);
+    }
+    Refiner refiner(coarse, verts);
+    std::vector<Face> split;
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+        const std::size_t before = split.size();
+        split_face(faces[f], marked, refiner, split);
+        rep.quads_subdivided += f < rep.quads_paired && split.size() > before + 1;
+    }
+    return split;
 }
 
 // Each control point's skin: the corners' skins blended bilinearly at the
@@ -618,17 +922,12 @@ std::vector<SharedEdge> joined_edges(const std::vector<Face>& faces, const EdgeM
     return joined;
 }
 
-// The fold weight at a patch mesh position: its vertex's (subdivision's new
-// vertices stay at 0), or 0 where no vertex is there.
+// The fold weight at a patch mesh position: its vertex's (a split's new
+// vertices have interpolated ones), or 0 where no vertex is there.
 class FoldWeights {
 public:
-    FoldWeights(const TriangleMesh& mesh, const std::vector<std::uint32_t>& welded, const std::vector<glm::vec3>& pos)
-        : pos_(pos), weight_(pos.size(), 0.0f) {
-        for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-            const float w = std::isfinite(mesh.fold[i]) ? std::clamp(mesh.fold[i], 0.0f, 1.0f) : 0.0f;
-            weight_[welded[i]] = std::max(weight_[welded[i]], w);
-        }
-        for (std::uint32_t v = 0; v < pos.size(); ++v) by_position_.emplace(position_hash(pos[v]), v);
+    explicit FoldWeights(const Vertices& verts) : pos_(verts.pos), weight_(verts.fold) {
+        for (std::uint32_t v = 0; v < pos_.size(); ++v) by_position_.emplace(position_hash(pos_[v]), v);
     }
 
     float at(const glm::vec3& p) const {
@@ -641,9 +940,20 @@ public:
 
 private:
     const std::vector<glm::vec3>& pos_;
-    std::vector<float> weight_;
+    const std::vector<float>& weight_;
     std::unordered_multimap<std::uint64_t, std::uint32_t> by_position_;
 };
+
+// Per welded vertex, the largest of its positions' fold weights, clamped to
+// [0, 1] (non-finite ones count as 0).
+std::vector<float> welded_fold_weights(const TriangleMesh& mesh, const std::vector<std::uint32_t>& welded, std::size_t vertex_count) {
+    std::vector<float> weight(vertex_count, 0.0f);
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+        const float w = std::isfinite(mesh.fold[i]) ? std::clamp(mesh.fold[i], 0.0f, 1.0f) : 0.0f;
+        weight[welded[i]] = std::max(weight[welded[i]], w);
+    }
+    return weight;
+}
 
 // Each seam vertex once, in the order the seam first reaches it; == decides
 // "the same", so -0 and +0 must share a bucket.
@@ -669,10 +979,9 @@ private:
 };
 
 // The fold seam the weights mark: every joined edge with both ends painted.
-NetworkFoldDesc fold_seam(const TriangleMesh& mesh, const std::vector<std::uint32_t>& welded, const std::vector<glm::vec3>& pos,
-                          const PatchNetwork& net) {
+NetworkFoldDesc fold_seam(const Vertices& verts, const PatchNetwork& net) {
     NetworkFoldDesc fold;
-    const FoldWeights weight(mesh, welded, pos);
+    const FoldWeights weight(verts);
     SeamVertices seen;
     for (std::uint32_t e = 0; e < net.edges.size(); ++e) {
         const SharedEdge& se = net.edges[e];
@@ -687,6 +996,27 @@ NetworkFoldDesc fold_seam(const TriangleMesh& mesh, const std::vector<std::uint3
         }
     }
     return fold;
+}
+
+// Every face corner's UV from the mesh index it came from (Face::src).
+void set_corner_uvs(const TriangleMesh& mesh, Pairing& paired) {
+    for (std::vector<Face>* faces : {&paired.quads, &paired.leftovers}) {
+        for (Face& f : *faces) {
+            f.uv.clear();
+            for (std::size_t k = 0; k < f.v.size(); ++k) f.uv.push_back(mesh.uvs[f.src[k]]);
+        }
+    }
+}
+
+// The patches' corner UVs (gregfold/patch_uv.h: control points 0, 3, 12, 15
+// are the face's corners 0, 1, 3, 2, as make_patch places them).
+std::vector<PatchUv> patch_uvs(const std::vector<Face>& faces) {
+    std::vector<PatchUv> uvs(faces.size());
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+        const std::vector<glm::vec2>& c = faces[i].uv;
+        if (c.size() == 4) uvs[i].corners = {c[0], c[1], c[3], c[2]};
+    }
+    return uvs;
 }
 
 // Steps 1 and 2: the welded vertices and the triangles paired into quads.
@@ -779,6 +1109,9 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
     Weld& weld = paired.value().weld;
 
     Vertices& verts = weld.verts;
+    if (!mesh.uvs.empty()) set_corner_uvs(mesh, paired.value().pairing);
+    if (mesh.normals.empty()) set_face_normals(paired.value().pairing, verts.pos);
+    if (!mesh.fold.empty()) verts.fold = welded_fold_weights(mesh, weld.of, verts.pos.size());
     const std::vector<Face> faces = all_quads(std::move(paired.value().pairing), verts, rep);
     rep.patches = faces.size();
     const EdgeMap edges = classify_edges(faces);
@@ -786,13 +1119,14 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
     const VertexFrames frames = vertex_frames(faces, edges, verts.pos.size());
 
     out.network.patches = make_patches({verts.pos, faces, edges, frames});
+    if (!mesh.uvs.empty()) out.uvs = patch_uvs(faces);
     if (skinned) out.skin = control_point_skins(faces, verts.skin);
     out.network.edges = joined_edges(faces, edges);
 
     // 4. G1 across every joined edge.
     Result<ConnectReport> connected = connect_all(out.network);
     if (!connected) return Error{connected.error().code, "build_garment: " + connected.error().message};
-    if (!mesh.fold.empty()) out.fold = fold_seam(mesh, weld.of, verts.pos, out.network);
+    if (!mesh.fold.empty()) out.fold = fold_seam(verts, out.network);
     if (options.measure_g1) {
         Result<double> g1 = max_g1_error_degrees(out.network);
         if (!g1) return Error{g1.error().code, "build_garment: " + g1.error().message};

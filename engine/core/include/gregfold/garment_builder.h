@@ -8,14 +8,16 @@
 //    (gregfold/quad_recovery.h: best-first on quality, how close the quad's
 //    angles unfolded about its diagonal are to 90 degrees and how flat it is,
 //    then augmenting paths; sharp pairs only where smooth ones leave
-//    triangles over). If every triangle pairs up the quads are kept as
-//    they are (a quad mesh exported as triangles comes back as its quads);
-//    otherwise every quad is split into 4 and every leftover triangle into 3
-//    at edge midpoints and face centres, so the result is all quads with no
-//    T-junctions.
-// 3. One patch per quad: corners on the vertices, edge points a third of the
-//    way along each edge in the vertex's tangent plane (the vertex normal:
-//    NORMAL when given, else the area-weighted face normal), so neighbours
+//    triangles over). The quads are kept as they are (a quad mesh exported
+//    as triangles comes back as its quads); each leftover triangle is split
+//    into 3 quads, and only the strips of quads needed to end its
+//    T-junctions are split (into 2, or 3 where a strip turns), with the new
+//    vertices on the unsplit surface and skins and fold weights interpolated
+//    (docs/gltf.md#local-split).
+// 3. One patch per quad: corners on the vertices, edge points along each
+//    edge in the vertex's tangent plane (the vertex normal: NORMAL when
+//    given, else the recovered faces' normal by Max's weights), at the
+//    handle length of the circular arc the edge bends along, so neighbours
 //    share identical boundary points. Along an open boundary the two
 //    boundary edge points of a vertex are made opposite, so the boundary
 //    curve is smooth. Where the mesh has split normals (a deliberate hard
@@ -31,6 +33,7 @@
 #include "gregfold/mesh.h"
 #include "gregfold/network.h"
 #include "gregfold/network_fold.h"
+#include "gregfold/patch_uv.h"
 #include "gregfold/skinning.h"
 #include "gregfold/result.h"
 
@@ -44,7 +47,7 @@ struct GarmentBuildReport {
     std::size_t duplicate_triangles = 0;
     std::size_t quads_paired = 0;      // quads made from two triangles
     std::size_t triangles_split = 0;   // leftover triangles split into 3 quads each
-    std::size_t quads_subdivided = 0;  // quads split into 4 because some triangle was left over
+    std::size_t quads_subdivided = 0;  // quads split (into 2, 3 or 4) to end those triangles' T-junctions
     std::size_t patches = 0;
     // build_limit_surface only (gregfold/limit_surface.h): patches that are
     // Gregory end caps (at extraordinary vertices, irregular boundaries and
@@ -74,6 +77,11 @@ struct GarmentBuild {
     // With TriangleMesh::joints/weights: the skin of every control point (20
     // a patch), blended bilinearly from the quad's corners (for skin_points).
     std::vector<PointSkin> skin;
+    // With TriangleMesh::uvs (TEXCOORD_0): each patch's UVs at its corners,
+    // taken per face corner (so UV seams survive the weld), interpolated at
+    // the corners of split faces; for PatchBuffer's upload_uvs(). Empty
+    // without UVs.
+    std::vector<PatchUv> uvs;
 };
 
 // Errors name the triangle or vertex at fault: out-of-range indices,
