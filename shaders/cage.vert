@@ -7,5 +7,5 @@
 layout(location = 0) in vec3 in_position;
 
 void main() {
-    gl_Position = pc.view_proj * vec4(in_position, 1.0);
+    gl_Position = pc.view_proj * (draw.model * vec4(in_position, 1.0));
 }

@@ -5,12 +5,8 @@
 // cage, and the wireframe's fading lines.
 #define GF_GLSL
 #include "gregfold/gpu/layout.h"
+#include "gregfold/gpu/interface.glsl"
 
-layout(location = 0) in vec3 t_world;
-layout(location = 1) in vec3 t_normal;
-layout(location = 2) in vec2 t_uv;
-layout(location = 3) flat in uint t_patch;
-layout(location = 4) in float t_segment_px;
 layout(location = 0) out vec4 out_color;
 
 vec3 patch_color(uint id) {
@@ -29,26 +25,26 @@ void main() {
         // faint 8% (a pixel there is crossed by three or four edges, which
         // blend over each other: about 30% in all), so a dense level reads
         // as a veil over the cloth, not solid ink.
-        out_color = vec4(pc.base_color.rgb, mix(0.08, 1.0, smoothstep(1.5, 8.0, t_segment_px)));
+        out_color = vec4(pc.base_color.rgb, mix(0.08, 1.0, smoothstep(1.5, 8.0, gf_segment_px)));
         return;
     }
     // Cloth is seen from both sides (the inside of a sleeve): light the side facing us.
-    vec3 n = normalize(t_normal);
+    vec3 n = normalize(gf_normal);
     if (!gl_FrontFacing) n = -n;
     if (mode == GF_SHADE_NORMALS) {
         out_color = vec4(n * 0.5 + 0.5, 1.0);
         return;
     }
     if (mode == GF_SHADE_UV) {
-        out_color = vec4(t_uv, 0.0, 1.0);
+        out_color = vec4(gf_uv, 0.0, 1.0);
         return;
     }
     if (mode == GF_SHADE_PATCH_ID) {
-        out_color = vec4(patch_color(t_patch), 1.0);
+        out_color = vec4(patch_color(gf_patch), 1.0);
         return;
     }
     vec3 base = pc.base_color.rgb;
-    vec3 to_eye = normalize(pc.camera.xyz - t_world);
+    vec3 to_eye = normalize(pc.camera.xyz - gf_world);
     float ndl = dot(n, pc.light.xyz);
     // Hard terminator between the lit tone and a cooler shadow tone.
     vec3 shadow = base * vec3(0.55, 0.52, 0.68);

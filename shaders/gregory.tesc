@@ -12,10 +12,15 @@
 
 layout(vertices = 20) out;
 layout(location = 0) in vec3 v_position[];
+layout(location = 1) in vec3 v_previous[];
+layout(location = 2) in vec2 v_uv[];
 layout(location = 0) out vec3 c_position[];
+layout(location = 1) out vec3 c_previous[];
+layout(location = 2) out vec2 c_uv[];
 
+// Control points are local: the draw's model matrix takes them to world.
 vec2 to_screen(vec3 p) {
-    vec4 c = pc.view_proj * vec4(p, 1.0);
+    vec4 c = pc.view_proj * (draw.model * vec4(p, 1.0));
     // Behind the eye: no meaningful projection, ask for the most detail.
     if (c.w <= 1e-6) return vec2(1e9);
     return (c.xy / c.w * 0.5 + 0.5) * vec2(pc.misc.xy);
@@ -51,6 +56,8 @@ bool discarded() {
 
 void main() {
     c_position[gl_InvocationID] = v_position[gl_InvocationID];
+    c_previous[gl_InvocationID] = v_previous[gl_InvocationID];
+    c_uv[gl_InvocationID] = v_uv[gl_InvocationID];
     if (gl_InvocationID == 0) {
         float l0, l1, l2, l3;
         if (discarded()) {

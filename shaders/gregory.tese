@@ -13,18 +13,18 @@
 // projection of the normal that faces away from the eye and slightly back in
 // depth: the shaded surface hides it except past its silhouettes, so the
 // silhouettes, a fold's lip among them, are drawn as lines.
+//
+// Its outputs are the documented interface of gregfold/gpu/interface.glsl.
 #define GF_GLSL
 #include "gregfold/gpu/gregory_basis.h"
 #include "gregfold/gpu/layout.h"
+#define GF_INTERFACE_OUTPUTS
+#include "gregfold/gpu/interface.glsl"
 
 layout(quads, equal_spacing, ccw) in;
 layout(location = 0) in vec3 c_position[];
-
-layout(location = 0) out vec3 t_world;
-layout(location = 1) out vec3 t_normal;
-layout(location = 2) out vec2 t_uv;
-layout(location = 3) flat out uint t_patch;
-layout(location = 4) out float t_segment_px; // on screen, the shorter of a tessellated segment's two sides
+layout(location = 1) in vec3 c_previous[]; // the previous frame's control points
+layout(location = 2) in vec2 c_uv[];       // entries 0..3: the corner UVs (zeros: none uploaded)
 
 #ifdef GF_CAPTURE
 layout(std430, set = GF_CAPTURE_SET, binding = GF_CAPTURE_BINDING) buffer Capture {
@@ -54,6 +54,29 @@ void evaluate(float u, float v, out vec3 position, out vec3 du, out vec3 dv) {
     position += origin;
 }
 
+// The previous frame's point at (u, v): its position only, relative to its
+// P0 as evaluate() is.
+vec3 previous_position(float u, float v) {
+    float w[20];
+    float wu[20];
+    float wv[20];
+    gf_gregory_basis(u, v, w, wu, wv);
+    vec3 origin = c_previous[0];
+    vec3 position = vec3(0.0);
+    for (int k = 1; k < 20; ++k) position += w[k] * (c_previous[k] - origin);
+    return position + origin;
+}
+
+// The garment's UV at (u, v) (gregfold/gpu/interface.glsl): bilinear in the
+// corners as gregfold/patch_uv.h's uv_at, or (u, v) where all four are zero.
+vec2 garment_uv(float u, float v) {
+    bool none = c_uv[0] == vec2(0.0) && c_uv[1] == vec2(0.0) && c_uv[2] == vec2(0.0) && c_uv[3] == vec2(0.0);
+    if (none) return vec2(u, v);
+    vec2 bottom = c_uv[0] + u * (c_uv[1] - c_uv[0]);
+    vec2 top = c_uv[2] + u * (c_uv[3] - c_uv[2]);
+    return bottom + v * (top - bottom);
+}
+
 void main() {
     float u = gl_TessCoord.x;
     float v = gl_TessCoord.y;
@@ -70,10 +93,23 @@ void main() {
     float len = length(n);
     n = len > 0.0 ? n / len : vec3(0.0);
 
-    t_world = position;
-    t_normal = n;
-    t_uv = vec2(u, v);
-    t_patch = pc.misc.w + uint(gl_PrimitiveID);
+    // The patch is evaluated in its local frame; world position and normal
+    // are the draw's model matrix applied (the normal by its inverse
+    // transpose), so a transformed garment is lit as if its control points
+    // had been transformed.
+    position = (draw.model * vec4(position, 1.0)).xyz;
+    du = mat3(draw.model) * du;
+    dv = mat3(draw.model) * dv;
+    n = mat3(draw.normal_matrix) * n;
+    float world_len = length(n);
+    n = world_len > 0.0 ? n / world_len : vec3(0.0);
+
+    gf_world = position;
+    gf_normal = n;
+    gf_uv = garment_uv(u, v);
+    gf_patch = pc.misc.w + uint(gl_PrimitiveID);
+    gf_previous_world = (draw.previous_model * vec4(previous_position(u, v), 1.0)).xyz;
+    gf_previous_clip = draw.previous_view_proj * vec4(gf_previous_world, 1.0);
     gl_Position = pc.view_proj * vec4(position, 1.0);
     {
         // The segments' size, for the wireframe's fade at dense levels.
@@ -83,7 +119,7 @@ void main() {
         vec2 s0 = gl_Position.xy / gl_Position.w;
         float lu = length((cu.xy / cu.w - s0) * half_px);
         float lv = length((cv.xy / cv.w - s0) * half_px);
-        t_segment_px = (gl_Position.w > 0.0 && cu.w > 0.0 && cv.w > 0.0) ? min(lu, lv) : 0.0;
+        gf_segment_px = (gl_Position.w > 0.0 && cu.w > 0.0 && cv.w > 0.0) ? min(lu, lv) : 0.0;
     }
 
 #ifdef GF_OUTLINE
@@ -103,7 +139,7 @@ void main() {
     if (slot < capture.capacity) {
         capture.vertices[slot].position_u = vec4(position, u);
         capture.vertices[slot].normal_v = vec4(n, v);
-        capture.vertices[slot].patch_id = uvec4(t_patch, 0u, 0u, 0u);
+        capture.vertices[slot].patch_id = uvec4(gf_patch, 0u, 0u, 0u);
     }
 #endif
 }

@@ -102,9 +102,42 @@ endif()
 # Vulkan layer tests, headless, validation on. Lavapipe is forced when it is
 # installed: the goldens are lavapipe's pictures (it is deterministic).
 if(GREGFOLD_BUILD_VULKAN)
-  add_executable(gregfold_vulkan_tests vulkan/test_renderer.cpp vulkan/test_golden.cpp vulkan/test_function_loading.cpp)
+  add_executable(gregfold_vulkan_tests vulkan/test_renderer.cpp vulkan/test_golden.cpp vulkan/test_function_loading.cpp
+    vulkan/test_patch_buffer.cpp)
   target_link_libraries(gregfold_vulkan_tests PRIVATE gregfold_headless gregfold_warnings GTest::gtest_main)
   target_compile_options(gregfold_vulkan_tests PRIVATE -Wno-missing-field-initializers)
+  # The compute path (test_evaluator.cpp) draws its mesh with a vertex
+  # shader of its own in front of the library's fragment shader, compiled
+  # again here from shaders/, so its picture compares with the TES path's.
+  set(evaluator_spv)
+  file(GLOB evaluator_shader_includes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl
+       ${PROJECT_SOURCE_DIR}/shaders/include/gregfold/gpu/*.h ${PROJECT_SOURCE_DIR}/shaders/include/gregfold/gpu/*.glsl)
+  foreach(shader ${CMAKE_CURRENT_SOURCE_DIR}/vulkan/evaluated_mesh.vert ${PROJECT_SOURCE_DIR}/shaders/gregory.frag)
+    get_filename_component(shader_name ${shader} NAME)
+    string(REPLACE "." "_" var "gf_spv_test_${shader_name}")
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/spv/test_${shader_name}.spv.h)
+    add_custom_command(OUTPUT ${out}
+      COMMAND ${GREGFOLD_GLSLANG_VALIDATOR} -V --target-env vulkan1.3 -I${PROJECT_SOURCE_DIR}/shaders
+              -I${PROJECT_SOURCE_DIR}/shaders/include --vn ${var} -o ${out} ${shader}
+      DEPENDS ${shader} ${evaluator_shader_includes}
+      VERBATIM)
+    list(APPEND evaluator_spv ${out})
+  endforeach()
+  target_sources(gregfold_vulkan_tests PRIVATE vulkan/test_evaluator.cpp ${evaluator_spv})
+  target_include_directories(gregfold_vulkan_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/spv)
+  # Host materials (Golden.HostMaterialCheckerFromGarmentUvs, MotionVectors.*),
+  # compiled as a host compiles its shaders: against the installed interface
+  # (shaders/include/gregfold/gpu/), embedded as SPIR-V words.
+  file(GLOB gpu_interface_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/include/gregfold/gpu/*)
+  foreach(material checker motion)
+    set(material_spv ${CMAKE_CURRENT_BINARY_DIR}/spv/test_${material}.frag.spv.h)
+    add_custom_command(OUTPUT ${material_spv}
+      COMMAND ${GREGFOLD_GLSLANG_VALIDATOR} -V --target-env vulkan1.3 -I${PROJECT_SOURCE_DIR}/shaders/include
+              --vn gf_spv_test_${material}_frag -o ${material_spv} ${CMAKE_CURRENT_SOURCE_DIR}/glsl/${material}.frag
+      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/glsl/${material}.frag ${gpu_interface_files}
+      VERBATIM)
+    target_sources(gregfold_vulkan_tests PRIVATE ${material_spv})
+  endforeach()
   target_compile_definitions(gregfold_vulkan_tests PRIVATE
     GREGFOLD_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
     GREGFOLD_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/vulkan_output")
@@ -125,6 +158,27 @@ if(GREGFOLD_BUILD_VULKAN)
       COMMAND ${CMAKE_COMMAND} -DLIBRARY=$<TARGET_FILE:gregfold_vulkan> -DREADELF=${GREGFOLD_READELF}
               -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_vulkan_symbols.cmake)
   endif()
+endif()
+
+# An engine loading Vulkan through volk (Debian: libvulkan-volk-dev): its own
+# binary, built with VK_NO_PROTOTYPES and volk.c, not linked to the loader.
+find_path(GREGFOLD_VOLK_INCLUDE_DIR volk.h)
+if(GREGFOLD_BUILD_VULKAN AND GREGFOLD_VOLK_INCLUDE_DIR AND EXISTS ${GREGFOLD_VOLK_INCLUDE_DIR}/volk.c)
+  enable_language(C)
+  add_executable(gregfold_volk_tests vulkan/test_volk.cpp ${GREGFOLD_VOLK_INCLUDE_DIR}/volk.c)
+  target_include_directories(gregfold_volk_tests PRIVATE ${GREGFOLD_VOLK_INCLUDE_DIR})
+  target_compile_definitions(gregfold_volk_tests PRIVATE VK_NO_PROTOTYPES)
+  target_compile_options(gregfold_volk_tests PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wno-missing-field-initializers>)
+  set_source_files_properties(${GREGFOLD_VOLK_INCLUDE_DIR}/volk.c PROPERTIES COMPILE_OPTIONS -w) # not our code
+  target_link_libraries(gregfold_volk_tests PRIVATE gregfold::vulkan gregfold_warnings GTest::gtest_main ${CMAKE_DL_LIBS})
+  gtest_discover_tests(gregfold_volk_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${vulkan_env}" TIMEOUT 300)
+  if(GREGFOLD_READELF)
+    add_test(NAME Volk.TestBinaryDoesNotNeedTheVulkanLoader COMMAND ${GREGFOLD_READELF} -d $<TARGET_FILE:gregfold_volk_tests>)
+    set_tests_properties(Volk.TestBinaryDoesNotNeedTheVulkanLoader PROPERTIES
+      PASS_REGULAR_EXPRESSION "\\(NEEDED\\)" FAIL_REGULAR_EXPRESSION "libvulkan")
+  endif()
+else()
+  message(STATUS "Gregfold: volk.h/volk.c not found (libvulkan-volk-dev); the volk test is skipped")
 endif()
 
 # With no Vulkan driver at all the tests say so clearly instead of crashing.
@@ -227,6 +281,33 @@ gtest_discover_tests(gregfold_allocation_tests DISCOVERY_TIMEOUT 60)
 add_executable(gregfold_fold_measure_allocation_tests test_fold_measure_allocations.cpp)
 target_link_libraries(gregfold_fold_measure_allocation_tests PRIVATE gregfold::core gregfold_warnings GTest::gtest_main)
 gtest_discover_tests(gregfold_fold_measure_allocation_tests DISCOVERY_TIMEOUT 60)
+
+# A host built with GLM's aligned types (GLM_FORCE_DEFAULT_ALIGNED_GENTYPES,
+# GLM_FORCE_INTRINSICS) compiles every public header of the libraries built,
+# and a Patch it fills has the layout they read: its own binary, since the
+# option changes glm::vec3 for the whole translation unit.
+set(glm_aligned_includes "")
+foreach(lib gregfold_core gregfold_gltf gregfold_vulkan)
+  if(TARGET ${lib})
+    get_target_property(lib_headers ${lib} HEADER_SET)
+    list(FILTER lib_headers INCLUDE REGEX "\\.h$") # C++ headers; GLSL ones (interface.glsl) are not C++
+    foreach(header ${lib_headers})
+      string(REGEX REPLACE "^.*/include/" "" header ${header})
+      string(APPEND glm_aligned_includes "#include <${header}>\n")
+    endforeach()
+  endif()
+endforeach()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/glm_aligned/public_headers.h CONTENT "${glm_aligned_includes}")
+add_executable(gregfold_glm_aligned_tests test_glm_aligned.cpp)
+target_compile_definitions(gregfold_glm_aligned_tests PRIVATE GLM_FORCE_DEFAULT_ALIGNED_GENTYPES GLM_FORCE_INTRINSICS)
+target_include_directories(gregfold_glm_aligned_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/glm_aligned)
+target_link_libraries(gregfold_glm_aligned_tests PRIVATE gregfold::core gregfold_warnings GTest::gtest_main)
+foreach(lib gltf vulkan)
+  if(TARGET gregfold_${lib})
+    target_link_libraries(gregfold_glm_aligned_tests PRIVATE gregfold::${lib})
+  endif()
+endforeach()
+gtest_discover_tests(gregfold_glm_aligned_tests DISCOVERY_TIMEOUT 60)
 
 # glTF import: its own binary, so CI can also run it under the sanitizers.
 if(TARGET gregfold_gltf)

@@ -15,7 +15,8 @@ find_program(GREGFOLD_GLSLANG_VALIDATOR glslangValidator REQUIRED)
 set(shader_dir ${PROJECT_SOURCE_DIR}/shaders)
 set(spv_dir ${CMAKE_CURRENT_BINARY_DIR}/spv)
 file(MAKE_DIRECTORY ${spv_dir})
-file(GLOB shader_includes CONFIGURE_DEPENDS ${shader_dir}/*.glsl ${shader_dir}/include/gregfold/gpu/*.h)
+file(GLOB shader_includes CONFIGURE_DEPENDS ${shader_dir}/*.glsl ${shader_dir}/include/gregfold/gpu/*.h
+     ${shader_dir}/include/gregfold/gpu/*.glsl)
 set(spv_headers)
 # gregfold_embed_shader(<source in shaders/> <output name> [glslang flags...])
 function(gregfold_embed_shader source name)
@@ -37,17 +38,23 @@ gregfold_embed_shader(gregory.tese gregory_outline.tese -DGF_OUTLINE)
 gregfold_embed_shader(gregory.frag gregory.frag)
 gregfold_embed_shader(cage.vert cage.vert)
 gregfold_embed_shader(cage.frag cage.frag)
+# SPIR-V 1.5 for the compute shader: glslang's 1.6 (vulkan1.3) declares the
+# workgroup size with LocalSizeId, which needs the maintenance4 feature.
+gregfold_embed_shader(gregory_evaluate.comp gregory_evaluate.comp --target-env vulkan1.2)
 
 add_library(gregfold_vulkan
+  src/evaluator.cpp
   src/patch_buffer.cpp
   src/renderer.cpp
   src/vk_functions.cpp
   src/vk_util.cpp
   ${spv_headers})
 # Its headers, and the C++/GLSL headers its shaders share with it (the GPU
-# layout, the Gregory basis): a host composing its own shaders includes them.
+# layout, the Gregory basis) with the GLSL interface of its tessellation
+# evaluation stage (interface.glsl): a host composing its own shaders
+# includes them (shaders/README.md#a-hosts-own-material).
 file(GLOB vulkan_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/gregfold/vulkan/*.h)
-file(GLOB gpu_headers CONFIGURE_DEPENDS ${shader_dir}/include/gregfold/gpu/*.h)
+file(GLOB gpu_headers CONFIGURE_DEPENDS ${shader_dir}/include/gregfold/gpu/*.h ${shader_dir}/include/gregfold/gpu/*.glsl)
 target_sources(gregfold_vulkan PUBLIC FILE_SET HEADERS BASE_DIRS include ${shader_dir}/include
   FILES ${vulkan_headers} ${gpu_headers})
 add_library(gregfold::vulkan ALIAS gregfold_vulkan)
@@ -66,3 +73,13 @@ endif()
 target_link_libraries(gregfold_vulkan
   PUBLIC gregfold_core Vulkan::Headers
   PRIVATE $<BUILD_INTERFACE:gregfold_warnings>)
+
+# The library's own shader sources, for a host that composes its own stages
+# from them (share/gregfold/shaders/; they include gregfold/gpu/*, installed
+# with the headers above).
+if(GREGFOLD_INSTALL)
+  include(GNUInstallDirs)
+  file(GLOB shader_sources CONFIGURE_DEPENDS ${shader_dir}/*.vert ${shader_dir}/*.tesc ${shader_dir}/*.tese
+       ${shader_dir}/*.frag ${shader_dir}/*.comp ${shader_dir}/README.md)
+  install(FILES ${shader_sources} DESTINATION ${CMAKE_INSTALL_DATADIR}/gregfold/shaders)
+endif()

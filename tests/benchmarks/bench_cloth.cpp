@@ -354,7 +354,7 @@ Result<headless::Image> render_pair(headless::Device& d, const GregoryRun& g, co
     headless::Image img = headless::copy_pixels(*t);
     headless::destroy_mesh(d, mesh);
     headless::destroy_mesh_renderer(d, host);
-    vulkan::destroy_patch_buffer(d.context(), pb);
+    vulkan::destroy_patch_buffer(pb);
     vulkan::destroy_renderer(r);
     headless::destroy_target(d, t);
     if (!ok) return ok.error();

@@ -15,15 +15,21 @@
 #include <random>
 
 #include <gregfold/network.h>
+#include <gregfold/patch_uv.h>
 #ifdef GREGFOLD_HAVE_GLTF
 #include <gregfold/garment_builder.h>
 #include <gregfold/gltf.h>
+#include <gregfold/limit_surface.h>
+
+#include "../gltf/cages.h"
 #endif
 #include <gregfold/sleeve.h>
 
 #include "../test_util.h"
 #include "image_io.h"
 #include "render_target.h"
+#include "resources.h"
+#include "test_checker.frag.spv.h" // tests/glsl/checker.frag, a host material
 #include "vulkan_fixture.h"
 
 using namespace gregfold;
@@ -119,7 +125,7 @@ protected:
         }));
         headless::Image img = headless::copy_pixels(*t);
         headless::destroy_target(device(), t);
-        vulkan::destroy_patch_buffer(device().context(), pb);
+        vulkan::destroy_patch_buffer(pb);
         vulkan::destroy_renderer(r);
         return img;
     }
@@ -254,3 +260,158 @@ TEST_F(Golden, ImportedGarment) {
     compare_with_golden("imported_garment", render_scene(b.value().network.patches, s));
 }
 #endif
+
+#ifdef GREGFOLD_HAVE_GLTF
+// Fairness as cel shading shows it (docs/gltf.md#fairness): the tube of
+// tests/gltf/cages.h (24 x 12 quads, diagonals mixed) and the UV sphere
+// (32 x 16, fan poles, a pole on the shadow edge), by the interpolating build
+// and by the limit surface.
+// One clean shadow edge down the tube (no fluting), none of the sphere's
+// lumps; the limit surface lies inside the cage (1.1% on the tube).
+namespace {
+vulkan::DrawSettings fairness_camera(const glm::vec3& eye, const glm::vec3& target, std::uint32_t w, std::uint32_t h) {
+    vulkan::DrawSettings s;
+    s.view_proj = test::view_projection(eye, target, 40.0f, float(w) / float(h));
+    s.camera_position = eye;
+    s.width = w;
+    s.height = h;
+    s.tess_level = 24.0f;
+    s.light_direction = {0.9f, 0.3f, 0.35f};
+    return s;
+}
+Result<GarmentBuild> fairness_build(const TriangleMesh& m, bool limit) { return limit ? build_limit_surface(m) : build_garment(m); }
+// The sphere turned so that its pole axis lies across the light: the shadow
+// edge runs through a fan pole, where the split triangles are.
+const glm::vec3 kPoleAxis = glm::normalize(glm::vec3(-0.3f, 0.9f, 0.0f));
+TriangleMesh sphere_pole_on_the_shadow_edge() {
+    TriangleMesh m = gregfold_test::uv_sphere(32, 16);
+    const glm::vec3 x(0.0f, 0.0f, 1.0f), y = glm::cross(kPoleAxis, x);
+    for (glm::vec3& p : m.positions) p = p.x * x + p.y * y + p.z * kPoleAxis;
+    return m;
+}
+} // namespace
+
+TEST_F(Golden, TubeAndSphereByBothBuildsAreFair) {
+    const struct {
+        const char* name;
+        TriangleMesh mesh;
+        bool limit;
+        glm::vec3 eye, target;
+    } scenes[] = {
+        {"tube_interpolating", gregfold_test::quad_tube(24, 12, 3.0f), false, {4.2f, -3.4f, 2.6f}, {0.0f, 0.0f, 1.5f}},
+        {"tube_limit", gregfold_test::quad_tube(24, 12, 3.0f), true, {4.2f, -3.4f, 2.6f}, {0.0f, 0.0f, 1.5f}},
+        {"sphere_interpolating", sphere_pole_on_the_shadow_edge(), false, 3.3f * glm::normalize(kPoleAxis + glm::vec3(0.5f, -0.2f, 0.4f)), {0.0f, 0.0f, 0.0f}},
+        {"sphere_limit", sphere_pole_on_the_shadow_edge(), true, 3.3f * glm::normalize(kPoleAxis + glm::vec3(0.5f, -0.2f, 0.4f)), {0.0f, 0.0f, 0.0f}},
+    };
+    for (const auto& sc : scenes) {
+        Result<GarmentBuild> b = fairness_build(sc.mesh, sc.limit);
+        if (!b && b.error().code == ErrorCode::unsupported) GTEST_SKIP() << "built without OpenSubdiv";
+        ASSERT_TRUE(b) << b.error().message;
+        compare_with_golden(sc.name, render_scene(b.value().network.patches, fairness_camera(sc.eye, sc.target, kW, kH)));
+    }
+}
+#endif
+
+// A host's own material (tests/glsl/checker.frag, compiled at build time):
+// a checker from the garment's UVs on a 2 x 2 grid of patches whose corner
+// UVs tile 0..1 across the grid, 8 squares a UV unit, so each patch carries
+// 4 x 4 squares that run on across the patches' edges; its two colours come
+// from the host's descriptor set 1.
+namespace {
+struct CheckerGrid {
+    std::vector<Patch> patches;
+    std::vector<PatchUv> uvs;
+};
+CheckerGrid checker_grid() {
+    CheckerGrid g;
+    for (int j = 0; j < 2; ++j) {
+        for (int i = 0; i < 2; ++i) {
+            std::array<glm::vec3, 16> grid;
+            for (int k = 0; k < 16; ++k) {
+                const float x = -1.5f + 1.5f * float(i) + 0.5f * float(k % 4), y = -1.5f + 1.5f * float(j) + 0.5f * float(k / 4);
+                grid[std::size_t(k)] = glm::vec3(x, y, 0.35f * std::sin(1.2f * x) * std::cos(0.9f * y));
+            }
+            g.patches.push_back(make_bezier_patch(grid));
+            PatchUv uv;
+            uv.corners = {glm::vec2(0.5f * float(i), 0.5f * float(j)), glm::vec2(0.5f * float(i + 1), 0.5f * float(j)),
+                          glm::vec2(0.5f * float(i), 0.5f * float(j + 1)), glm::vec2(0.5f * float(i + 1), 0.5f * float(j + 1))};
+            g.uvs.push_back(uv);
+        }
+    }
+    return g;
+}
+} // namespace
+
+TEST_F(Golden, HostMaterialCheckerFromGarmentUvs) {
+    VkDevice dev = device().device;
+    // The host's material: one uniform buffer at set 1, binding 0.
+    headless::Buffer ubo = headless::create_buffer(device(), 48, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT).value();
+    const float material[12] = {0.95f, 0.85f, 0.3f, 1.0f, 0.2f, 0.35f, 0.75f, 1.0f, 8.0f, 0.0f, 0.0f, 0.0f};
+    std::memcpy(ubo.mapped, material, sizeof material);
+    VkDescriptorSetLayoutBinding binding{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+    VkDescriptorSetLayoutCreateInfo sl{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    sl.bindingCount = 1;
+    sl.pBindings = &binding;
+    VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+    ASSERT_EQ(vkCreateDescriptorSetLayout(dev, &sl, nullptr, &set_layout), VK_SUCCESS);
+    const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1};
+    VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    dp.maxSets = 1;
+    dp.poolSizeCount = 1;
+    dp.pPoolSizes = &size;
+    VkDescriptorPool pool = VK_NULL_HANDLE;
+    ASSERT_EQ(vkCreateDescriptorPool(dev, &dp, nullptr, &pool), VK_SUCCESS);
+    VkDescriptorSetAllocateInfo da{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    da.descriptorPool = pool;
+    da.descriptorSetCount = 1;
+    da.pSetLayouts = &set_layout;
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    ASSERT_EQ(vkAllocateDescriptorSets(dev, &da, &set), VK_SUCCESS);
+    const VkDescriptorBufferInfo bi{ubo.buffer, 0, 48};
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstSet = set;
+    w.descriptorCount = 1;
+    w.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    w.pBufferInfo = &bi;
+    vkUpdateDescriptorSets(dev, 1, &w, 0, nullptr);
+
+    vulkan::RendererCreateInfo info;
+    info.context = device().context();
+    info.features = device().features;
+    info.color_format = VK_FORMAT_R8G8B8A8_UNORM;
+    info.depth_format = VK_FORMAT_D32_SFLOAT;
+    info.fragment_spirv = gf_spv_test_checker_frag;
+    info.fragment_spirv_bytes = sizeof(gf_spv_test_checker_frag);
+    info.material_set_layouts = &set_layout;
+    info.material_set_layout_count = 1;
+    Result<vulkan::Renderer*> r = vulkan::create_renderer(info);
+    ASSERT_TRUE(r) << r.error().message;
+
+    const CheckerGrid grid = checker_grid();
+    vulkan::DrawSettings s = camera({1.5f, -3.5f, 5.0f});
+    s.material_sets = &set;
+    s.material_set_count = 1;
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    std::array<headless::Image, 2> pictures; // with the garment's UVs, without (each patch's own u, v)
+    for (int with_uvs = 1; with_uvs >= 0; --with_uvs) {
+        Result<vulkan::PatchBuffer*> pb = vulkan::create_patch_buffer(device().context(), {std::uint32_t(grid.patches.size()), 2});
+        ASSERT_TRUE(pb) << pb.error().message;
+        ASSERT_TRUE(vulkan::upload(*pb.value(), 0, grid.patches));
+        if (with_uvs) ASSERT_TRUE(vulkan::upload_uvs(*pb.value(), 0, grid.uvs));
+        EXPECT_TRUE(headless::render(device(), *t, glm::vec4(0.93f, 0.93f, 0.96f, 1.0f), [&](VkCommandBuffer cmd) -> Status {
+            Result<vulkan::DrawStats> st = vulkan::record_draw(*r.value(), cmd, *pb.value(), 0, s);
+            return st ? Status{} : Status{st.error()};
+        }));
+        pictures[std::size_t(with_uvs)] = headless::copy_pixels(*t);
+        vulkan::destroy_patch_buffer(pb.value());
+    }
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < pictures[0].rgba.size(); i += 4) changed += std::memcmp(&pictures[0].rgba[i], &pictures[1].rgba[i], 3) != 0;
+    EXPECT_GT(changed, std::size_t(kW) * kH / 20) << "the garment's UVs, not each patch's (u, v), place the squares";
+    compare_with_golden("host_material_checker", pictures[1]);
+    headless::destroy_target(device(), t);
+    vulkan::destroy_renderer(r.value());
+    vkDestroyDescriptorPool(dev, pool, nullptr);
+    vkDestroyDescriptorSetLayout(dev, set_layout, nullptr);
+    headless::destroy_buffer(device(), ubo);
+}

@@ -1,4 +1,5 @@
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <random>
 #include <set>
@@ -11,6 +12,7 @@
 #include "mesh_renderer.h"
 #include "render_target.h"
 #include "shapes.h"
+#include "test_motion.frag.spv.h" // tests/glsl/motion.frag, a host material
 #include "vulkan_fixture.h"
 
 using namespace gregfold;
@@ -89,7 +91,7 @@ TEST_F(Renderer, GpuEqualsCpuAtLevels1_7_16_64) {
         headless::destroy_buffer(device(), cap.buffer);
     }
     headless::destroy_target(device(), t);
-    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_patch_buffer(pb);
     vulkan::destroy_renderer(r);
 }
 
@@ -159,7 +161,7 @@ TEST_F(Renderer, SharedEdgeGetsIdenticalVerticesWithAdaptiveLevels) {
                 patch_size(a));
     headless::destroy_buffer(device(), cap.buffer);
     headless::destroy_target(device(), t);
-    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_patch_buffer(pb);
     vulkan::destroy_renderer(r);
 }
 
@@ -201,7 +203,7 @@ TEST_F(Renderer, FrontFaceIsTheSideDuCrossDvPointsTo) {
                 EXPECT_GT(cov, 0.05) << "flipped " << flipped << " cull " << cull;
             }
         }
-        vulkan::destroy_patch_buffer(device().context(), pb);
+        vulkan::destroy_patch_buffer(pb);
     }
     headless::destroy_target(device(), t);
     vulkan::destroy_renderer(r);
@@ -247,7 +249,7 @@ TEST_F(Renderer, HostMeshAndPatchesOccludeEachOtherInOneDepthBuffer) {
     headless::destroy_target(device(), t);
     headless::destroy_mesh(device(), quad);
     headless::destroy_mesh_renderer(device(), host);
-    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_patch_buffer(pb);
     vulkan::destroy_renderer(r);
 }
 
@@ -265,9 +267,11 @@ TEST_F(Renderer, ManyPatchesAtLevel64AreSplitIntoSafeDraws) {
         }
         patches.push_back(make_bezier_patch(g));
     }
-    vulkan::Renderer* split = make_renderer();
+    vulkan::Renderer* split = make_renderer(0); // automatic: llvmpipe's rule (see AutomaticSplitOnLlvmpipe...)
     vulkan::Renderer* single = make_renderer(65 * 65); // exactly one patch per draw at level 64
-    EXPECT_EQ(vulkan::patches_per_draw(*split, 64.0f), 15u);
+    if (vulkan::split_rule(*split).driver_id == VK_DRIVER_ID_MESA_LLVMPIPE) {
+        EXPECT_EQ(vulkan::patches_per_draw(*split, 64.0f), 15u);
+    }
     EXPECT_EQ(vulkan::patches_per_draw(*single, 64.0f), 1u);
     vulkan::PatchBuffer* pb = make_patch_buffer(patches);
     headless::Target* t = headless::create_target(device(), kW, kH).value();
@@ -304,9 +308,108 @@ TEST_F(Renderer, ManyPatchesAtLevel64AreSplitIntoSafeDraws) {
         vulkan::destroy_renderer(unsplit);
     }
     headless::destroy_target(device(), t);
-    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_patch_buffer(pb);
     vulkan::destroy_renderer(split);
     vulkan::destroy_renderer(single);
+}
+
+// The driver a fake vkGetPhysicalDeviceProperties2 reports, for the
+// automatic split rule on a driver other than the one the tests run on.
+namespace {
+
+VkDriverId g_reported_driver = VK_DRIVER_ID_NVIDIA_PROPRIETARY;
+
+VKAPI_ATTR void VKAPI_CALL reporting_properties2(VkPhysicalDevice pd, VkPhysicalDeviceProperties2* props) {
+    vkGetPhysicalDeviceProperties2(pd, props);
+    for (auto* s = static_cast<VkBaseOutStructure*>(props->pNext); s; s = s->pNext) {
+        if (s->sType == VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES) {
+            reinterpret_cast<VkPhysicalDeviceDriverProperties*>(s)->driverID = g_reported_driver;
+        }
+    }
+}
+
+PFN_vkVoidFunction VKAPI_PTR reporting_get_instance_proc_addr(VkInstance instance, const char* name) {
+    if (std::string(name) == "vkGetPhysicalDeviceProperties2") return reinterpret_cast<PFN_vkVoidFunction>(reporting_properties2);
+    return vkGetInstanceProcAddr(instance, name);
+}
+
+// 30 small patches in a row, facing the camera.
+std::vector<Patch> row_of_patches() {
+    std::vector<Patch> patches;
+    for (int i = 0; i < 30; ++i) {
+        std::array<glm::vec3, 16> g;
+        for (int k = 0; k < 16; ++k) g[k] = glm::vec3(0.3f * float(i) - 4.5f + 0.09f * float(k % 4), 0.09f * float(k / 4), 0.0f);
+        patches.push_back(make_bezier_patch(g));
+    }
+    return patches;
+}
+
+} // namespace
+
+TEST_F(Renderer, AutomaticSplitOnLlvmpipeIs65535VerticesPerDraw) {
+    vulkan::Renderer* r = make_renderer(0);
+    ASSERT_NE(r, nullptr);
+    const vulkan::SplitRule rule = vulkan::split_rule(*r);
+    if (rule.driver_id != VK_DRIVER_ID_MESA_LLVMPIPE) {
+        vulkan::destroy_renderer(r);
+        GTEST_SKIP() << "not lavapipe: " << device().name;
+    }
+    EXPECT_TRUE(rule.automatic);
+    EXPECT_EQ(rule.max_vertices_per_draw, 65535u);
+    EXPECT_EQ(vulkan::patches_per_draw(*r, 64.0f), 15u); // 65535 / 65^2
+    vulkan::destroy_renderer(r);
+}
+
+TEST_F(Renderer, AutomaticSplitDoesNotSplitOnOtherDrivers) {
+    vulkan::RendererCreateInfo info;
+    info.context = device().context();
+    info.context.get_instance_proc_addr = reporting_get_instance_proc_addr;
+    info.features = device().features;
+    info.color_format = VK_FORMAT_R8G8B8A8_UNORM;
+    for (VkDriverId driver : {VK_DRIVER_ID_NVIDIA_PROPRIETARY, VK_DRIVER_ID_AMD_PROPRIETARY, VK_DRIVER_ID_MESA_RADV,
+                              VK_DRIVER_ID_INTEL_OPEN_SOURCE_MESA}) {
+        g_reported_driver = driver;
+        Result<vulkan::Renderer*> r = vulkan::create_renderer(info);
+        ASSERT_TRUE(r) << r.error().message;
+        const vulkan::SplitRule rule = vulkan::split_rule(*r.value());
+        EXPECT_EQ(rule.driver_id, driver);
+        EXPECT_TRUE(rule.automatic);
+        EXPECT_EQ(rule.max_vertices_per_draw, vulkan::kUnsplitDraws) << "driver " << driver;
+        EXPECT_EQ(vulkan::patches_per_draw(*r.value(), 64.0f), vulkan::kUnsplitDraws);
+        vulkan::destroy_renderer(r.value());
+    }
+}
+
+TEST_F(Renderer, AnExplicitMaxVerticesPerDrawOverridesTheDriversRule) {
+    // 30 patches at level 16 (289 vertices each, 8670 in all: safe on
+    // lavapipe unsplit): kUnsplitDraws draws them at once, 2890 vertices in
+    // threes (10 patches a draw), whatever the driver.
+    vulkan::Renderer* unsplit = make_renderer(vulkan::kUnsplitDraws);
+    vulkan::Renderer* tens = make_renderer(10 * 17 * 17);
+    ASSERT_TRUE(unsplit && tens);
+    EXPECT_FALSE(vulkan::split_rule(*unsplit).automatic);
+    EXPECT_EQ(vulkan::split_rule(*unsplit).max_vertices_per_draw, vulkan::kUnsplitDraws);
+    EXPECT_EQ(vulkan::split_rule(*tens).max_vertices_per_draw, 2890u);
+    vulkan::PatchBuffer* pb = make_patch_buffer(row_of_patches());
+    headless::Target* t = headless::create_target(device(), 64, 64).value();
+    vulkan::DrawSettings s;
+    s.view_proj = test::view_projection({0, 0, 8}, {0, 0, 0}, 45.0f, 1.0f);
+    s.width = s.height = 64;
+    s.tess_level = 16.0f;
+    std::vector<std::uint32_t> draw_calls;
+    for (vulkan::Renderer* r : {unsplit, tens}) {
+        ASSERT_TRUE(headless::render(device(), *t, glm::vec4(0), [&](VkCommandBuffer cmd) -> Status {
+            Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, 0, s);
+            if (!st) return st.error();
+            draw_calls.push_back(st.value().draw_calls);
+            return {};
+        }));
+    }
+    EXPECT_EQ(draw_calls, (std::vector<std::uint32_t>{1u, 3u}));
+    headless::destroy_target(device(), t);
+    vulkan::destroy_patch_buffer(pb);
+    vulkan::destroy_renderer(unsplit);
+    vulkan::destroy_renderer(tens);
 }
 
 TEST_F(Renderer, EachFrameInFlightKeepsItsOwnUpload) {
@@ -339,11 +442,12 @@ TEST_F(Renderer, EachFrameInFlightKeepsItsOwnUpload) {
     };
     EXPECT_EQ(draw_frame(0), 1u);
     EXPECT_EQ(draw_frame(1), 3u);
+    ASSERT_TRUE(vulkan::upload(*pb, 2, one)); // a frame draws only what was uploaded for it (patch_buffer.h)
     EXPECT_EQ(draw_frame(2), 1u) << "frame 2 reuses frame 0's region";
     EXPECT_FALSE(vulkan::upload(*pb, 0, std::vector<Patch>(9))) << "over capacity";
     headless::destroy_target(device(), t);
     vulkan::destroy_renderer(r);
-    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_patch_buffer(pb);
 }
 
 TEST_F(Renderer, BadSettingsAreErrorsNotCrashes) {
@@ -379,7 +483,7 @@ TEST_F(Renderer, BadSettingsAreErrorsNotCrashes) {
     EXPECT_FALSE(vulkan::create_patch_buffer(device().context(), {0, 2}));
     EXPECT_FALSE(vulkan::create_patch_buffer(device().context(), {4, 9}));
     headless::destroy_target(device(), t);
-    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_patch_buffer(pb);
     vulkan::destroy_renderer(r);
 }
 
@@ -503,7 +607,7 @@ TEST_F(Renderer, DrawsInsideAHostRenderPassLikeWithDynamicRendering) {
     EXPECT_GT(coverage(*t), 0.05);
     EXPECT_EQ(with_pass.rgba, with_dynamic.rgba) << "same picture inside the host's render pass";
 
-    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_patch_buffer(pb);
     vulkan::destroy_renderer(dynamic);
     vulkan::destroy_renderer(in_pass.value());
     vkDestroyFramebuffer(device().device, fb, nullptr);
@@ -541,8 +645,8 @@ TEST_F(Renderer, TwoRenderersAndBuffersLiveSideBySide) {
     EXPECT_GT(covered(0, kW / 2 - 10), 1000);
     EXPECT_GT(covered(kW / 2 + 10, kW), 1000);
     headless::destroy_target(device(), t);
-    vulkan::destroy_patch_buffer(device().context(), b1);
-    vulkan::destroy_patch_buffer(device().context(), b2);
+    vulkan::destroy_patch_buffer(b1);
+    vulkan::destroy_patch_buffer(b2);
     vulkan::destroy_renderer(r1);
     vulkan::destroy_renderer(r2);
 }
@@ -597,7 +701,7 @@ TEST_F(Renderer, UploadSkipsNonFinitePatchesAndReportsThem) {
     ASSERT_TRUE(vulkan::upload(*pb, 0, all_bad));
     EXPECT_EQ(vulkan::upload_stats(*pb).non_finite_patches, 3u);
     EXPECT_EQ(vulkan::upload_stats(*pb).first_non_finite_patch, 0u);
-    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_patch_buffer(pb);
 }
 
 TEST_F(Renderer, NonFinitePatchesDrawNothingAtFixedAndAdaptiveLevelsCageIncluded) {
@@ -660,8 +764,8 @@ TEST_F(Renderer, NonFinitePatchesDrawNothingAtFixedAndAdaptiveLevelsCageIncluded
     }
     headless::destroy_buffer(device(), cap.buffer);
     headless::destroy_target(device(), t);
-    vulkan::destroy_patch_buffer(device().context(), mixed);
-    vulkan::destroy_patch_buffer(device().context(), clean);
+    vulkan::destroy_patch_buffer(mixed);
+    vulkan::destroy_patch_buffer(clean);
     vulkan::destroy_renderer(r);
 }
 
@@ -692,7 +796,7 @@ TEST_F(Renderer, AnUploadOfOnlyNonFinitePatchesDrawsNothing) {
         EXPECT_EQ(coverage(*t), 0.0) << "level " << level << ": nothing of a non-finite patch, cage included, is drawn";
     }
     headless::destroy_target(device(), t);
-    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_patch_buffer(pb);
     vulkan::destroy_renderer(r);
 }
 
@@ -737,7 +841,7 @@ TEST_F(Renderer, AdaptiveLevelIsTheLargestWhereAnEdgeProjectsToNoFiniteLength) {
     std::printf("  u = 0 edge: %zu vertices (level %zu); u = 1 edge: %zu\n", on_u0.size(), on_u0.size() - 1, on_u1.size());
     headless::destroy_buffer(device(), cap.buffer);
     headless::destroy_target(device(), t);
-    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_patch_buffer(pb);
     vulkan::destroy_renderer(r);
 }
 
@@ -811,7 +915,7 @@ protected:
             }
             return {};
         }));
-        vulkan::destroy_patch_buffer(device().context(), pb);
+        vulkan::destroy_patch_buffer(pb);
     }
 };
 
@@ -888,7 +992,7 @@ TEST_F(PipelineState, ReverseZDrawsWhatForwardZDraws) {
             }
             return {};
         }));
-        for (vulkan::PatchBuffer* b : pb) vulkan::destroy_patch_buffer(device().context(), b);
+        for (vulkan::PatchBuffer* b : pb) vulkan::destroy_patch_buffer(b);
         pictures[std::size_t(reverse)] = headless::copy_pixels(*t);
         EXPECT_GT(pixel(*t, kW / 2, kH / 2).b, 200) << "reverse " << reverse << ": the first draw's near square stays";
         vulkan::destroy_renderer(r);
@@ -926,7 +1030,7 @@ TEST_F(PipelineState, DepthWriteOffLetsALaterFartherDrawCoverTheCloth) {
         return {};
     }));
     EXPECT_EQ(pixel(*t, kW / 2, kH / 2), glm::ivec3(0, 255, 0)) << "the far quad covers the cloth that wrote no depth";
-    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_patch_buffer(pb);
     headless::destroy_mesh(device(), far);
     headless::destroy_mesh_renderer(device(), host);
     vulkan::destroy_renderer(r);
@@ -954,7 +1058,7 @@ TEST_F(PipelineState, KeepsTheHostsViewportWhenAsked) {
     }));
     EXPECT_EQ(pixel(*t, kW / 4, kH / 2), glm::ivec3(255)) << "the left half is untouched";
     EXPECT_NE(pixel(*t, 3 * kW / 4, kH / 2), glm::ivec3(255)) << "the right half has the cloth";
-    vulkan::destroy_patch_buffer(device().context(), pb);
+    vulkan::destroy_patch_buffer(pb);
     vulkan::destroy_renderer(r);
     headless::destroy_target(device(), t);
 }
@@ -978,6 +1082,455 @@ TEST_F(PipelineState, DenseWireframeFadesIntoTheSurface) {
     }
     EXPECT_GT(dark[4], 200) << "coarse segments: solid lines";
     EXPECT_EQ(dark[64], 0) << "segments of about 1.3 pixels: no solid ink";
+    vulkan::destroy_renderer(r);
+    headless::destroy_target(device(), t);
+}
+
+
+// ---- Depth-only passes, model matrices and split screens (issue 12).
+
+// Two pictures differ in the fraction of pixels where a channel is off by
+// more than 16: the golden metric of test_golden.cpp.
+double differing_fraction(const headless::Image& a, const headless::Image& b) {
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i + 3 < a.rgba.size() && i + 3 < b.rgba.size(); i += 4) {
+        for (int c = 0; c < 4; ++c) {
+            if (std::abs(int(a.rgba[i + std::size_t(c)]) - int(b.rgba[i + std::size_t(c)])) > 16) {
+                ++differing;
+                break;
+            }
+        }
+    }
+    return double(differing) / double(a.rgba.size() / 4);
+}
+
+// A wavy patch tilted away from the camera, so that its depth varies.
+Patch tilted_wavy_patch() {
+    std::mt19937 rng(12);
+    Patch p = test::random_patch(rng, 0.0f, 0.3f);
+    for (glm::vec3& q : p.points) {
+        const glm::vec3 c = q - glm::vec3(1.5f, 1.5f, 0.0f);
+        q = glm::vec3(c.x, 0.8f * c.y - 0.6f * c.z, 0.6f * c.y + 0.8f * c.z);
+    }
+    return p;
+}
+
+// One record_draw into a cleared D32 depth image (stored, unlike the host
+// target's) and `colors` RGBA8 colour images (as many as the renderer was
+// made for); returns the depth image read back, row by row.
+std::vector<float> render_depth(headless::Device& d, const vulkan::Renderer& r, const vulkan::PatchBuffer& pb,
+                                const vulkan::DrawSettings& s, std::uint32_t colors) {
+    VkImage depth = VK_NULL_HANDLE;
+    VkDeviceMemory depth_memory = VK_NULL_HANDLE;
+    VkImageView depth_view = VK_NULL_HANDLE;
+    std::array<VkImage, 2> color{};
+    std::array<VkDeviceMemory, 2> color_memory{};
+    std::array<VkImageView, 2> color_view{};
+    EXPECT_TRUE(headless::create_image(d, kW, kH, VK_FORMAT_D32_SFLOAT,
+                                       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                                       VK_IMAGE_ASPECT_DEPTH_BIT, depth, depth_memory, depth_view));
+    for (std::uint32_t i = 0; i < colors; ++i) {
+        EXPECT_TRUE(headless::create_image(d, kW, kH, VK_FORMAT_R8G8B8A8_UNORM, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT,
+                                           VK_IMAGE_ASPECT_COLOR_BIT, color[i], color_memory[i], color_view[i]));
+    }
+    headless::Buffer readback = headless::create_buffer(d, VkDeviceSize(kW) * kH * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT).value();
+    Status drawn;
+    EXPECT_TRUE(headless::submit_and_wait(d, [&](VkCommandBuffer cmd) {
+        const VkPipelineStageFlags tests = VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+        headless::image_barrier(cmd, depth, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                                VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, 0, tests,
+                                VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+        std::array<VkRenderingAttachmentInfo, 2> ca{};
+        for (std::uint32_t i = 0; i < colors; ++i) {
+            headless::image_barrier(cmd, color[i], VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, 0,
+                                    VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT);
+            ca[i].sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
+            ca[i].imageView = color_view[i];
+            ca[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+            ca[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+            ca[i].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+        }
+        VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        da.imageView = depth_view;
+        da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+        da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        da.clearValue.depthStencil = {1.0f, 0};
+        VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+        ri.renderArea = {{0, 0}, {kW, kH}};
+        ri.layerCount = 1;
+        ri.colorAttachmentCount = colors;
+        ri.pColorAttachments = ca.data();
+        ri.pDepthAttachment = &da;
+        vkCmdBeginRendering(cmd, &ri);
+        Result<vulkan::DrawStats> st = vulkan::record_draw(r, cmd, pb, 0, s);
+        if (!st) drawn = st.error();
+        vkCmdEndRendering(cmd);
+        headless::image_barrier(cmd, depth, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, tests, VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                                VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
+        VkBufferImageCopy copy{};
+        copy.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+        copy.imageExtent = {kW, kH, 1};
+        vkCmdCopyImageToBuffer(cmd, depth, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.buffer, 1, &copy);
+    }));
+    EXPECT_TRUE(drawn) << drawn.error().message;
+    std::vector<float> values(std::size_t(kW) * kH);
+    std::memcpy(values.data(), readback.mapped, values.size() * sizeof(float));
+    headless::destroy_buffer(d, readback);
+    for (std::size_t i = 0; i < 3; ++i) {
+        const VkImageView v = i == 0 ? depth_view : color_view[i - 1];
+        const VkImage image = i == 0 ? depth : color[i - 1];
+        const VkDeviceMemory m = i == 0 ? depth_memory : color_memory[i - 1];
+        if (v) vkDestroyImageView(d.device, v, nullptr);
+        if (image) vkDestroyImage(d.device, image, nullptr);
+        if (m) vkFreeMemory(d.device, m, nullptr);
+    }
+    return values;
+}
+
+class DepthOnly : public PipelineState {
+protected:
+    // A shadow-map renderer: the host's rendering info with no colour attachment.
+    vulkan::Renderer* shadow_renderer() {
+        VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+        rendering.depthAttachmentFormat = VK_FORMAT_D32_SFLOAT;
+        vulkan::RendererCreateInfo info;
+        info.context = device().context();
+        info.features = device().features;
+        info.rendering = &rendering;
+        Result<vulkan::Renderer*> r = vulkan::create_renderer(info);
+        EXPECT_TRUE(r) << r.error().message;
+        return r ? r.value() : nullptr;
+    }
+    static vulkan::DrawSettings view() {
+        vulkan::DrawSettings s = front_view();
+        s.tess_level = 16.0f;
+        return s;
+    }
+};
+
+// A renderer with no colour attachment draws depth only (no fragment
+// shader), and its depth is the colour pass's from the same view.
+TEST_F(DepthOnly, ShadowMapHoldsTheColourPassDepth) {
+    const std::array<Patch, 1> p = {tilted_wavy_patch()};
+    vulkan::Renderer* colour = make_renderer();
+    vulkan::Renderer* shadow = shadow_renderer();
+    ASSERT_TRUE(colour && shadow);
+    vulkan::PatchBuffer* pb = make_patch_buffer(p);
+    const std::vector<float> shaded = render_depth(device(), *colour, *pb, view(), 1);
+    const std::vector<float> depth = render_depth(device(), *shadow, *pb, view(), 0);
+    std::size_t covered = 0;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < depth.size(); ++i) {
+        covered += shaded[i] < 1.0f ? 1 : 0;
+        worst = std::max(worst, double(std::abs(depth[i] - shaded[i])));
+    }
+    EXPECT_GT(covered, depth.size() / 10) << "the patch covers part of the map";
+    EXPECT_LE(worst, 1e-6);
+    vulkan::destroy_patch_buffer(pb);
+    vulkan::destroy_renderer(shadow);
+    vulkan::destroy_renderer(colour);
+}
+
+// DrawSettings' depth bias (dynamic state) pushes the shadow map's depth
+// back wherever the patch is drawn.
+TEST_F(DepthOnly, DepthBiasPushesTheShadowMapBack) {
+    const std::array<Patch, 1> p = {tilted_wavy_patch()};
+    vulkan::Renderer* shadow = shadow_renderer();
+    ASSERT_TRUE(shadow);
+    vulkan::PatchBuffer* pb = make_patch_buffer(p);
+    vulkan::DrawSettings biased = view();
+    biased.depth_bias_constant = 4.0f;
+    biased.depth_bias_slope = 2.0f;
+    const std::vector<float> plain = render_depth(device(), *shadow, *pb, view(), 0);
+    const std::vector<float> pushed = render_depth(device(), *shadow, *pb, biased, 0);
+    std::size_t covered = 0, behind = 0;
+    for (std::size_t i = 0; i < plain.size(); ++i) {
+        if (plain[i] >= 1.0f) continue;
+        ++covered;
+        behind += pushed[i] > plain[i] ? 1 : 0;
+    }
+    EXPECT_GT(covered, plain.size() / 10);
+    EXPECT_EQ(behind, covered) << "every covered texel is farther with the bias";
+    vulkan::destroy_patch_buffer(pb);
+    vulkan::destroy_renderer(shadow);
+}
+
+// Outlines, wireframe and cage need a colour attachment: asking a depth-only
+// renderer for them is an error, not a crash.
+TEST_F(DepthOnly, InkLinesOnADepthOnlyRendererAreAnError) {
+    const std::array<Patch, 1> p = {tilted_wavy_patch()};
+    vulkan::Renderer* shadow = shadow_renderer();
+    ASSERT_TRUE(shadow);
+    vulkan::PatchBuffer* pb = make_patch_buffer(p);
+    vulkan::DrawSettings s = view();
+    s.outline = true;
+    Status drawn;
+    ASSERT_TRUE(headless::submit_and_wait(device(), [&](VkCommandBuffer cmd) {
+        Result<vulkan::DrawStats> st = vulkan::record_draw(*shadow, cmd, *pb, 0, s);
+        if (!st) drawn = st.error();
+    }));
+    ASSERT_FALSE(drawn);
+    EXPECT_NE(drawn.error().message.find("depth-only"), std::string::npos) << drawn.error().message;
+    vulkan::destroy_patch_buffer(pb);
+    vulkan::destroy_renderer(shadow);
+}
+
+// Pipeline state and per-draw data a renderer cannot take are errors naming
+// the problem: nine colour attachments, no attachment at all, a ring of 0
+// frames, a singular model matrix.
+TEST_F(DepthOnly, BadPipelineStateAndModelAreErrorsNamingThem) {
+    std::array<VkFormat, 9> nine{};
+    nine.fill(VK_FORMAT_R8G8B8A8_UNORM);
+    VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+    rendering.colorAttachmentCount = 9;
+    rendering.pColorAttachmentFormats = nine.data();
+    vulkan::RendererCreateInfo info;
+    info.context = device().context();
+    info.features = device().features;
+    info.rendering = &rendering;
+    Result<vulkan::Renderer*> r = vulkan::create_renderer(info);
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("colorAttachmentCount 9"), std::string::npos) << r.error().message;
+    info.rendering = nullptr; // neither colour nor depth
+    r = vulkan::create_renderer(info);
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("nothing to draw into"), std::string::npos) << r.error().message;
+    info.color_format = VK_FORMAT_R8G8B8A8_UNORM;
+    info.frames_in_flight = 0;
+    r = vulkan::create_renderer(info);
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("frames_in_flight"), std::string::npos) << r.error().message;
+
+    vulkan::Renderer* shadow = shadow_renderer();
+    ASSERT_TRUE(shadow);
+    const std::array<Patch, 1> p = {tilted_wavy_patch()};
+    vulkan::PatchBuffer* pb = make_patch_buffer(p);
+    vulkan::DrawSettings s = view();
+    s.model = glm::scale(glm::mat4(1.0f), glm::vec3(1.0f, 0.0f, 1.0f)); // flattened: no inverse
+    Status drawn;
+    ASSERT_TRUE(headless::submit_and_wait(device(), [&](VkCommandBuffer cmd) {
+        Result<vulkan::DrawStats> st = vulkan::record_draw(*shadow, cmd, *pb, 0, s);
+        if (!st) drawn = st.error();
+    }));
+    ASSERT_FALSE(drawn);
+    EXPECT_NE(drawn.error().message.find("not invertible"), std::string::npos) << drawn.error().message;
+    vulkan::destroy_patch_buffer(pb);
+    vulkan::destroy_renderer(shadow);
+}
+
+// A garment drawn with a model matrix (rotation, non-uniform scale,
+// translation) is the picture of its control points moved by that matrix:
+// positions, and the light and rim through the normals' inverse transpose.
+TEST_F(PipelineState, ModelMatrixDrawsWhatPreTransformedControlPointsDraw) {
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    vulkan::Renderer* r = renderer_for(*t);
+    const glm::mat4 model = glm::translate(glm::mat4(1.0f), glm::vec3(0.4f, -0.3f, 0.5f)) *
+                            glm::rotate(glm::mat4(1.0f), 0.7f, glm::normalize(glm::vec3(1.0f, 2.0f, 0.5f))) *
+                            glm::scale(glm::mat4(1.0f), glm::vec3(1.3f, 0.7f, 1.1f));
+    const std::array<Patch, 1> local = {tilted_wavy_patch()};
+    std::array<Patch, 1> moved = local;
+    for (glm::vec3& q : moved[0].points) q = glm::vec3(model * glm::vec4(q, 1.0f));
+    vulkan::DrawSettings s = front_view();
+    s.tess_level = 16.0f;
+    s.outline = true;
+    s.light_direction = {0.9f, 0.3f, 0.35f}; // grazing: both cel tones
+    std::array<headless::Image, 3> pictures; // model applied, pre-transformed, untransformed
+    for (int i = 0; i < 3; ++i) {
+        vulkan::DrawSettings d = s;
+        if (i == 0) d.model = model;
+        draw(*t, *r, i == 1 ? std::span<const Patch>(moved) : std::span<const Patch>(local),
+             std::span<const vulkan::DrawSettings>(&d, 1));
+        pictures[std::size_t(i)] = headless::copy_pixels(*t);
+    }
+    EXPECT_LE(differing_fraction(pictures[0], pictures[1]), 0.005);
+    EXPECT_GT(differing_fraction(pictures[0], pictures[2]), 0.05) << "the model matrix moves the garment";
+    vulkan::destroy_renderer(r);
+    headless::destroy_target(device(), t);
+}
+
+// Split screen: each draw's DrawSettings::viewport confines it to its half.
+TEST_F(PipelineState, TwoViewportsDrawIntoTheirOwnHalves) {
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    vulkan::Renderer* r = renderer_for(*t);
+    const std::array<Patch, 1> p = {flat_square(0.0f, 3.0f)};
+    std::array<vulkan::DrawSettings, 2> s = {front_view(), front_view()};
+    for (std::size_t i = 0; i < 2; ++i) {
+        s[i].view_proj = test::view_projection({0, 0, 8}, {0, 0, 0}, 45.0f, 0.5f);
+        s[i].width = kW / 2;
+        s[i].viewport = {float(i * kW / 2), 0.0f, float(kW / 2), float(kH), 0.0f, 1.0f};
+    }
+    s[0].base_color = {0.9f, 0.2f, 0.2f}; // left: red
+    s[1].base_color = {0.2f, 0.2f, 0.9f}; // right: blue
+    draw(*t, *r, p, s);
+    auto red = [](glm::ivec3 c) { return c.r > 200 && c.b < 80; };
+    auto blue = [](glm::ivec3 c) { return c.b > 200 && c.r < 80; };
+    std::array<std::size_t, 2> own{}, other{}; // per half: pixels of its own draw's colour, of the other's
+    for (std::uint32_t y = 0; y < kH; ++y) {
+        for (std::uint32_t x = 0; x < kW; ++x) {
+            const glm::ivec3 c = pixel(*t, x, y);
+            const std::size_t half = x < kW / 2 ? 0 : 1;
+            own[half] += (half == 0 ? red(c) : blue(c)) ? 1 : 0;
+            other[half] += (half == 0 ? blue(c) : red(c)) ? 1 : 0;
+        }
+    }
+    EXPECT_GT(own[0], std::size_t(kW * kH / 4)) << "the left view's garment";
+    EXPECT_GT(own[1], std::size_t(kW * kH / 4)) << "the right view's garment";
+    EXPECT_EQ(other[0], 0u);
+    EXPECT_EQ(other[1], 0u);
+    vulkan::destroy_renderer(r);
+    headless::destroy_target(device(), t);
+}
+
+
+// The host's whole VkPipelineRenderingCreateInfo: two colour attachments
+// (one default blend state for both, valid without independentBlend) and
+// its depth format; the depth drawn is the one-attachment renderer's.
+TEST_F(DepthOnly, TwoColourAttachmentsFromTheHostsRenderingInfo) {
+    const std::array<VkFormat, 2> formats = {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R8G8B8A8_UNORM};
+    VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+    rendering.colorAttachmentCount = 2;
+    rendering.pColorAttachmentFormats = formats.data();
+    rendering.depthAttachmentFormat = VK_FORMAT_D32_SFLOAT;
+    vulkan::RendererCreateInfo info;
+    info.context = device().context();
+    info.features = device().features;
+    info.rendering = &rendering;
+    Result<vulkan::Renderer*> two = vulkan::create_renderer(info);
+    ASSERT_TRUE(two) << two.error().message;
+    vulkan::Renderer* one = make_renderer();
+    const std::array<Patch, 1> p = {tilted_wavy_patch()};
+    vulkan::PatchBuffer* pb = make_patch_buffer(p);
+    const std::vector<float> with_two = render_depth(device(), *two.value(), *pb, view(), 2);
+    const std::vector<float> with_one = render_depth(device(), *one, *pb, view(), 1);
+    std::size_t covered = 0;
+    for (float z : with_two) covered += z < 1.0f ? 1 : 0;
+    EXPECT_GT(covered, with_two.size() / 10);
+    EXPECT_EQ(with_two, with_one);
+    vulkan::destroy_patch_buffer(pb);
+    vulkan::destroy_renderer(one);
+    vulkan::destroy_renderer(two.value());
+}
+
+// Draws of one frame get their own per-draw slots: one garment drawn twice
+// with two model matrices appears twice, once on each side.
+TEST_F(PipelineState, TwoDrawsOfOneFrameKeepTheirOwnModelMatrices) {
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    vulkan::Renderer* r = renderer_for(*t);
+    const std::array<Patch, 1> p = {flat_square(0.0f, 0.8f)};
+    std::array<vulkan::DrawSettings, 2> s = {front_view(), front_view()};
+    s[0].model = glm::translate(glm::mat4(1.0f), glm::vec3(-1.5f, 0.0f, 0.0f));
+    s[1].model = glm::translate(glm::mat4(1.0f), glm::vec3(1.5f, 0.0f, 0.0f));
+    draw(*t, *r, p, s);
+    const auto at = [&](float x) { // the pixel of world point (x, 0, 0)
+        const glm::vec4 c = s[0].view_proj * glm::vec4(x, 0.0f, 0.0f, 1.0f);
+        return pixel(*t, std::uint32_t((c.x / c.w * 0.5f + 0.5f) * float(kW)), kH / 2);
+    };
+    EXPECT_NE(at(-1.5f), glm::ivec3(255)) << "the first draw, moved left";
+    EXPECT_NE(at(1.5f), glm::ivec3(255)) << "the second draw, moved right";
+    EXPECT_EQ(at(0.0f), glm::ivec3(255)) << "nothing at the untransformed place";
+    vulkan::destroy_renderer(r);
+    headless::destroy_target(device(), t);
+}
+
+// The per-draw ring never hands one slot to two draws of a frame: the draw
+// past max_draws_per_frame is an error naming the limit and the frame, and
+// the next frame starts its count over.
+TEST_F(PipelineState, ADrawPastMaxDrawsPerFrameIsAnErrorNamingIt) {
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    vulkan::RendererCreateInfo info;
+    info.context = device().context();
+    info.features = device().features;
+    info.color_format = t->color_format;
+    info.depth_format = t->depth_format;
+    info.max_draws_per_frame = 2;
+    Result<vulkan::Renderer*> made = vulkan::create_renderer(info);
+    ASSERT_TRUE(made) << made.error().message;
+    vulkan::Renderer* r = made.value();
+    const std::array<Patch, 1> p = {flat_square(0.0f, 0.8f)};
+    vulkan::PatchBuffer* pb = make_patch_buffer(p); // uploaded for frames 0 and 1
+    ASSERT_TRUE(vulkan::upload(*pb, 1, p));
+    const vulkan::DrawSettings s = front_view();
+    std::vector<bool> drawn;
+    std::string third_error;
+    ASSERT_TRUE(headless::render(device(), *t, glm::vec4(1.0f), [&](VkCommandBuffer cmd) -> Status {
+        for (std::uint64_t frame : {0u, 0u, 0u, 1u}) {
+            Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb, frame, s);
+            drawn.push_back(bool(st));
+            if (!st && third_error.empty()) third_error = st.error().message;
+        }
+        return {};
+    }));
+    EXPECT_EQ(drawn, (std::vector<bool>{true, true, false, true}));
+    EXPECT_NE(third_error.find("max_draws_per_frame (2)"), std::string::npos) << third_error;
+    EXPECT_NE(third_error.find("frame 0"), std::string::npos) << third_error;
+    vulkan::destroy_patch_buffer(pb);
+    vulkan::destroy_renderer(r);
+    headless::destroy_target(device(), t);
+}
+
+
+// Motion vectors (gregfold/gpu/interface.glsl's previous positions), read
+// through a host material that writes them as colour (tests/glsl/motion.frag).
+class MotionVectors : public PipelineState {
+protected:
+    vulkan::Renderer* motion_renderer(const headless::Target& t) {
+        vulkan::RendererCreateInfo info;
+        info.context = device().context();
+        info.features = device().features;
+        info.color_format = t.color_format;
+        info.depth_format = t.depth_format;
+        info.fragment_spirv = gf_spv_test_motion_frag;
+        info.fragment_spirv_bytes = sizeof(gf_spv_test_motion_frag);
+        Result<vulkan::Renderer*> r = vulkan::create_renderer(info);
+        EXPECT_TRUE(r) << r.error().message;
+        return r ? r.value() : nullptr;
+    }
+    // The colour motion.frag writes for a move of `moved` (world) in the z = 0 plane.
+    static glm::ivec3 expected_colour(const vulkan::DrawSettings& s, const glm::vec3& moved) {
+        const glm::vec4 d = s.view_proj * glm::vec4(moved, 0.0f), o = s.view_proj * glm::vec4(0, 0, 0, 1);
+        const glm::vec3 c(0.5f + moved.x, 0.5f + moved.y, 0.5f + 0.5f * d.x / o.w);
+        return glm::ivec3(glm::round(c * 255.0f));
+    }
+};
+
+TEST_F(MotionVectors, MoveFromThePreviousModelMatrix) {
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    vulkan::Renderer* r = motion_renderer(*t);
+    ASSERT_TRUE(r);
+    const std::array<Patch, 1> p = {flat_square(0.0f)};
+    vulkan::DrawSettings s = front_view();
+    s.has_previous = true;
+    s.previous_model = glm::translate(glm::mat4(1.0f), glm::vec3(0.25f, 0.0f, 0.0f)); // it was 0.25 to the right
+    s.previous_view_proj = s.view_proj;
+    draw(*t, *r, p, std::span<const vulkan::DrawSettings>(&s, 1));
+    const glm::ivec3 got = pixel(*t, kW / 2, kH / 2), want = expected_colour(s, {-0.25f, 0.0f, 0.0f});
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 2) << "channel " << c;
+    vulkan::destroy_renderer(r);
+    headless::destroy_target(device(), t);
+}
+
+TEST_F(MotionVectors, MoveFromThePreviousFramesControlPoints) {
+    headless::Target* t = headless::create_target(device(), kW, kH).value();
+    vulkan::Renderer* r = motion_renderer(*t);
+    ASSERT_TRUE(r);
+    std::array<Patch, 1> before = {flat_square(0.0f)};
+    for (glm::vec3& q : before[0].points) q.y -= 0.25f; // frame 0: 0.25 lower
+    const std::array<Patch, 1> now = {flat_square(0.0f)};
+    Result<vulkan::PatchBuffer*> pb = vulkan::create_patch_buffer(device().context(), {1, 2});
+    ASSERT_TRUE(pb) << pb.error().message;
+    ASSERT_TRUE(vulkan::upload(*pb.value(), 0, before));
+    ASSERT_TRUE(vulkan::upload(*pb.value(), 1, now));
+    const vulkan::DrawSettings s = front_view();
+    ASSERT_TRUE(headless::render(device(), *t, glm::vec4(1.0f), [&](VkCommandBuffer cmd) -> Status {
+        Result<vulkan::DrawStats> st = vulkan::record_draw(*r, cmd, *pb.value(), 1, s);
+        return st ? Status{} : Status{st.error()};
+    }));
+    const glm::ivec3 got = pixel(*t, kW / 2, kH / 2), want = expected_colour(s, {0.0f, 0.25f, 0.0f});
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 2) << "channel " << c;
+    vulkan::destroy_patch_buffer(pb.value());
     vulkan::destroy_renderer(r);
     headless::destroy_target(device(), t);
 }

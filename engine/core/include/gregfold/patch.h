@@ -36,11 +36,20 @@ constexpr int point_index(int i, int j, int k = 0) {
     return 16 + (i - 1) + 2 * (j - 1);
 }
 
-struct Patch {
-    std::array<glm::vec3, kPatchPoints> points{}; // canonical order, see above
+// A control point as uploaded: three tightly packed floats. In a normal
+// build this is glm::vec3 itself (GLM's default qualifier is packed_highp);
+// a host built with GLM_FORCE_DEFAULT_ALIGNED_GENTYPES, whose glm::vec3 is
+// 16 bytes, still gets 12-byte points, so Patch keeps the library's layout
+// (and converts to and from its glm::vec3 implicitly; GLM's arithmetic
+// operators take one qualifier, so such a host converts before mixing them:
+// `p.at(i, j) = glm::vec3(p.at(i, j)) + offset`).
+using PackedVec3 = glm::vec<3, float, glm::packed_highp>;
 
-    glm::vec3& at(int i, int j, int k = 0) { return points[point_index(i, j, k)]; }
-    const glm::vec3& at(int i, int j, int k = 0) const { return points[point_index(i, j, k)]; }
+struct Patch {
+    std::array<PackedVec3, kPatchPoints> points{}; // canonical order, see above
+
+    PackedVec3& at(int i, int j, int k = 0) { return points[point_index(i, j, k)]; }
+    const PackedVec3& at(int i, int j, int k = 0) const { return points[point_index(i, j, k)]; }
 };
 static_assert(sizeof(Patch) == kPatchPoints * 3 * sizeof(float), "Patch must pack as 20 vec3 for upload");
 

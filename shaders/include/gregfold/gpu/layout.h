@@ -1,5 +1,5 @@
 // The interface between gregfold::vulkan's C++ and its shaders: the push
-// constants, the shading modes and how misc.z packs them with the ink-line
+// constants, the per-draw data (model matrices), the shading modes and how misc.z packs them with the ink-line
 // width, and the record the capturing TES appends. Written once in the common
 // subset of C++ and GLSL, like gregory_basis.h: C++ includes it as is (types
 // from GLM, in namespace gregfold::gpu); a shader defines GF_GLSL before
@@ -87,6 +87,38 @@ GF_LAYOUT_CONST uint GF_SHADE_INKED = 1u << 25u;
 GF_LAYOUT_FN uint gf_pack_shading(uint mode, uint outline_sixteenths) { return mode | (outline_sixteenths << 8u); }
 GF_LAYOUT_FN uint gf_shading_mode(uint packed) { return packed & 255u; }
 GF_LAYOUT_FN float gf_outline_pixels(uint packed) { return float((packed >> 8u) & 255u) / 16.0f; }
+
+// ---- The per-draw data (set GF_DRAW_SET, binding GF_DRAW_BINDING): what
+// does not fit in the push constants, one 256-byte slot per draw in the
+// renderer's ring, bound as a dynamic uniform buffer (std140; every member
+// is a mat4, so std140 and C++ agree without padding).
+#define GF_DRAW_SET 0
+#define GF_DRAW_BINDING 1
+#define GF_DRAW_MODEL 0               // local -> world (the patches' control points are local)
+#define GF_DRAW_NORMAL_MATRIX 64      // inverse transpose of the model's upper 3x3, in a mat4
+#define GF_DRAW_PREVIOUS_MODEL 128    // the previous frame's model matrix (motion vectors)
+#define GF_DRAW_PREVIOUS_VIEW_PROJ 192 // the previous frame's world -> clip
+#define GF_DRAW_SIZE 256
+
+#ifndef GF_GLSL
+struct DrawData {
+#else
+layout(std140, set = GF_DRAW_SET, binding = GF_DRAW_BINDING) uniform DrawData {
+#endif
+    GF_MEMBER(mat4, model, GF_DRAW_MODEL)
+    GF_MEMBER(mat4, normal_matrix, GF_DRAW_NORMAL_MATRIX)
+    GF_MEMBER(mat4, previous_model, GF_DRAW_PREVIOUS_MODEL)
+    GF_MEMBER(mat4, previous_view_proj, GF_DRAW_PREVIOUS_VIEW_PROJ)
+#ifndef GF_GLSL
+};
+static_assert(sizeof(DrawData) == GF_DRAW_SIZE);
+static_assert(offsetof(DrawData, model) == GF_DRAW_MODEL);
+static_assert(offsetof(DrawData, normal_matrix) == GF_DRAW_NORMAL_MATRIX);
+static_assert(offsetof(DrawData, previous_model) == GF_DRAW_PREVIOUS_MODEL);
+static_assert(offsetof(DrawData, previous_view_proj) == GF_DRAW_PREVIOUS_VIEW_PROJ);
+#else
+} draw;
+#endif
 
 // ---- The capture buffer (set GF_CAPTURE_SET, binding GF_CAPTURE_BINDING):
 // a 16-byte header (count, capacity, two pad words), then one record per
