@@ -215,6 +215,19 @@ if(TARGET shoulder)
     COMMAND ${CMAKE_COMMAND} -E env ${vulkan_env} ${CMAKE_COMMAND} -DSHOULDER=$<TARGET_FILE:shoulder>
             -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/shoulder_placement
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_shoulder_garment.cmake)
+  # Every glTF fixture worn over the raise: G1, area, penetration and
+  # placement under stated bounds, and the painted sleeves fold by their
+  # file's driver (fold_sleeve.gltf's 8 mm overhangs only on the limit build's
+  # patches, half as long as the vertex build's).
+  set(limit_build OFF)
+  if(GREGFOLD_WITH_OPENSUBDIV AND GREGFOLD_OSD_INCLUDE_DIR AND GREGFOLD_OSD_CPU_LIBRARY)
+    set(limit_build ON)
+  endif()
+  add_test(NAME Samples.ShoulderWearsEveryFixtureFoldingWhereMarked
+    COMMAND ${CMAKE_COMMAND} -E env ${vulkan_env} ${CMAKE_COMMAND} -DSHOULDER=$<TARGET_FILE:shoulder>
+            -DDATA_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data -DOUT=${CMAKE_CURRENT_BINARY_DIR}/shoulder_fixtures
+            -DLIMIT_BUILD=${limit_build} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_shoulder_fixtures.cmake)
+  set_tests_properties(Samples.ShoulderWearsEveryFixtureFoldingWhereMarked PROPERTIES TIMEOUT 900)
   add_test(NAME Samples.ShoulderJointMapNamingNoJointIsAnError
     COMMAND ${CMAKE_COMMAND} -E env ${vulkan_env} $<TARGET_FILE:shoulder> --frames 2 --size 160x100
             --garment ${PROJECT_SOURCE_DIR}/samples/shoulder/sleeve.gltf --joint-map clavicle=upper_arm

@@ -37,6 +37,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -54,6 +55,7 @@
 #include <gregfold/sleeve.h>
 #include <gregfold/vulkan/renderer.h>
 
+#include "bitmap_font.h"
 #include "device.h"
 #include "frame_writer.h"
 #include "image_io.h"
@@ -126,7 +128,7 @@ struct Gpu {
     headless::Mesh hair;   // hair and eyes, on the torso joint: made once
     headless::Buffer strokes; // the fold lip's ink and shadow triangles, rewritten for each picture
     std::vector<headless::StrokeVertex> stroke_vertices;
-    const Garment* garment = nullptr; // the built-in sleeve (its seam is inked); null for an imported garment
+    const Garment* garment = nullptr; // the garment whose first seam's lip is inked; null for one without a seam
     std::uint64_t frame_index = 0; // one a picture: the cages' frame slot
     headless::Image picture;       // the motion's frames, read back into one image (no allocation a frame)
     float level = 0.0f;            // tessellation level; 0: adaptive, kPixelsPerSegment on screen
@@ -246,7 +248,7 @@ void destroy_gpu(Gpu& g) {
     headless::destroy_mesh(d, g.bodice);
     headless::destroy_mesh(d, g.hair);
     headless::destroy_buffer(d, g.strokes);
-    vulkan::destroy_patch_buffer(d.context(), g.cages);
+    vulkan::destroy_patch_buffer(g.cages);
     destroy_pass(d, g.aliased);
     destroy_pass(d, g.antialiased);
     headless::destroy_device(g.device);
@@ -418,7 +420,13 @@ struct WornGarment {
     std::vector<Capsule> proxy;      // body_proxy(), for the figures of either garment
     std::vector<PosedCapsule> posed; // this frame's
     SurfaceSampler sampler;          // level 16: 17 x 17 samples a patch
-    FoldMeasure fold_measure;        // the built-in sleeve's: overhang and layered share (docs/fold.md#the-fold-on-a-body)
+    FoldMeasure fold_measure;        // the worn garment's overhang and layered share (docs/fold.md#the-fold-on-a-body)
+
+    // The fold's figures where the garment has a seam (on 1,600 patches the
+    // layered share costs a loaded lavapipe machine seconds a frame).
+    bool measure_fold = false;
+
+    const Garment& worn() const { return use_import ? imported.garment : sleeve; }
 
     PatchNetwork& network() { return use_import ? imported.garment.network : sleeve.network; }
 };
@@ -447,11 +455,11 @@ Status set_up_garment(const Options& opt, WornGarment& g) {
     Result<SurfaceSampler> sampler = make_surface_sampler(g.network().patches.size(), 17);
     if (!sampler) return sampler.error();
     g.sampler = std::move(sampler.value());
-    if (!g.use_import) {
-        Result<FoldMeasure> fold = make_fold_measure(g.sleeve, 17);
-        if (!fold) return fold.error();
-        g.fold_measure = std::move(fold.value());
-    }
+    Result<FoldMeasure> fold = make_fold_measure(g.worn(), 17);
+    if (!fold && !g.use_import) return fold.error();
+    // An imported garment whose seam the measure cannot follow still runs.
+    if (!fold) std::printf("shoulder: no fold figures: %s\n", fold.error().message.c_str());
+    else g.fold_measure = std::move(fold.value()), g.measure_fold = !g.worn().seams.empty();
     return {};
 }
 
@@ -462,9 +470,9 @@ struct Step {
     double point_clearance = 0.0;   // nearest control point to the proxy
     double surface_clearance = 0.0; // nearest tessellated sample (17 x 17 a patch)
     double penetration = 0.0;       // deepest sample inside, % of that capsule's radius
-    // The built-in sleeve's fold on the tessellated surface (NaN for an
-    // imported garment): the largest overhang (docs/fold.md#overhang) and the
-    // layered share (docs/fold.md#layered-share).
+    // The fold on the tessellated surface: the largest overhang
+    // (docs/fold.md#overhang; 0 without a seam) and the layered share
+    // (docs/fold.md#layered-share).
     double overhang = std::numeric_limits<double>::quiet_NaN();
     double layered_share = std::numeric_limits<double>::quiet_NaN();
 };
@@ -524,7 +532,8 @@ struct Motion {
     double worst_g1 = 0.0, worst_drift = 0.0;
     double nearest_point = std::numeric_limits<double>::infinity(), nearest_surface = nearest_point;
     double worst_penetration = 0.0;
-    double max_overhang = 0.0, overhang_raise = 0.0, max_layered_share = 0.0; // the built-in sleeve's
+    double max_overhang = 0.0, overhang_raise = 0.0, max_layered_share = 0.0;
+    double top_raise = -1.0, top_overhang = 0.0, top_layered_share = 0.0; // at the motion's highest raise
     double farthest_from_arm = 0.0; // an imported garment's: its box centre's largest distance from the upper arm's axis
     // render: upload, draw, read back; loop: the whole frame; figures: the
     // part of the loop that measured the printed figures
@@ -552,16 +561,16 @@ Status play_frame(Gpu& gpu, WornGarment& g, const Options& opt, int f, Motion& m
     Result<double> g1 = max_g1_error_degrees(net);
     if (!g1) return g1.error();
     const double drift = 100.0 * (total_area(net) - g.rest_area) / g.rest_area;
-    if (!g.use_import) {
-        Result<FoldFigures> fold = measure_fold(g.fold_measure, g.sleeve);
+    if (g.measure_fold) {
+        Result<FoldFigures> fold = measure_fold(g.fold_measure, g.worn());
         if (!fold) return fold.error();
         st.overhang = fold.value().max_overhang;
         st.layered_share = fold.value().layers.share;
         if (st.overhang > m.max_overhang) m.max_overhang = st.overhang, m.overhang_raise = raise;
         m.max_layered_share = std::max(m.max_layered_share, st.layered_share);
-    } else {
-        m.farthest_from_arm = std::max(m.farthest_from_arm, measure_on_arm(net, raise).centre_to_axis);
+        if (raise > m.top_raise) m.top_raise = raise, m.top_overhang = st.overhang, m.top_layered_share = st.layered_share;
     }
+    if (g.use_import) m.farthest_from_arm = std::max(m.farthest_from_arm, measure_on_arm(net, raise).centre_to_axis);
     // What the frame spent measuring the figures printed (penetration, G1,
     // area, the fold's): a host running the garment would not pay it.
     const double figures_ms =
@@ -695,6 +704,56 @@ Status write_closeup_sheet(Gpu& gpu, WornGarment& g, const Options& opt) {
     return headless::write_png(opt.out / "closeup_sheet.png", contact_sheet(tiles, 2));
 }
 
+// `text` written into `img` with its top left at pixel (x, y), each font
+// pixel `scale` pixels square, in the ink's colour (bitmap_font.h).
+void stamp_text(headless::Image& img, std::string_view text, int x, int y, int scale) {
+    const glm::u8vec3 ink(glm::clamp(kInk * 255.0f, 0.0f, 255.0f));
+    for (std::size_t c = 0; c < text.size(); ++c) {
+        const char* rows = glyph_rows(text[c]);
+        if (!rows) rows = glyph_rows('?');
+        for (int r = 0; r < kGlyphRows * scale; ++r) {
+            for (int k = 0; k < kGlyphColumns * scale; ++k) {
+                const int px = x + (int(c) * kGlyphAdvance) * scale + k, py = y + r;
+                if (rows[(r / scale) * kGlyphColumns + k / scale] != '#' || px < 0 || py < 0 || px >= int(img.width) ||
+                    py >= int(img.height)) {
+                    continue;
+                }
+                std::uint8_t* p = &img.rgba[(std::size_t(py) * img.width + std::size_t(px)) * 4];
+                p[0] = ink.r, p[1] = ink.g, p[2] = ink.b;
+            }
+        }
+    }
+}
+
+// --strip: the garment at 0, 90 and 180 degrees side by side, each tile
+// framed on the raised arm (shoulder to hand) and the garment's control
+// points at that raise, three-quarter from the front, and labelled with the
+// file's name and the raise: a row of the README's sheet of imported
+// garments (samples/shoulder/imported_garments.py stacks the rows).
+Status write_strip(Gpu& gpu, WornGarment& g, const Options& opt) {
+    std::vector<headless::Image> tiles;
+    const std::string name = opt.garment.empty() ? std::string("built-in sleeve") : opt.garment.stem().string();
+    for (double raise : {0.0, 90.0, 180.0}) {
+        double us = 0.0;
+        Result<Step> u = step_garment(g, raise, us);
+        if (!u) return u.error();
+        std::vector<Bound> bounds;
+        add_figure_bounds(raise, true, bounds);
+        for (const Patch& p : g.network().patches) {
+            for (const glm::vec3& q : p.points) bounds.push_back({q, 0.05f});
+        }
+        const View view = framed_view(bounds, kThreeQuarterAzimuth, kThreeQuarterElevation, kLens,
+                                      float(opt.width) / float(opt.height), 0.06f);
+        headless::Image img;
+        Result<double> ms = render_picture(gpu, g.network(), raise, view, img);
+        if (!ms) return ms.error();
+        const int scale = opt.height >= 300 ? 2 : 1;
+        stamp_text(img, name + "  " + std::to_string(int(raise)) + " DEG", 4 * scale, 4 * scale, scale);
+        tiles.push_back(std::move(img));
+    }
+    return headless::write_png(opt.strip, contact_sheet(tiles, 3));
+}
+
 // The seed's two-patch seam without (left) and with (right) the
 // correction, cel-shaded (top) and as normals (bottom), at t = 2.
 Status write_seam_comparison(Gpu& gpu, const TwoPatchFold& rest, const Options& opt) {
@@ -731,6 +790,14 @@ Status print_summary(const Motion& m, const TwoPatchFold& rest, const Options& o
                 m.nearest_point, m.nearest_surface, m.worst_penetration);
     if (!opt.garment.empty()) {
         std::printf("over the motion: the garment's centre at most %.3f from the upper arm's axis\n", m.farthest_from_arm);
+        if (m.top_raise >= 0.0) {
+            std::printf("over the motion: largest overhang %.4f at %.0f deg, largest layered share %.4f; at the highest "
+                        "raise (%.1f deg) overhang %.4f, layered share %.4f\n",
+                        m.max_overhang, m.overhang_raise, m.max_layered_share, m.top_raise, m.top_overhang,
+                        m.top_layered_share);
+        } else {
+            std::printf("over the motion: no fold figures (no fold seam, or one the fold measure cannot follow)\n");
+        }
     } else {
         const double radius = sleeve_desc().radius;
         std::printf("over the motion: largest overhang %.3f (%.0f%% of the sleeve's radius) at %.0f deg, largest "
@@ -766,7 +833,7 @@ Status run_headless(Gpu& gpu, const Options& opt) {
     WornGarment garment;
     HOST_TRY(set_up_garment(opt, garment));
     HOST_TRY(create_gpu(gpu, opt, std::uint32_t(garment.network().patches.size())));
-    gpu.garment = garment.use_import ? nullptr : &garment.sleeve;
+    gpu.garment = garment.worn().seams.empty() ? nullptr : &garment.worn(); // its first seam's lip is inked
     // Lavapipe compiles a pipeline's code at its first draw: one untimed
     // picture with each target's pipelines, as an engine warms its pipelines
     // at load, so neither set's compile lands in the motion's frame times.
@@ -778,6 +845,7 @@ Status run_headless(Gpu& gpu, const Options& opt) {
     if (!motion) return motion.error();
     HOST_TRY(write_contact_sheet(gpu, garment, opt));
     HOST_TRY(write_closeup_sheet(gpu, garment, opt));
+    if (!opt.strip.empty()) HOST_TRY(write_strip(gpu, garment, opt));
     HOST_TRY(write_seam_comparison(gpu, rest, opt));
     return print_summary(motion.value(), rest, opt);
 }

@@ -60,7 +60,8 @@ Status set_fit(Options& o, const char* value) {
 Status set_option(Options& o, const std::string& name, const char* value) {
     const bool known = name == "--keys" || name == "--exit-after" || name == "--out" || name == "--garment" ||
                        name == "--dump-patches" || name == "--frames" || name == "--size" || name == "--write-every" ||
-                       name == "--level" || name == "--screenshot" || name == "--joint-map" || name == "--fit";
+                       name == "--level" || name == "--screenshot" || name == "--joint-map" || name == "--fit" ||
+                       name == "--surface" || name == "--strip";
     if (!known) return usage_error("unknown option " + name);
     if (!value) return usage_error(name + " needs a value");
     if (name == "--keys") o.keys = value;
@@ -70,6 +71,13 @@ Status set_option(Options& o, const std::string& name, const char* value) {
     else if (name == "--screenshot") o.screenshot = value;
     else if (name == "--joint-map") return set_joint_map(o, value);
     else if (name == "--fit") return set_fit(o, value);
+    else if (name == "--strip") o.strip = value;
+    else if (name == "--surface") {
+        const std::string v = value;
+        if (v == "interpolate") o.surface = SurfaceBuild::interpolate;
+        else if (v == "limit") o.surface = SurfaceBuild::limit;
+        else return usage_error("--surface needs interpolate or limit, not '" + v + "'");
+    }
     else if (name == "--exit-after") {
         if ((o.exit_after = std::atoi(value)) < 1) return usage_error("--exit-after needs N >= 1");
     } else if (name == "--level") {
@@ -113,8 +121,9 @@ gregfold::Result<Options> parse_args(int argc, char** argv) {
 void print_usage(std::FILE* to, const char* program) {
     std::fprintf(to,
                  "usage: %s [--out DIR] [--frames N>=2] [--size WxH] [--write-every N] [--dump-patches DIR]\n"
-                 "          [--level 0|1..64] [--garment FILE.gltf|.glb [PLACEMENT]] [--trim-heap] [--write-on-loop]\n"
-                 "       %s --window [--garment FILE.gltf|.glb [PLACEMENT]] [--exit-after N] [--validate] [--keys KEYS]\n"
+                 "          [--level 0|1..64] [--garment FILE.gltf|.glb [PLACEMENT] [SURFACE] [--strip FILE.png]]\n"
+                 "          [--trim-heap] [--write-on-loop]\n"
+                 "       %s --window [--garment FILE.gltf|.glb [PLACEMENT] [SURFACE]] [--exit-after N] [--validate] [--keys KEYS]\n"
                  "          [--screenshot FILE.png]\n"
                  "       %s --help\n"
                  "\n"
@@ -122,6 +131,10 @@ void print_usage(std::FILE* to, const char* program) {
                  "else its bounding box fitted to the upper arm):\n"
                  "  --joint-map FILE_JOINT=BODY_JOINT,...  body joints: torso upper_arm forearm hand\n"
                  "  --fit SCALE,X,Y,Z                      place by p' = SCALE p + (X, Y, Z)\n"
+                 "SURFACE (how its patches are built; default: limit where OpenSubdiv is built in, else interpolate):\n"
+                 "  --surface limit                        the mesh is a subdivision cage: its Catmull-Clark limit surface\n"
+                 "  --surface interpolate                  the mesh is the final surface: patches through its vertices\n"
+                 "--strip FILE.png: the garment at 0, 90 and 180 degrees side by side (headless)\n"
                  "\n"
                  "window keys (H shows them in the window too):\n",
                  program, program, program);

@@ -14,6 +14,13 @@
 
 namespace shoulder {
 
+// How an imported garment's patches are built (--surface).
+enum class SurfaceBuild : std::uint8_t {
+    automatic,   // the limit surface where the build has OpenSubdiv, else through the vertices
+    interpolate, // build_garment: the mesh is the final surface
+    limit,       // build_limit_surface: the mesh is a subdivision cage (an error without OpenSubdiv)
+};
+
 struct Options {
     bool help = false;   // --help: usage and the window's keys on stdout, exit 0
     bool window = false;
@@ -34,6 +41,10 @@ struct Options {
     bool fit = false;
     float fit_scale = 1.0f;
     std::array<float, 3> fit_offset{0.0f, 0.0f, 0.0f};
+    SurfaceBuild surface = SurfaceBuild::automatic; // --surface interpolate|limit
+    // --strip FILE.png: also the garment at 0, 90 and 180 degrees side by
+    // side, one camera (a row of the README's sheet of imported garments).
+    std::filesystem::path strip;
     int frames = 24;
     int write_every = 1; // --write-every: write every Nth frame's picture (and the last)
     bool write_on_loop = false; // --write-on-loop: encode the frames' PNGs on the render loop (to measure the writer thread)

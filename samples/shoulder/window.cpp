@@ -358,7 +358,7 @@ void destroy_scene_gpu(headless::Device& d, SceneGpu& g) {
     for (headless::Mesh& m : g.status) headless::destroy_mesh(d, m);
     for (headless::Mesh* m : {&g.bodice, &g.hair, &g.status_backdrop, &g.help_backdrop, &g.help_text}) headless::destroy_mesh(d, *m);
     headless::destroy_mesh_renderer(d, g.host);
-    vulkan::destroy_patch_buffer(d.context(), g.cages);
+    vulkan::destroy_patch_buffer(g.cages);
     vulkan::destroy_renderer(g.renderer);
     g = SceneGpu{};
 }

@@ -5,14 +5,17 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <span>
+#include <tuple>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <gregfold/garment_builder.h>
 #include <gregfold/gltf.h>
+#include <gregfold/limit_surface.h>
 
 #include "scene.h"
 #include "vk_check.h"
@@ -53,6 +56,48 @@ GarmentDesc imported_desc(const GarmentBuild& build, std::uint32_t file_joints, 
         desc.seams.push_back(std::move(seam));
     }
     return desc;
+}
+
+const char* curve_name(DriveCurve c) {
+    return c == DriveCurve::smoothstep ? "smoothstep" : (c == DriveCurve::ease_out ? "ease_out" : "linear");
+}
+
+// The file's fold driver on the placed garment (docs/gltf.md#extras). Its
+// amount is a length in the file's units, so it scales with the placement
+// (`to_body`, a uniform scale, a turn and an offset), and its directions
+// turn with it. Its joints are the file's skin joints, which the sample
+// poses (its arm applied to their rest): they drive the fold where the
+// driver's joint follows the sample's arm and its reference does not; else
+// (no matched skin, or joints the arm does not separate) the sample's arm
+// against its torso reads the file's angles and curve. Returns how.
+std::string use_file_driver(const GltfFoldDriver& file, const glm::mat4& to_body, std::span<const std::uint8_t> follows,
+                            std::uint32_t file_joints, GarmentSeamDesc& seam) {
+    const glm::mat3 turn(to_body);
+    const float scale = glm::length(turn[0]);
+    use_fold_driver(file, seam.fold);
+    seam.fold.max_fold *= scale;
+    seam.fold.lift_side = glm::normalize(turn * file.lift_side);
+    const JointAngleDriver d = file.driver;
+    seam.driver.angle_from = d.angle_from;
+    seam.driver.angle_to = d.angle_to;
+    seam.driver.curve = d.curve;
+    const bool by_file_joints = d.joint < follows.size() && d.reference_joint < follows.size() && follows[d.joint] != 0 &&
+                                follows[d.reference_joint] == 0;
+    char text[400];
+    std::snprintf(text, sizeof(text), "fold: the file's driver (%s): %s against %s, %.0f to %.0f deg, %s; max_fold %.4g x the placement's scale %.4g = %.4g",
+                  file.source.c_str(), file.joint_name.c_str(), file.reference_name.c_str(), glm::degrees(d.angle_from),
+                  glm::degrees(d.angle_to), curve_name(d.curve), file.max_fold, scale, seam.fold.max_fold);
+    std::string how = text;
+    if (by_file_joints) {
+        seam.driver.joint = d.joint;
+        seam.driver.reference_joint = d.reference_joint;
+        seam.driver.bone = glm::normalize(turn * d.bone);
+        seam.driver.reference = glm::normalize(turn * d.reference);
+        return how + " (its joints posed by the sample's arm)";
+    }
+    seam.driver.joint = file_joints + 1;
+    seam.driver.reference_joint = file_joints;
+    return how + " (read on the sample's arm against its torso: the file's joints are not one on the arm and one off it)";
 }
 
 void size_frame_buffers(SampleGarment& g) {
@@ -225,19 +270,85 @@ std::string vec_text(const glm::vec3& v) {
     return text;
 }
 
+// How far off the body a garment laid against it starts: two cloth
+// thicknesses, so the push (which acts inside one) leaves it where it is.
+float laid_gap() { return 2.0f * body_proxy().clearance; }
+
+// A closed garment (window_garment.h): its largest side three of the arm's
+// radii, its box's back against the arm's front at the middle of the upper arm.
+Result<glm::mat4> closed_fit_transform(const Box& b, std::string& how) {
+    const BodyPart arm = upper_arm_part();
+    const glm::vec3 size = b.size();
+    const float largest = std::max({size.x, size.y, size.z});
+    if (!(largest > 0.0f) || !std::isfinite(largest)) {
+        return Error{ErrorCode::invalid_argument, "the garment has no extent to fit to the arm"};
+    }
+    const float s = 3.0f * arm.radius / largest;
+    const glm::vec3 centre = 0.5f * (b.lo + b.hi), middle = 0.5f * (arm.a + arm.b);
+    glm::vec3 offset = middle - s * centre;
+    offset.z = arm.a.z + arm.radius + laid_gap() - s * b.lo.z;
+    how = "fit transform: scale " + std::to_string(s) + ", offset " + vec_text(offset) +
+          " (closed, no open edge to go round the arm: laid against its front)";
+    return glm::translate(glm::mat4(1.0f), offset) * glm::scale(glm::mat4(1.0f), glm::vec3(s));
+}
+
+// The front (+z) of the arm and the shoulder ball at its joint, which is
+// larger than the arm, as a garment laid against them meets it.
+float arm_front_z() {
+    float front = -std::numeric_limits<float>::infinity();
+    for (const BodyPart& p : body_parts()) {
+        const bool ball = p.a == kShoulderJoint && p.b == kShoulderJoint;
+        if (ball || p.joint == 1) front = std::max({front, p.a.z + p.radius, p.b.z + p.radius});
+    }
+    return front;
+}
+
+// How far towards the arm (+x) the torso's and head's parts reach in the
+// plane z = `z`, each part taken at its ends (the parts nearer the arm than
+// the body's centre line, the shoulder ball, left out). A garment hung
+// round the arm's axis must stay inside arm.x minus this on both sides: the
+// raise turns its inner side out and its outer side in, past the head.
+float torso_reach_x(float z) {
+    const float middle = 0.5f * (kTorsoX + kShoulderJoint.x);
+    float reach = kTorsoX;
+    for (const BodyPart& p : body_parts()) {
+        if (p.joint != 0 || std::max(p.a.x, p.b.x) > middle) continue;
+        for (const glm::vec3& e : {p.a, p.b}) {
+            const float dz = z - e.z;
+            if (std::abs(dz) < p.radius) reach = std::max(reach, e.x + std::sqrt(p.radius * p.radius - dz * dz));
+        }
+    }
+    return reach;
+}
+
+// A garment thinner than the arm (window_garment.h): its back against the
+// front of the arm and shoulder, its top centre at the sleeve's top, and no
+// wider than the room between the arm's axis and the torso or head allows.
+glm::mat4 thin_fit_transform(const Box& b, float s, std::string& how) {
+    const float z = arm_front_z() + laid_gap();
+    const float room = 2.0f * (kShoulderJoint.x - torso_reach_x(z) - laid_gap());
+    const float fits = b.size().x > 0.0f ? room / b.size().x : s;
+    const bool narrowed = fits < s;
+    if (narrowed) s = fits;
+    const glm::vec3 top{0.5f * (b.lo.x + b.hi.x), b.hi.y, 0.5f * (b.lo.z + b.hi.z)};
+    glm::vec3 offset = sleeve_desc().top_center - s * top;
+    offset.z = z - s * b.lo.z;
+    how = "fit transform: scale " + std::to_string(s) + ", offset " + vec_text(offset) + " (thinner than the arm: laid against its front" +
+          (narrowed ? ", " + std::to_string(room) + " wide to clear the torso and head)" : ")");
+    return glm::translate(glm::mat4(1.0f), offset) * glm::scale(glm::mat4(1.0f), glm::vec3(s));
+}
+
 // p' = scale p + offset, the box's top centre onto the sleeve's, or against
 // the arm's front (+z) when the garment is thinner than the arm.
-Result<glm::mat4> fit_transform(const Box& b, std::string& how) {
+Result<glm::mat4> fit_transform(const Box& b, bool closed, std::string& how) {
+    if (closed) return closed_fit_transform(b, how);
     Result<float> scaled = fit_scale(b);
     if (!scaled) return scaled.error();
     const float s = scaled.value();
+    if (s * b.size().z < 2.0f * upper_arm_part().radius) return thin_fit_transform(b, s, how);
     const glm::vec3 top{0.5f * (b.lo.x + b.hi.x), b.hi.y, 0.5f * (b.lo.z + b.hi.z)};
-    glm::vec3 offset = sleeve_desc().top_center - s * top;
-    const BodyPart arm = upper_arm_part();
-    const bool thin = s * b.size().z < 2.0f * arm.radius;
-    if (thin) offset.z = arm.a.z + arm.radius + body_proxy().clearance - s * b.lo.z;
-    how = "fit transform: scale " + std::to_string(s) + ", offset " + vec_text(offset) +
-          (thin ? " (thinner than the arm: laid against its front)" : " (the box's top centre on the sleeve's)");
+    const glm::vec3 offset = sleeve_desc().top_center - s * top;
+    how = "fit transform: scale " + std::to_string(s) + ", offset " + vec_text(offset) + " (the box's top centre on the sleeve's)";
     return glm::translate(glm::mat4(1.0f), offset) * glm::scale(glm::mat4(1.0f), glm::vec3(s));
 }
 
@@ -253,11 +364,70 @@ glm::mat4 turn_onto(const glm::vec3& from, const glm::vec3& to) {
     return glm::rotate(glm::mat4(1.0f), std::atan2(sin_a, cos_a), axis / sin_a);
 }
 
+// How far a garment reaches along `dir` from `from`: all its control
+// points, and the corners of its open edges (an edge whose two corners no
+// other patch shares: a crease's two patches share theirs, so only the rims
+// count). A sleeve open at both ends reaches as far with its rims as with
+// its cloth; one closed at the wrist does not.
+struct Reach {
+    float all = -std::numeric_limits<float>::infinity(), open = -std::numeric_limits<float>::infinity();
+};
+
+Reach reach_along(std::span<const Patch> patches, const glm::vec3& from, const glm::vec3& dir) {
+    using Key = std::array<float, 6>;
+    const auto key = [](const glm::vec3& a, const glm::vec3& b) {
+        const bool less = std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z);
+        const glm::vec3& p = less ? a : b;
+        const glm::vec3& q = less ? b : a;
+        return Key{p.x, p.y, p.z, q.x, q.y, q.z};
+    };
+    static constexpr int kCorners[4][2] = {{0, 0}, {3, 0}, {3, 3}, {0, 3}};
+    std::map<Key, int> uses;
+    for (const Patch& p : patches) {
+        for (int e = 0; e < 4; ++e) {
+            const auto* a = kCorners[e];
+            const auto* b = kCorners[(e + 1) % 4];
+            ++uses[key(p.at(a[0], a[1]), p.at(b[0], b[1]))];
+        }
+    }
+    Reach r;
+    for (const Patch& p : patches) {
+        for (const glm::vec3& q : p.points) r.all = std::max(r.all, glm::dot(q - from, dir));
+    }
+    for (const auto& [k, n] : uses) {
+        if (n != 1) continue;
+        for (int c = 0; c < 2; ++c) r.open = std::max(r.open, glm::dot(glm::vec3(k[3 * c], k[3 * c + 1], k[3 * c + 2]) - from, dir));
+    }
+    return r;
+}
+
+// How far the sample's hand reaches down the arm from the shoulder joint.
+float hand_reach() {
+    float reach = 0.0f;
+    for (const BodyPart& p : body_parts()) {
+        if (p.joint != 1) continue;
+        for (const glm::vec3& e : {p.a, p.b}) reach = std::max(reach, kShoulderJoint.y - e.y + p.radius);
+    }
+    return reach;
+}
+
+// A garment closed at its far end (its rims reach less than half as far as
+// its cloth) scaled up to cover the hand, when the bone's scale `s` leaves
+// the hand through its closed end (window_garment.h).
+float cover_the_hand(std::span<const Patch> shown, const glm::vec3& shoulder, const glm::vec3& bone, float s, std::string& how) {
+    const Reach r = reach_along(shown, shoulder, glm::normalize(bone));
+    if (!(r.all > 0.0f) || r.open >= 0.5f * r.all) return s;
+    const float cover = (hand_reach() + laid_gap()) / r.all;
+    if (cover <= s) return s;
+    how += "; closed at its far end: scale " + std::to_string(cover) + " to cover the hand (the bone's " + std::to_string(s) + ")";
+    return cover;
+}
+
 // The upper arm's rest position onto the sample's shoulder; the bone to the
 // forearm (or hand) onto the sample's and scaled to its length, else the
 // fit's scale.
-Result<glm::mat4> skeleton_transform(const std::vector<glm::mat4>& world, const SkeletonMatch& m, const Box& shown,
-                                     std::string& how) {
+Result<glm::mat4> skeleton_transform(const std::vector<glm::mat4>& world, const SkeletonMatch& m, std::span<const Patch> shown_patches,
+                                     const Box& shown, std::string& how) {
     const glm::vec3 shoulder = glm::vec3(world[std::size_t(m.chosen[std::size_t(BodyJoint::upper_arm)])][3]);
     const int fore = m.chosen[std::size_t(BodyJoint::forearm)], hand = m.chosen[std::size_t(BodyJoint::hand)];
     const int next = fore >= 0 ? fore : hand;
@@ -267,10 +437,11 @@ Result<glm::mat4> skeleton_transform(const std::vector<glm::mat4>& world, const 
     const glm::mat4 from_file = glm::translate(glm::mat4(1.0f), -shoulder);
     if (glm::length(bone) > 1e-6f * std::max(glm::length(shoulder), 1.0f)) {
         const glm::vec3 arm = target - kShoulderJoint;
-        const float s = glm::length(arm) / glm::length(bone);
+        const float bone_scale = glm::length(arm) / glm::length(bone);
         const glm::mat4 turn = turn_onto(glm::normalize(bone), glm::normalize(arm));
         how = "skeleton: " + m.matched + "; the bone to the " + (fore >= 0 ? "elbow" : "wrist") +
-              " turned onto the arm's, scale " + std::to_string(s);
+              " turned onto the arm's, scale " + std::to_string(bone_scale);
+        const float s = cover_the_hand(shown_patches, shoulder, bone, bone_scale, how);
         return to_shoulder * glm::scale(glm::mat4(1.0f), glm::vec3(s)) * turn * from_file;
     }
     Result<float> s = fit_scale(shown);
@@ -310,10 +481,25 @@ Result<glm::mat4> placement(const GarmentBuild& build, const std::optional<FileS
         how = "--fit: scale " + std::to_string(o.fit_scale) + ", offset " + vec_text(o.fit_offset);
         return glm::translate(glm::mat4(1.0f), o.fit_offset) * glm::scale(glm::mat4(1.0f), glm::vec3(o.fit_scale));
     }
-    if (!skin) return fit_transform(bounds(build.network.patches), how);
+    if (!skin) return fit_transform(bounds(build.network.patches), build.report.boundary_edges == 0, how);
     std::vector<Patch> shown(build.network.patches.size());
     HOST_TRY(skin_points(build.network.patches, build.skin, skin->rest, shown));
-    return skeleton_transform(skin->world, skin->match, bounds(shown), how);
+    return skeleton_transform(skin->world, skin->match, shown, bounds(shown), how);
+}
+
+// The patches, by --surface (window_garment.h): the limit surface by
+// default where OpenSubdiv is built in, because a garment is modelled as a
+// subdivision cage (what the artist sees in Blender is its limit surface).
+Result<GarmentBuild> build_patches(const TriangleMesh& mesh, SurfaceBuild surface, std::string& how) {
+    const bool automatic = surface == SurfaceBuild::automatic;
+    if (surface == SurfaceBuild::limit || (automatic && limit_surface_available())) {
+        how = std::string("surface: the cage's Catmull-Clark limit surface (build_limit_surface") +
+              (automatic ? ", the default; --surface interpolate for a mesh that is the final surface)" : ")");
+        return build_limit_surface(mesh);
+    }
+    how = std::string("surface: through the mesh's vertices (build_garment") +
+          (automatic ? "; OpenSubdiv is not built in, so no limit surface)" : ")");
+    return build_garment(mesh);
 }
 
 std::string joint_list(const std::vector<std::string>& names) {
@@ -330,6 +516,7 @@ PlacementOptions placement_options(const Options& o) {
     p.fit = o.fit;
     p.fit_scale = o.fit_scale;
     p.fit_offset = glm::vec3(o.fit_offset[0], o.fit_offset[1], o.fit_offset[2]);
+    p.surface = o.surface;
     return p;
 }
 
@@ -349,7 +536,8 @@ Result<SampleGarment> make_sleeve_garment() {
 Result<SampleGarment> import_garment_on_body(const std::filesystem::path& path, const PlacementOptions& options) {
     Result<GltfMesh> mesh = load_gltf(path);
     if (!mesh) return mesh.error();
-    Result<GarmentBuild> built = build_garment(mesh.value().mesh);
+    std::string surface;
+    Result<GarmentBuild> built = build_patches(mesh.value().mesh, options.surface, surface);
     if (!built) return in_file(path, built.error());
     GarmentBuild& build = built.value();
     Result<std::optional<FileSkin>> skin = match_file_skin(mesh.value(), build, options);
@@ -373,7 +561,12 @@ Result<SampleGarment> import_garment_on_body(const std::filesystem::path& path, 
     const auto file_joints = std::uint32_t(g.joint_is_arm.size());
     g.joint_is_arm.push_back(0); // torso
     g.joint_is_arm.push_back(1); // arm
-    const GarmentDesc desc = imported_desc(build, file_joints, file_skin);
+    GarmentDesc desc = imported_desc(build, file_joints, file_skin);
+    std::string fold = "fold: the sample's arm against its torso, max_fold 2 crossing edges (the file gives no driver)";
+    if (!desc.seams.empty() && mesh.value().fold_driver.given) {
+        fold = use_file_driver(mesh.value().fold_driver, to_body, std::span(g.joint_is_arm).first(file_joints), file_joints,
+                               desc.seams[0]);
+    }
     const std::vector<PointSkin> skin_used = file_skin ? build.skin : skin_down_the_arm(build.network);
     Result<Garment> garment = make_garment(build.network, skin_used, desc);
     if (!garment) return in_file(path, garment.error());
@@ -384,7 +577,9 @@ Result<SampleGarment> import_garment_on_body(const std::filesystem::path& path, 
     if (file_skin) skin_note = std::to_string(file_joints) + " skin joints drive the cage";
     else if (!names.empty()) skin_note = "skin joints (" + joint_list(names) + ") not matched to the arm: the cage follows it by the sleeve's weights";
     g.description = path.string() + ", " + std::to_string(g.garment.rest.patches.size()) + " patches, " + seam + ", " + skin_note;
+    g.placement.push_back(surface);
     g.placement.push_back("placement: " + how);
+    if (!desc.seams.empty()) g.placement.push_back(fold);
     size_frame_buffers(g);
     return g;
 }

@@ -23,9 +23,28 @@
 // - else by a fit transform: a uniform scale taking the bounding box's
 //   largest side to the built-in sleeve's length, and an offset taking the
 //   box's top centre to the sleeve's (a garment thinner than the arm is laid
-//   against the arm's front instead of through it); the cage follows the
-//   arm by the sleeve's own skin weights down the arm.
+//   against the front of the arm and shoulder instead of through it, and
+//   made no wider than the room between the arm's axis and the torso and
+//   head: the 4.2-wide drape met the chest at rest and the head raised);
+//   the cage follows the arm by the sleeve's own skin weights down the arm.
+//   A closed garment (no open edge: a ball, a pouch) cannot go round the
+//   arm: threaded on it, the body's push throws its cloth out on both sides
+//   (the UV sphere came out 35 x 44 units, G1 180 deg). It is laid against
+//   the arm's front at the middle of the upper arm instead, its largest side
+//   three of the arm's radii.
+// - A skinned garment closed at its far end (a sleeve closed at the wrist)
+//   is scaled to cover the hand: with the hand through the closed end, no
+//   push of its boundary points can clear the cap, and the garment runtime's
+//   surface re-runs raise their margins until the cloth flies off (the
+//   fold_sleeve fixture came out 9.5 x 17 units).
 // - --fit SCALE,X,Y,Z replaces either transform.
+//
+// The patches: the cage's Catmull-Clark limit surface by default where the
+// build has OpenSubdiv (garments are modelled as subdivision cages: what
+// the artist saw in Blender is the limit surface), else through the
+// vertices; --surface chooses. The fold: the file's driver where it gives
+// one (docs/gltf.md#extras), its amount, a length, scaled with the
+// placement; else the sample's arm against its torso.
 #pragma once
 
 #include <array>
@@ -63,9 +82,10 @@ struct PlacementOptions {
     bool fit = false;                                           // fit_scale and fit_offset replace the placement
     float fit_scale = 1.0f;
     glm::vec3 fit_offset{0.0f};
+    SurfaceBuild surface = SurfaceBuild::automatic;
 };
 
-// The command line's --joint-map and --fit.
+// The command line's --joint-map, --fit and --surface.
 PlacementOptions placement_options(const Options& o);
 
 // The built-in sleeve on the body (joint 0 the torso, 1 the arm).

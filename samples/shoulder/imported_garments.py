@@ -1,0 +1,118 @@
+#!/usr/bin/env python3
+"""Writes docs/images/imported_garments.png: each glTF fixture of tests/data/
+(docs/gltf.md#fixtures) worn by the shoulder sample, a row a fixture at 0, 90
+and 180 degrees of the arm's raise (each row is `shoulder --garment FILE
+--strip ROW.png`; this script runs the sample and stacks the rows).
+
+  python3 samples/shoulder/imported_garments.py build/samples/shoulder/shoulder
+  python3 samples/shoulder/imported_garments.py SHOULDER --out FILE.png --size 320x200
+
+Standard library only: the rows are decoded (8-bit RGBA, any PNG filter) and
+the sheet is written as 8-bit RGB, zlib level 9, each row's filter the one
+that compresses it best. The sample needs a Vulkan device (lavapipe will do:
+VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json).
+"""
+import argparse
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+import zlib
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+FIXTURES = ["tube", "skinned_sleeve", "folded_grid", "uv_sphere", "fold_sleeve", "fold_sleeve_quads"]
+
+
+def read_png(path):
+    """(width, height, rows of RGBA bytes) of an 8-bit RGBA, non-interlaced PNG."""
+    data = Path(path).read_bytes()
+    if data[:8] != b"\x89PNG\r\n\x1a\n":
+        sys.exit(f"{path}: not a PNG")
+    at, idat, width, height = 8, b"", 0, 0
+    while at < len(data):
+        length, kind = struct.unpack(">I4s", data[at:at + 8])
+        body = data[at + 8:at + 8 + length]
+        if kind == b"IHDR":
+            width, height, depth, colour, _, _, interlace = struct.unpack(">IIBBBBB", body)
+            if (depth, colour, interlace) != (8, 6, 0):
+                sys.exit(f"{path}: not 8-bit RGBA non-interlaced (depth {depth}, colour type {colour})")
+        elif kind == b"IDAT":
+            idat += body
+        at += 12 + length
+    raw, stride, rows, prev = zlib.decompress(idat), width * 4, [], bytearray(width * 4)
+    for y in range(height):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - 4] if i >= 4 else 0
+            b, c = prev[i], prev[i - 4] if i >= 4 else 0
+            if f == 1:
+                line[i] = (line[i] + a) & 255
+            elif f == 2:
+                line[i] = (line[i] + b) & 255
+            elif f == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else (b if pb <= pc else c))) & 255
+        rows.append(bytes(line))
+        prev = line
+    return width, height, rows
+
+
+def filtered(line, prev, f):
+    """`line` (RGB) under PNG filter f (0 none, 1 sub, 2 up) against `prev`."""
+    if f == 0:
+        return bytes([0]) + line
+    out = bytearray([f])
+    for i, v in enumerate(line):
+        out.append((v - (line[i - 3] if i >= 3 else 0)) & 255 if f == 1 else (v - prev[i]) & 255)
+    return bytes(out)
+
+
+def write_png(path, width, rows):
+    """Rows of RGBA bytes as an RGB PNG."""
+    rgb = [bytes(b for i, b in enumerate(r) if i % 4 != 3) for r in rows]
+    raw, prev = bytearray(), bytes(width * 3)
+    for line in rgb:
+        raw += min((filtered(line, prev, f) for f in (0, 1, 2)), key=lambda x: len(zlib.compress(x, 9)))
+        prev = line
+
+    def chunk(kind, body):
+        return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body) & 0xFFFFFFFF)
+
+    png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, len(rows), 8, 2, 0, 0, 0))
+    png += chunk(b"IDAT", zlib.compress(bytes(raw), 9)) + chunk(b"IEND", b"")
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    Path(path).write_bytes(png)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("shoulder", help="the shoulder sample's executable")
+    ap.add_argument("--out", default=str(ROOT / "docs" / "images" / "imported_garments.png"))
+    ap.add_argument("--size", default="320x200", help="one tile, WxH")
+    args = ap.parse_args()
+    rows, width = [], 0
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in FIXTURES:
+            strip = Path(tmp) / f"{name}.png"
+            cmd = [args.shoulder, "--frames", "2", "--size", args.size, "--garment", str(ROOT / "tests" / "data" / f"{name}.gltf"),
+                   "--strip", str(strip), "--out", str(Path(tmp) / name)]
+            run = subprocess.run(cmd, capture_output=True, text=True, env=os.environ)
+            if run.returncode != 0:
+                sys.exit(f"{' '.join(cmd)} exited {run.returncode}:\n{run.stdout}\n{run.stderr}")
+            w, _, strip_rows = read_png(strip)
+            if width and w != width:
+                sys.exit(f"{strip}: {w} pixels wide, the others {width}")
+            width = w
+            rows += strip_rows[:-6] if name != FIXTURES[-1] else strip_rows  # one border between rows, not two
+            print(f"{name}: {len(strip_rows)} rows", flush=True)
+    write_png(args.out, width, rows)
+    print(f"wrote {args.out}: {width} x {len(rows)}, {Path(args.out).stat().st_size} bytes")
+
+
+if __name__ == "__main__":
+    main()
