@@ -287,6 +287,18 @@ if(TARGET shoulder)
   endif()
 endif()
 
+# The host-engine example (its own instance, device and frame loop) runs
+# headless with validation and synchronization validation and writes its
+# picture; any validation message fails it.
+if(TARGET host_engine)
+  add_test(NAME Samples.HostEngineRunsHeadless
+    COMMAND ${CMAKE_COMMAND} -E env ${vulkan_env} $<TARGET_FILE:host_engine> --validate --frames 3 --size 320x120
+            --out ${CMAKE_CURRENT_BINARY_DIR}/host_engine_out)
+  set_tests_properties(Samples.HostEngineRunsHeadless PROPERTIES
+    PASS_REGULAR_EXPRESSION "3 frames, wrote [^\n]*host_engine_out/host_engine.png.*host_engine: 0 validation messages"
+    FAIL_REGULAR_EXPRESSION "validation:|host_engine: [1-9][0-9]* validation messages")
+endif()
+
 # Its own binary: it replaces the global operator new to count allocations.
 add_executable(gregfold_allocation_tests test_allocations.cpp)
 target_link_libraries(gregfold_allocation_tests PRIVATE gregfold::core gregfold_warnings GTest::gtest_main)
