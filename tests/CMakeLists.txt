@@ -110,6 +110,8 @@ if(GREGFOLD_BUILD_VULKAN)
   # shader of its own in front of the library's fragment shader, compiled
   # again here from shaders/, so its picture compares with the TES path's.
   set(evaluator_spv)
+  # glslang writes into this folder but does not make it.
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/spv)
   file(GLOB evaluator_shader_includes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl
        ${PROJECT_SOURCE_DIR}/shaders/include/gregfold/gpu/*.h ${PROJECT_SOURCE_DIR}/shaders/include/gregfold/gpu/*.glsl)
   foreach(shader ${CMAKE_CURRENT_SOURCE_DIR}/vulkan/evaluated_mesh.vert ${PROJECT_SOURCE_DIR}/shaders/gregory.frag)
