@@ -18,7 +18,9 @@
 #include <gregfold/garment.h>
 #include <gregfold/measure.h>
 
+#include "../engine/core/src/garment_area.h"
 #include "../engine/core/src/garment_surface.h"
+#include "../engine/core/src/skinning_detail.h"
 #include "geometry_util.h"
 #include "test_pool.h"
 
@@ -695,4 +697,116 @@ TEST(DualQuaternionSkinning, APointKeepsTurningPastAHalfTurnWithThePreviousSign)
         }
         previous = p;
     }
+}
+
+TEST(Garment, OneSurfaceReRunBringsEveryFrameHalfTheClearanceOut) {
+    // The margins ask for three times a sample's deficit (its patch's points
+    // move out about three times as far as the sample does): over the
+    // motion, a frame with samples nearer than the clearance re-runs steps
+    // 3-5 once and then has every sample at least half the clearance out.
+    for (bool long_sleeve : {false, true}) {
+        Garment g = long_sleeve ? fine_sleeve_garment() : sleeve_garment();
+        int re_run = 0;
+        for (double deg : motion()) {
+            Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(deg)));
+            ASSERT_TRUE(f);
+            EXPECT_LE(f.value().surface_iterations, 1) << (long_sleeve ? "100 x 6" : "8 x 3") << " at " << deg << " deg";
+            EXPECT_GE(f.value().min_surface_clearance, 0.5 * double(g.body.clearance)) << deg << " deg";
+            re_run += f.value().surface_iterations;
+        }
+        EXPECT_GT(re_run, 0) << "some frames re-ran";
+    }
+}
+
+TEST(Garment, SlideDirectionsAreTheUnitSkinnedRestDirectionsBitwise) {
+    // The vectorised slide directions (dual quaternions, a class each) are
+    // transform_direction's, divided by glm::length's: skinned_direction's
+    // bits, lane for lane, on a garment with several chunks of groups.
+    Garment g = long_sleeve_garment();
+    ASSERT_TRUE(update_garment(g, sleeve_joint_matrices(raised(130.0))));
+    ASSERT_GT(g.slide_direction.size(), 64u);
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < g.slide_direction.size(); ++i) {
+        const glm::vec3 d = transform_direction(g.class_motion[g.slide_class[i]], g.area.slide_rest[i]);
+        const float l = glm::length(d);
+        const glm::vec3 want = l > 0.0f ? d / l : g.area.slide_rest[i];
+        differing += std::memcmp(&want, &g.slide_direction[i], sizeof(glm::vec3)) != 0 ? 1 : 0;
+    }
+    EXPECT_EQ(differing, 0u) << "of " << g.slide_direction.size();
+}
+
+TEST(DualQuaternionSkinning, SkinningByClassMovesEveryPointAsTransformPointBitwise) {
+    // The vectorised run over points (blocks of 64 across patches, a block of
+    // one class with its values held) gives transform_point's bits for each
+    // point's class, on a range that starts and ends off a block, and leaves
+    // the patches outside the range alone.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-2.0f, 2.0f);
+    const std::vector<DualQuaternion> joints = {
+        DualQuaternion{glm::normalize(glm::quat(0.9f, 0.1f, -0.3f, 0.2f)), glm::quat(0.0f, 0.2f, -0.1f, 0.4f)},
+        DualQuaternion{glm::normalize(glm::quat(0.5f, -0.6f, 0.2f, 0.1f)), glm::quat(0.1f, -0.3f, 0.2f, 0.0f)}};
+    std::vector<PointSkin> classes;
+    for (float w : {0.0f, 0.25f, 0.5f, 0.8f, 1.0f}) classes.push_back(PointSkin{{0, 1, 0, 0}, {1.0f - w, w, 0.0f, 0.0f}});
+    std::vector<DualQuaternion> motion(classes.size());
+    std::vector<glm::vec3> translation(classes.size());
+    detail::blend_skins(classes, joints, motion.data(), translation.data());
+    constexpr std::size_t kPatches = 9;
+    std::vector<Patch> rest(kPatches), out(kPatches);
+    std::vector<std::uint32_t> point_class(kPatches * kPatchPoints);
+    for (std::size_t i = 0; i < point_class.size(); ++i) {
+        rest[i / kPatchPoints].points[i % kPatchPoints] = glm::vec3(u(rng), u(rng), u(rng));
+        point_class[i] = i < 100 ? 3u : std::uint32_t(rng() % classes.size()); // a block of one class, then mixed ones
+    }
+    const glm::vec3 untouched(123.0f);
+    for (Patch& p : out) std::fill(std::begin(p.points), std::end(p.points), untouched);
+    detail::skin_patches_by_class(rest.data(), point_class.data(), motion.data(), translation.data(), out.data(), 1, kPatches - 1);
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < point_class.size(); ++i) {
+        const std::size_t p = i / kPatchPoints;
+        const glm::vec3 want = p == 0 || p == kPatches - 1 ? untouched : transform_point(motion[point_class[i]], rest[p].points[i % kPatchPoints]);
+        differing += std::memcmp(&want, &out[p].points[i % kPatchPoints], sizeof(glm::vec3)) != 0 ? 1 : 0;
+    }
+    EXPECT_EQ(differing, 0u) << "of " << point_class.size() << " points";
+}
+
+TEST(Garment, G1FigureOnAPaddedBlockOfEdgesIsTheLargestEdgeErrorToTheBit) {
+    // The G1 figure takes 8 edges at a time, the last block padded with its
+    // last edge, from the chunk's floor so far (G1FigureIsTheLargestEdgesErrorExactly
+    // has 3 points an edge on the 40 x 16 sleeve, whose edges fill their
+    // blocks): on the 100 x 6 sleeve, whose do not, with 3 and 7 points an edge.
+    Garment g = fine_sleeve_garment();
+    ASSERT_NE(g.network.edges.size() % 8, 0u);
+    for (int samples : {3, 7}) {
+        GarmentUpdateOptions o;
+        o.g1_samples = samples;
+        for (double deg : {0.0, 60.0, 120.0, 180.0}) {
+            Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(deg)), o);
+            ASSERT_TRUE(f);
+            double worst = 0.0;
+            for (const SharedEdge& e : g.network.edges) {
+                worst = std::max(worst, g1_error_degrees(g.network.patches[e.a], e.ea, g.network.patches[e.b], e.eb, e.reversed, samples).value());
+            }
+            EXPECT_GT(worst, 0.0);
+            EXPECT_EQ(f.value().max_g1_error_degrees, worst) << samples << " points, " << deg << " deg";
+        }
+    }
+}
+
+TEST(Garment, AreasSixteenPatchesAtATimeAreEachPatchsAreaBitwise) {
+    // The area step's and the area figure's kernel takes 16 patches as
+    // lanes (the last block padded): each lane's sums in packed_patch_area's
+    // order, so each area is its, to the bit, in any order of the list.
+    Garment g = long_sleeve_garment();
+    ASSERT_TRUE(update_garment(g, sleeve_joint_matrices(raised(150.0))));
+    std::vector<std::uint32_t> list;
+    for (std::uint32_t p = 0; p < 37; ++p) list.push_back((p * 97u) % std::uint32_t(g.network.patches.size()));
+    std::vector<double> areas(list.size(), -1.0);
+    const detail::PackedAreaRule& rule = detail::packed_area_rule();
+    detail::packed_patch_areas(g.network.patches.data(), list.data(), list.size(), rule, areas.data());
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const double want = detail::packed_patch_area(g.network.patches[list[i]], rule);
+        differing += std::memcmp(&want, &areas[i], sizeof(double)) != 0 ? 1 : 0;
+    }
+    EXPECT_EQ(differing, 0u) << "of " << list.size();
 }

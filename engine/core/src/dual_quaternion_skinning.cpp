@@ -1,5 +1,6 @@
 #include "gregfold/dual_quaternion_skinning.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -157,21 +158,73 @@ void blend_skins(std::span<const PointSkin> skins, std::span<const DualQuaternio
     }
 }
 
+namespace {
+
+// Points [first, last) of the patches as one run (a patch is 20 points, so
+// the run need not stop at patches), kMoveBlock points at a time: a block of
+// one class with that class's values held, else each point's class gathered
+// into lanes, then move_points' operations in its
+// order on every lane, in one function with no helpers so that each
+// instruction-set clone vectorises the arithmetic (this file does not
+// contract, so every clone gives the bits of the baseline and of
+// move_points).
+constexpr std::size_t kMoveBlock = 64;
+
+GREGFOLD_ISA_CLONES
+void move_points_by_class(const float* __restrict rest, const std::uint32_t* __restrict point_class,
+                          const DualQuaternion* __restrict motion, const glm::vec3* __restrict translation, float* __restrict out,
+                          std::size_t first, std::size_t last) {
+    float qx[kMoveBlock], qy[kMoveBlock], qz[kMoveBlock], qw[kMoveBlock], tx[kMoveBlock], ty[kMoveBlock], tz[kMoveBlock];
+    float px[kMoveBlock], py[kMoveBlock], pz[kMoveBlock];
+    for (std::size_t block = first; block < last; block += kMoveBlock) {
+        const std::size_t n = std::min(kMoveBlock, last - block);
+        const float* r = rest + 3 * block;
+        float* o = out + 3 * block;
+        const std::uint32_t c0 = point_class[block];
+        bool one_class = true; // most blocks: a ring's runs of points are hundreds long
+        for (std::size_t l = 1; l < n; ++l) one_class = one_class && point_class[block + l] == c0;
+        if (one_class) { // the same operations with the class's values held, no gather
+            const float sx = motion[c0].real.x, sy = motion[c0].real.y, sz = motion[c0].real.z, sw = motion[c0].real.w;
+            const float ax = translation[c0].x, ay = translation[c0].y, az = translation[c0].z;
+            for (std::size_t l = 0; l < n; ++l) px[l] = r[3 * l], py[l] = r[3 * l + 1], pz[l] = r[3 * l + 2];
+            for (std::size_t l = n; l < kMoveBlock; ++l) px[l] = py[l] = pz[l] = 0.0f;
+            for (std::size_t l = 0; l < kMoveBlock; ++l) {
+                const float vx = px[l], vy = py[l], vz = pz[l];
+                const float ux = sy * vz - vy * sz, uy = sz * vx - vz * sx, uz = sx * vy - vx * sy;
+                const float wx = sy * uz - uy * sz, wy = sz * ux - uz * sx, wz = sx * uy - ux * sy;
+                px[l] = (vx + (ux * sw + wx) * 2.0f) + ax;
+                py[l] = (vy + (uy * sw + wy) * 2.0f) + ay;
+                pz[l] = (vz + (uz * sw + wz) * 2.0f) + az;
+            }
+            for (std::size_t l = 0; l < n; ++l) o[3 * l] = px[l], o[3 * l + 1] = py[l], o[3 * l + 2] = pz[l];
+            continue;
+        }
+        for (std::size_t l = 0; l < n; ++l) {
+            const std::uint32_t c = point_class[block + l];
+            qx[l] = motion[c].real.x, qy[l] = motion[c].real.y, qz[l] = motion[c].real.z, qw[l] = motion[c].real.w;
+            tx[l] = translation[c].x, ty[l] = translation[c].y, tz[l] = translation[c].z;
+            px[l] = r[3 * l], py[l] = r[3 * l + 1], pz[l] = r[3 * l + 2];
+        }
+        for (std::size_t l = n; l < kMoveBlock; ++l) qx[l] = qy[l] = qz[l] = qw[l] = tx[l] = ty[l] = tz[l] = px[l] = py[l] = pz[l] = 0.0f;
+        for (std::size_t l = 0; l < kMoveBlock; ++l) { // every lane, so the loop has a fixed count (spare lanes unused)
+            const float vx = px[l], vy = py[l], vz = pz[l];
+            const float ux = qy[l] * vz - vy * qz[l], uy = qz[l] * vx - vz * qx[l], uz = qx[l] * vy - vx * qy[l];
+            const float wx = qy[l] * uz - uy * qz[l], wy = qz[l] * ux - uz * qx[l], wz = qx[l] * uy - ux * qy[l];
+            px[l] = (vx + (ux * qw[l] + wx) * 2.0f) + tx[l];
+            py[l] = (vy + (uy * qw[l] + wy) * 2.0f) + ty[l];
+            pz[l] = (vz + (uz * qw[l] + wz) * 2.0f) + tz[l];
+        }
+        for (std::size_t l = 0; l < n; ++l) o[3 * l] = px[l], o[3 * l + 1] = py[l], o[3 * l + 2] = pz[l];
+    }
+}
+
+} // namespace
+
 void skin_patches_by_class(const Patch* rest, const std::uint32_t* point_class, const DualQuaternion* motion,
                            const glm::vec3* translation, Patch* out, std::size_t first, std::size_t last) {
-    PatchMotion m;
-    for (std::size_t p = first; p < last; ++p) {
-        for (int k = 0; k < kPatchPoints; ++k) {
-            const std::uint32_t c = point_class[p * kPatchPoints + std::size_t(k)];
-            const glm::quat& q = motion[c].real;
-            m.qx[k] = q.x, m.qy[k] = q.y, m.qz[k] = q.z, m.qw[k] = q.w;
-            m.tx[k] = translation[c].x, m.ty[k] = translation[c].y, m.tz[k] = translation[c].z;
-            const glm::vec3& r = rest[p].points[std::size_t(k)];
-            m.px[k] = r.x, m.py[k] = r.y, m.pz[k] = r.z;
-        }
-        move_points(m);
-        for (int k = 0; k < kPatchPoints; ++k) out[p].points[std::size_t(k)] = glm::vec3(m.px[k], m.py[k], m.pz[k]);
-    }
+    static_assert(sizeof(Patch) == sizeof(float) * 3 * kPatchPoints);
+    move_points_by_class(&rest[0].points[0].x, point_class, motion, translation, &out[0].points[0].x, first * kPatchPoints,
+                         last * kPatchPoints);
 }
 
 } // namespace detail

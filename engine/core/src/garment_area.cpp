@@ -1,5 +1,6 @@
 #include "garment_area.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -70,6 +71,77 @@ double packed_patch_area(const Patch& patch, const PackedAreaRule& rule) {
         area += rule.weight[std::size_t(n)] * std::sqrt(cx * cx + cy * cy + cz * cz);
     }
     return double(area);
+}
+
+namespace {
+
+constexpr std::size_t kAreaLanes = 16;
+
+struct AreaLanes {
+    float x[kPatchPoints][kAreaLanes], y[kPatchPoints][kAreaLanes], z[kPatchPoints][kAreaLanes]; // point k of lane l
+};
+
+// packed_patch_area on kAreaLanes patches, a patch a lane: node by node,
+// each node's derivatives summed over points 1..19 in order and the area
+// summed over the nodes in order, as packed_patch_area sums them, so each
+// lane's bits are its; the sums stay in registers and the 64-long chain of
+// adds is 16 chains at once.
+GREGFOLD_ISA_CLONES
+void lane_areas(const AreaLanes& p, const PackedAreaRule& rule, float* __restrict out) {
+    constexpr int N = PackedAreaRule::kNodes;
+    float rx[kPatchPoints][kAreaLanes], ry[kPatchPoints][kAreaLanes], rz[kPatchPoints][kAreaLanes];
+    for (int k = 1; k < kPatchPoints; ++k) { // relative to P0, as packed_patch_area
+        for (std::size_t l = 0; l < kAreaLanes; ++l) {
+            rx[k][l] = p.x[k][l] - p.x[0][l];
+            ry[k][l] = p.y[k][l] - p.y[0][l];
+            rz[k][l] = p.z[k][l] - p.z[0][l];
+        }
+    }
+    const float* wu = rule.wu.data();
+    const float* wv = rule.wv.data();
+    float area[kAreaLanes] = {};
+    for (int n = 0; n < N; ++n) {
+        float ux[kAreaLanes] = {}, uy[kAreaLanes] = {}, uz[kAreaLanes] = {}, vx[kAreaLanes] = {}, vy[kAreaLanes] = {}, vz[kAreaLanes] = {};
+        for (int k = 1; k < kPatchPoints; ++k) {
+            const float a = wu[k * N + n], b = wv[k * N + n];
+            for (std::size_t l = 0; l < kAreaLanes; ++l) {
+                ux[l] += a * rx[k][l];
+                uy[l] += a * ry[k][l];
+                uz[l] += a * rz[k][l];
+                vx[l] += b * rx[k][l];
+                vy[l] += b * ry[k][l];
+                vz[l] += b * rz[k][l];
+            }
+        }
+        const float w = rule.weight[std::size_t(n)];
+        for (std::size_t l = 0; l < kAreaLanes; ++l) {
+            const float cx = uy[l] * vz[l] - uz[l] * vy[l];
+            const float cy = uz[l] * vx[l] - ux[l] * vz[l];
+            const float cz = ux[l] * vy[l] - uy[l] * vx[l];
+            area[l] += w * std::sqrt(cx * cx + cy * cy + cz * cz);
+        }
+    }
+    for (std::size_t l = 0; l < kAreaLanes; ++l) out[l] = area[l];
+}
+
+} // namespace
+
+void packed_patch_areas(const Patch* patches, const std::uint32_t* list, std::size_t count, const PackedAreaRule& rule, double* out) {
+    AreaLanes lanes;
+    float areas[kAreaLanes];
+    for (std::size_t block = 0; block < count; block += kAreaLanes) {
+        const std::size_t n = std::min(kAreaLanes, count - block);
+        for (std::size_t l = 0; l < kAreaLanes; ++l) { // the last block padded with its last patch
+            const Patch& patch = patches[list[block + std::min(l, n - 1)]];
+            for (int k = 0; k < kPatchPoints; ++k) {
+                lanes.x[k][l] = patch.points[std::size_t(k)].x;
+                lanes.y[k][l] = patch.points[std::size_t(k)].y;
+                lanes.z[k][l] = patch.points[std::size_t(k)].z;
+            }
+        }
+        lane_areas(lanes, rule, areas);
+        for (std::size_t l = 0; l < n; ++l) out[block + l] = double(areas[l]);
+    }
 }
 
 } // namespace gregfold::detail

@@ -4,6 +4,8 @@
 // use the same rule, so its quadrature error cancels in the drift.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "gregfold/patch.h"
@@ -17,5 +19,8 @@ struct PackedAreaRule {
 };
 const PackedAreaRule& packed_area_rule();
 double packed_patch_area(const Patch& patch, const PackedAreaRule& rule);
+// out[i] = packed_patch_area(patches[list[i]]) for i < count, to the bit:
+// 16 patches a time as lanes, each lane's sums in the same order.
+void packed_patch_areas(const Patch* patches, const std::uint32_t* list, std::size_t count, const PackedAreaRule& rule, double* out);
 
 } // namespace gregfold::detail

@@ -138,19 +138,57 @@ Status skin_cage(Garment& g, std::span<const glm::mat4> joints) {
     return {};
 }
 
+constexpr std::size_t kDirectionBlock = 64;
+
+// Slide directions [first, last) with dual quaternions: each group's class
+// rotation (blended once per distinct skin in skin_cage) applied to its rest
+// direction as transform_direction does (glm's quaternion times vector:
+// v + 2 (w uv + uuv), uv = q x v, uuv = q x uv), then divided by its length
+// as glm::length gives it ((x x + y y) + z z, then the root), the rest
+// direction where that is 0: skinned_direction's operations in its order,
+// gathered into lanes a block at a time, in one function with no helpers so
+// each instruction-set clone vectorises the arithmetic (this file does not
+// contract: the same bits in every clone).
+GREGFOLD_ISA_CLONES
+void rotate_slide_directions(const std::uint32_t* __restrict slide_class, const DualQuaternion* __restrict motion,
+                             const glm::vec3* __restrict rest, glm::vec3* __restrict out, std::size_t first, std::size_t last) {
+    float qx[kDirectionBlock], qy[kDirectionBlock], qz[kDirectionBlock], qw[kDirectionBlock];
+    float dx[kDirectionBlock], dy[kDirectionBlock], dz[kDirectionBlock];
+    for (std::size_t block = first; block < last; block += kDirectionBlock) {
+        const std::size_t n = std::min(kDirectionBlock, last - block);
+        for (std::size_t l = 0; l < n; ++l) {
+            const glm::quat& q = motion[slide_class[block + l]].real;
+            qx[l] = q.x, qy[l] = q.y, qz[l] = q.z, qw[l] = q.w;
+            dx[l] = rest[block + l].x, dy[l] = rest[block + l].y, dz[l] = rest[block + l].z;
+        }
+        for (std::size_t l = n; l < kDirectionBlock; ++l) qx[l] = qy[l] = qz[l] = qw[l] = dx[l] = dy[l] = dz[l] = 0.0f;
+        for (std::size_t l = 0; l < kDirectionBlock; ++l) { // every lane: a fixed count (spare lanes unused)
+            const float vx = dx[l], vy = dy[l], vz = dz[l];
+            const float ux = qy[l] * vz - vy * qz[l], uy = qz[l] * vx - vz * qx[l], uz = qx[l] * vy - vx * qy[l];
+            const float wx = qy[l] * uz - uy * qz[l], wy = qz[l] * ux - uz * qx[l], wz = qx[l] * uy - ux * qy[l];
+            const float rx = vx + (ux * qw[l] + wx) * 2.0f, ry = vy + (uy * qw[l] + wy) * 2.0f, rz = vz + (uz * qw[l] + wz) * 2.0f;
+            const float length = std::sqrt((rx * rx + ry * ry) + rz * rz);
+            const bool some = length > 0.0f;
+            const float safe = some ? length : 1.0f;
+            dx[l] = some ? rx / safe : vx;
+            dy[l] = some ? ry / safe : vy;
+            dz[l] = some ? rz / safe : vz;
+        }
+        for (std::size_t l = 0; l < n; ++l) out[block + l] = glm::vec3(dx[l], dy[l], dz[l]);
+    }
+}
+
 // The area step's slide directions [first, last). With dual quaternions
 // each distinct skin was blended once (skin_cage): the same operations on
 // the same inputs as blending each group's.
 void slide_directions(Garment& g, std::span<const glm::mat4> joints, std::size_t first, std::size_t end) {
+    if (g.skin_method == SkinMethod::dual_quaternion) {
+        rotate_slide_directions(g.slide_class.data(), g.class_motion.data(), g.area.slide_rest.data(), g.slide_direction.data(), first, end);
+        return;
+    }
     for (std::size_t i = first; i < end; ++i) {
-        if (g.skin_method != SkinMethod::dual_quaternion) {
-            const PointRef& r = g.groups.refs[g.groups.start[g.area.slide_groups[i]]];
-            g.slide_direction[i] = skinned_direction(g, g.skin[std::size_t(r.patch) * kPatchPoints + r.point], joints, g.area.slide_rest[i]);
-            continue;
-        }
-        const glm::vec3 d = transform_direction(g.class_motion[g.slide_class[i]], g.area.slide_rest[i]);
-        const float l = glm::length(d);
-        g.slide_direction[i] = l > 0.0f ? d / l : g.area.slide_rest[i]; // as skinned_direction
+        const PointRef& r = g.groups.refs[g.groups.start[g.area.slide_groups[i]]];
+        g.slide_direction[i] = skinned_direction(g, g.skin[std::size_t(r.patch) * kPatchPoints + r.point], joints, g.area.slide_rest[i]);
     }
 }
 
@@ -209,7 +247,7 @@ void push_each(Garment& g, PatchNetwork& net, bool with_margins) {
 double sum_of_areas(Garment& g, double start, std::span<const std::uint32_t> patches) {
     const detail::PackedAreaRule& rule = detail::packed_area_rule();
     for_chunks(g, patches.size(), detail::kGarmentPatchGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
-        for (std::size_t i = lo; i < hi; ++i) g.patch_areas[i] = detail::packed_patch_area(g.network.patches[patches[i]], rule);
+        detail::packed_patch_areas(g.network.patches.data(), patches.data() + lo, hi - lo, rule, g.patch_areas.data() + lo);
     });
     double area = start;
     for (std::size_t i = 0; i < patches.size(); ++i) area += g.patch_areas[i];
@@ -384,9 +422,17 @@ void raise_to(float& margin, float held) {
     }
 }
 
+// A sample moves out by less than its patch's boundary points (the
+// interior points it also depends on are reconnected, and the area step's
+// slide takes some back), so a margin asks for 2.5 times the sample's
+// deficit: one re-run then leaves the nearest sample 0.77 of the clearance
+// out on the 10,000-patch sleeve and 1.15 to 1.55 on the 8 x 3 one (with 1
+// they needed three and two re-runs). docs/fold.md#surface-margin-overshoot.
+constexpr double kMarginOvershoot = 2.5;
+
 // Where sample (u, v) of patch p is `deficit` nearer capsule c than the
 // clearance, its patch's boundary points are held further out, each by its
-// share of the sample (docs/fold.md#body-constraint).
+// share of the sample times the overshoot (docs/fold.md#body-constraint).
 void raise_margins(Garment& g, std::uint32_t p, double u, double v, std::size_t capsule, double deficit) {
     const PosedCapsule& c = g.posed_body[capsule];
     double peak = 0.0;
@@ -398,7 +444,7 @@ void raise_margins(Garment& g, std::uint32_t p, double u, double v, std::size_t 
         if (group == PointGroups::kNoGroup) continue;
         const double share = bernstein(slot % 4, u) * bernstein(slot / 4, v) / peak;
         const glm::vec3& q = g.network.patches[p].points[std::size_t(slot)];
-        const double held = double(signed_distance(c, q)) - double(g.body.clearance) + deficit * share;
+        const double held = double(signed_distance(c, q)) - double(g.body.clearance) + kMarginOvershoot * deficit * share;
         raise_to(g.margins[std::size_t(group) * g.posed_body.size() + capsule], float(held));
     }
 }
@@ -738,6 +784,141 @@ struct G1Chunk {
     std::size_t failed = ~std::size_t(0); // the first edge g1_error_degrees refused
 };
 
+constexpr std::size_t kG1Lanes = 8;
+
+// One side of kG1Lanes edges (an edge a lane): the edge's four boundary
+// points and the four next to them, in double, and what edge_normal needs.
+struct G1Side {
+    double bx[4][kG1Lanes], by[4][kG1Lanes], bz[4][kG1Lanes], ix[4][kG1Lanes], iy[4][kG1Lanes], iz[4][kG1Lanes];
+    double u_edge[kG1Lanes];   // 1 on a u0 or u1 edge, else 0 (which derivative is along the edge)
+    double flip[kG1Lanes];     // -1 on a u1 or v1 edge (the across derivative negated), else 1
+    bool reversed[kG1Lanes];   // t runs 1 - t on this side
+    double sign[kG1Lanes];     // the normal's orientation (b side)
+    double x[kG1Lanes];        // this sample's parameter along the edge, as edge_normal takes it
+};
+
+// indices: edge_indices of each Edge, looked up once a chunk.
+void gather_side(const Patch& patch, Edge edge, const EdgeIndices* indices, std::size_t l, G1Side& s) {
+    const EdgeIndices& idx = indices[std::size_t(edge)];
+    for (int i = 0; i < 4; ++i) {
+        const glm::vec3& b = patch.points[std::size_t(idx.boundary[std::size_t(i)])];
+        const glm::vec3& q = patch.points[std::size_t(idx.inner[std::size_t(i)])];
+        s.bx[i][l] = double(b.x), s.by[i][l] = double(b.y), s.bz[i][l] = double(b.z);
+        s.ix[i][l] = double(q.x), s.iy[i][l] = double(q.y), s.iz[i][l] = double(q.z);
+    }
+    s.u_edge[l] = edge == Edge::u0 || edge == Edge::u1 ? 1.0 : 0.0;
+    s.flip[l] = edge == Edge::u1 || edge == Edge::v1 ? -1.0 : 1.0;
+}
+
+// edge_normal (connect.cpp) at t on every lane of a side, its operations in
+// its order: the same bits. ok[l] false where its tangent plane test fails
+// (edge_normal would then ask evaluate_precise: the edge goes the scalar way).
+GREGFOLD_ISA_CLONES
+void side_normals(const G1Side& s, double* __restrict nx, double* __restrict ny, double* __restrict nz, std::int64_t* __restrict ok) {
+    for (std::size_t l = 0; l < kG1Lanes; ++l) {
+        const double x = s.x[l], y = 1.0 - x;
+        const double b0 = y * y * y, b1 = 3.0 * x * y * y, b2 = 3.0 * x * x * y, b3 = x * x * x;
+        const double d0 = -3.0 * y * y, d1 = 3.0 * y * y - 6.0 * x * y, d2 = 6.0 * x * y - 3.0 * x * x, d3 = 3.0 * x * x;
+        const double ox = s.bx[0][l], oy = s.by[0][l], oz = s.bz[0][l];
+        double alx = 0.0, aly = 0.0, alz = 0.0, acx = 0.0, acy = 0.0, acz = 0.0;
+        const double px0 = s.bx[0][l] - ox, py0 = s.by[0][l] - oy, pz0 = s.bz[0][l] - oz;
+        const double px1 = s.bx[1][l] - ox, py1 = s.by[1][l] - oy, pz1 = s.bz[1][l] - oz;
+        const double px2 = s.bx[2][l] - ox, py2 = s.by[2][l] - oy, pz2 = s.bz[2][l] - oz;
+        const double px3 = s.bx[3][l] - ox, py3 = s.by[3][l] - oy, pz3 = s.bz[3][l] - oz;
+        alx += d0 * px0, aly += d0 * py0, alz += d0 * pz0;
+        acx += (3.0 * b0) * ((s.ix[0][l] - ox) - px0), acy += (3.0 * b0) * ((s.iy[0][l] - oy) - py0), acz += (3.0 * b0) * ((s.iz[0][l] - oz) - pz0);
+        alx += d1 * px1, aly += d1 * py1, alz += d1 * pz1;
+        acx += (3.0 * b1) * ((s.ix[1][l] - ox) - px1), acy += (3.0 * b1) * ((s.iy[1][l] - oy) - py1), acz += (3.0 * b1) * ((s.iz[1][l] - oz) - pz1);
+        alx += d2 * px2, aly += d2 * py2, alz += d2 * pz2;
+        acx += (3.0 * b2) * ((s.ix[2][l] - ox) - px2), acy += (3.0 * b2) * ((s.iy[2][l] - oy) - py2), acz += (3.0 * b2) * ((s.iz[2][l] - oz) - pz2);
+        alx += d3 * px3, aly += d3 * py3, alz += d3 * pz3;
+        acx += (3.0 * b3) * ((s.ix[3][l] - ox) - px3), acy += (3.0 * b3) * ((s.iy[3][l] - oy) - py3), acz += (3.0 * b3) * ((s.iz[3][l] - oz) - pz3);
+        const double flip = s.flip[l];
+        const bool u_edge = s.u_edge[l] != 0.0;
+        const double cx = flip * acx, cy = flip * acy, cz = flip * acz; // -across as a product by -1 (exact)
+        const double dux = u_edge ? cx : alx, duy = u_edge ? cy : aly, duz = u_edge ? cz : alz;
+        const double dvx = u_edge ? alx : cx, dvy = u_edge ? aly : cy, dvz = u_edge ? alz : cz;
+        const double mx = duy * dvz - dvy * duz, my = duz * dvx - dvz * dux, mz = dux * dvy - dvx * duy;
+        const double len = std::sqrt((mx * mx + my * my) + mz * mz);
+        const double lu = std::sqrt((dux * dux + duy * duy) + duz * duz), lv = std::sqrt((dvx * dvx + dvy * dvy) + dvz * dvz);
+        const bool fine = len > 1e-12 * lu * lv && len > 0.0;
+        ok[l] = fine ? 1 : 0;
+        const double safe = fine ? len : 1.0;
+        nx[l] = s.sign[l] * (mx / safe), ny[l] = s.sign[l] * (my / safe), nz[l] = s.sign[l] * (mz / safe);
+    }
+}
+
+// g1_worst_radians on kG1Lanes edges at once from `floor` (a lane an edge):
+// worst[l] its value, scalar[l] where the edge must go the scalar way (a
+// tangent plane test or a normal check fails). A floor below each edge's own
+// (the block's, not raised edge by edge) skips fewer samples, and a skipped
+// sample lies below the floor, so the chunk's maximum is the same.
+void g1_lanes(G1Side& a, G1Side& b, int samples, double floor, double tan_floor, double* worst, bool* scalar) {
+    double ax[kG1Lanes], ay[kG1Lanes], az[kG1Lanes], bx[kG1Lanes], by[kG1Lanes], bz[kG1Lanes];
+    std::int64_t oka[kG1Lanes], okb[kG1Lanes];
+    const double skip_below = tan_floor * (1.0 - 1e-9);
+    for (std::size_t l = 0; l < kG1Lanes; ++l) worst[l] = floor, scalar[l] = false;
+    for (int i = 0; i < samples; ++i) {
+        const float t = float(i) / float(samples - 1);
+        for (std::size_t l = 0; l < kG1Lanes; ++l) { // edge_normal's parameter, from the float t
+            a.x[l] = double(a.reversed[l] ? 1.0f - t : t);
+            b.x[l] = double(b.reversed[l] ? 1.0f - t : t);
+        }
+        side_normals(a, ax, ay, az, oka);
+        side_normals(b, bx, by, bz, okb);
+        for (std::size_t l = 0; l < kG1Lanes; ++l) {
+            const bool unit = (ax[l] * ax[l] + ay[l] * ay[l]) + az[l] * az[l] > 0.5 && (bx[l] * bx[l] + by[l] * by[l]) + bz[l] * bz[l] > 0.5;
+            if (oka[l] == 0 || okb[l] == 0 || !unit) {
+                scalar[l] = true;
+                continue;
+            }
+            const double cx = ay[l] * bz[l] - by[l] * az[l], cy = az[l] * bx[l] - bz[l] * ax[l], cz = ax[l] * by[l] - bx[l] * ay[l];
+            const double across = std::sqrt((cx * cx + cy * cy) + cz * cz), along = (ax[l] * bx[l] + ay[l] * by[l]) + az[l] * bz[l];
+            if (along > 0.0 && across <= skip_below * along) continue;
+            worst[l] = std::max(worst[l], std::atan2(across, along));
+        }
+    }
+}
+
+// Edges [lo, hi) of chunk out: the running maximum in radians, kG1Lanes
+// edges at a time (the last block padded with its last edge); an edge the
+// lanes cannot take goes through g1_worst_radians, in the edges' order, so
+// the first edge refused is the one the scalar loop would name.
+void g1_chunk(const Garment& g, int samples, std::size_t lo, std::size_t hi, double& worst, G1Chunk& out) {
+    G1Side a, b;
+    const EdgeIndices indices[4] = {edge_indices(Edge::u0), edge_indices(Edge::u1), edge_indices(Edge::v0), edge_indices(Edge::v1)};
+    double lane_worst[kG1Lanes], tan_worst = std::tan(worst);
+    bool scalar[kG1Lanes];
+    for (std::size_t block = lo; block < hi; block += kG1Lanes) {
+        const std::size_t n = std::min(kG1Lanes, hi - block);
+        for (std::size_t l = 0; l < kG1Lanes; ++l) {
+            const SharedEdge& e = g.network.edges[block + std::min(l, n - 1)];
+            gather_side(g.network.patches[e.a], e.ea, indices, l, a);
+            gather_side(g.network.patches[e.b], e.eb, indices, l, b);
+            a.reversed[l] = false, a.sign[l] = 1.0;
+            b.reversed[l] = e.reversed, b.sign[l] = consistent_orientation(e.ea, e.eb, e.reversed) ? 1.0 : -1.0;
+        }
+        g1_lanes(a, b, samples, worst, tan_worst, lane_worst, scalar);
+        for (std::size_t l = 0; l < n; ++l) {
+            double v = lane_worst[l];
+            if (scalar[l]) {
+                const SharedEdge& e = g.network.edges[block + l];
+                Result<double> r = detail::g1_worst_radians(g.network.patches[e.a], e.ea, g.network.patches[e.b], e.eb, e.reversed,
+                                                            samples, worst, tan_worst);
+                if (!r) {
+                    out.failed = block + l;
+                    return;
+                }
+                v = r.value();
+            }
+            if (v > worst) {
+                worst = v;
+                tan_worst = std::tan(worst);
+            }
+        }
+    }
+}
+
 Status measure_g1(Garment& g, int samples, GarmentFrame& f) {
     const std::size_t edges = g.network.edges.size();
     G1Chunk chunks[detail::kGarmentMaxChunks];
@@ -745,20 +926,8 @@ Status measure_g1(Garment& g, int samples, GarmentFrame& f) {
         // The chunk's running maximum in radians (degrees = radians * 180 /
         // pi is monotone, so the maximum converts to the maximum in degrees).
         G1Chunk out;
-        double worst = 0.0, tan_worst = 0.0;
-        for (std::size_t i = lo; i < hi; ++i) {
-            const SharedEdge& e = g.network.edges[i];
-            Result<double> r = detail::g1_worst_radians(g.network.patches[e.a], e.ea, g.network.patches[e.b], e.eb, e.reversed,
-                                                        samples, worst, tan_worst);
-            if (!r) {
-                out.failed = i;
-                break;
-            }
-            if (r.value() > worst) {
-                worst = r.value();
-                tan_worst = std::tan(worst);
-            }
-        }
+        double worst = 0.0;
+        g1_chunk(g, samples, lo, hi, worst, out);
         out.worst = worst * 180.0 / std::numbers::pi;
         chunks[c] = out;
     });
