@@ -146,14 +146,15 @@ void destroy_gpu(Gpu& gpu) {
     gpu.validation_messages = messages;
 }
 
-Image create_image(const Gpu& gpu, VkFormat format, VkExtent2D size, VkImageUsageFlags usage, VkImageAspectFlags aspect) {
+Image create_image(const Gpu& gpu, VkFormat format, VkExtent2D size, VkImageUsageFlags usage, VkImageAspectFlags aspect,
+                   std::uint32_t mip_levels) {
     Image img;
     img.format = format;
     VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     ii.imageType = VK_IMAGE_TYPE_2D;
     ii.format = format;
     ii.extent = {size.width, size.height, 1};
-    ii.mipLevels = 1;
+    ii.mipLevels = mip_levels;
     ii.arrayLayers = 1;
     ii.samples = VK_SAMPLE_COUNT_1_BIT;
     ii.usage = usage;
@@ -166,7 +167,7 @@ Image create_image(const Gpu& gpu, VkFormat format, VkExtent2D size, VkImageUsag
     vi.image = img.image;
     vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
     vi.format = format;
-    vi.subresourceRange = {aspect, 0, 1, 0, 1};
+    vi.subresourceRange = {aspect, 0, mip_levels, 0, 1};
     check(vkCreateImageView(gpu.device, &vi, nullptr, &img.view), "vkCreateImageView");
     return img;
 }
@@ -209,7 +210,7 @@ void transition(VkCommandBuffer cmd, const Transition& t) {
     b.newLayout = t.to;
     b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     b.image = t.image;
-    b.subresourceRange = {t.aspect, 0, 1, 0, 1};
+    b.subresourceRange = {t.aspect, 0, VK_REMAINING_MIP_LEVELS, 0, 1};
     VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
     di.imageMemoryBarrierCount = 1;
     di.pImageMemoryBarriers = &b;

@@ -48,7 +48,8 @@ struct Image {
     VkImageView view = VK_NULL_HANDLE;
     VkFormat format = VK_FORMAT_UNDEFINED;
 };
-Image create_image(const Gpu& gpu, VkFormat format, VkExtent2D size, VkImageUsageFlags usage, VkImageAspectFlags aspect);
+Image create_image(const Gpu& gpu, VkFormat format, VkExtent2D size, VkImageUsageFlags usage, VkImageAspectFlags aspect,
+                   std::uint32_t mip_levels = 1);
 void destroy_image(const Gpu& gpu, Image& image);
 
 struct Buffer {
@@ -60,7 +61,8 @@ struct Buffer {
 Buffer create_buffer(const Gpu& gpu, VkDeviceSize size, VkBufferUsageFlags usage);
 void destroy_buffer(const Gpu& gpu, Buffer& buffer);
 
-// One image layout transition, all of `aspect`, as a synchronization2 barrier.
+// One image layout transition, all of `aspect` and every mip level, as a
+// synchronization2 barrier.
 struct Transition {
     VkImage image;
     VkImageAspectFlags aspect;
@@ -113,8 +115,10 @@ VkDescriptorPool create_descriptor_pool(const Gpu& gpu, std::uint32_t sets);
 VkDescriptorSet write_scene_set(const Gpu& gpu, VkDescriptorPool pool, const MeshPipelines& p, const Buffer& uniforms,
                                 VkImageView shadow_map, VkImageView fabric);
 
-// A woven check, RGBA8, sampled with p.fabric_sampler; uploaded through a
-// staging buffer and left shader-readable.
+// A woven check, RGBA8, with its full mip chain (each level the box-filtered
+// level above, so that a check smaller than a pixel fades to its mean
+// instead of aliasing), sampled trilinearly with p.fabric_sampler; uploaded
+// through a staging buffer and left shader-readable. `size` a power of two.
 Image create_fabric_texture(const Gpu& gpu, std::uint32_t size);
 
 // A shader module from SPIR-V words.

@@ -23,11 +23,12 @@
 // DIR/host_engine.png. --validate turns on the validation layer with
 // synchronization validation; any message makes the exit status 1.
 //
-// Gregfold-specific lines: 48 lines call into gregfold:: or fill a field of
-// its structs, all in the section "Gregfold" below (52 with the three that
-// read patch counts and the one that picks a renderer; 72 with its 6
+// Gregfold-specific lines: 49 lines call into gregfold:: or fill a field of
+// its structs, all in the section "Gregfold" below (53 with the three that
+// read patch counts and the one that picks a renderer; 73 with its 6
 // includes, 2 namespace aliases, the 10 members holding its objects and the
 // engine's 2-function error policy).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -100,12 +101,12 @@ Scene make_scene(VkExtent2D size) {
     Scene s;
     const std::uint32_t half = size.width / 2;
     const glm::mat4 proj = engine::reverse_z_perspective(glm::radians(50.0f), float(half) / float(size.height), 0.1f);
-    const std::array<glm::vec3, 2> eyes{glm::vec3(-3.5f, 4.2f, 8.0f), glm::vec3(7.5f, 2.6f, -3.8f)};
+    const std::array<glm::vec3, 2> eyes{glm::vec3(-3.5f, 4.2f, 8.0f), glm::vec3(8.6f, 3.4f, 5.2f)};
     for (std::uint32_t v = 0; v < 2; ++v) {
         s.views[v].viewport = {float(v * half), 0.0f, float(half), float(size.height), 0.0f, 1.0f};
         s.views[v].scissor = {{std::int32_t(v * half), 0}, {half, size.height}};
         s.views[v].eye = eyes[v];
-        s.views[v].view_proj = proj * glm::lookAt(eyes[v], glm::vec3(0.0f, 1.5f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f));
+        s.views[v].view_proj = proj * glm::lookAt(eyes[v], glm::vec3(0.0f, 2.0f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f));
     }
     s.light_direction = glm::normalize(glm::vec3(0.45f, 1.0f, 0.35f));
     glm::mat4 light_proj = glm::orthoRH_ZO(-9.0f, 9.0f, -9.0f, 9.0f, 0.1f, 40.0f);
@@ -208,7 +209,10 @@ struct Garments {
 };
 
 void load_garments(Garments& g) {
-    g.sleeve = take(gf::make_sleeve(gf::SleeveDesc{}));
+    // The shoulder sample's fold (samples/shoulder/scene.h sleeve_desc, docs/fold.md#the-samples-fold): the seam
+    // near the armhole, the upper band lifted well over the one below, reading from early in the raise.
+    g.sleeve = take(gf::make_sleeve({.row_lengths = {0.9f, 1.9f, 1.4f}, .lift_ratio = 0.22f, .max_fold = 5.2f, .skin_top_weight = 1.0f,
+                                     .drive_curve = gf::DriveCurve::ease_out, .drive_from = glm::radians(30.0f)}));
     g.sleeves.fill(take(gf::garment_from_sleeve(g.sleeve, gf::BodyConstraintDesc{})));
     g.banner = take(gf::build_garment(take(gf::load_gltf(GREGFOLD_HOST_ENGINE_CLOTH)).mesh));
     g.imported = take(gf::build_garment(take(gf::load_gltf(GREGFOLD_SAMPLE_SLEEVE)).mesh));
@@ -244,7 +248,8 @@ void create_gpu_side(Garments& g, const engine::Gpu& gpu, VkDescriptorSetLayout 
 // The sleeves' arm raises this frame, and their cages uploaded into the animated buffer.
 void animate_garments(Garments& g, int frame) {
     for (std::uint32_t i = 0; i < 2; ++i) {
-        const float raise = glm::radians(60.0f + 60.0f * float(i)) * (0.6f - 0.4f * std::cos(0.5f * float(frame)));
+        // Raised past 90 degrees by the last frame, where the fold has most of its drive.
+        const float raise = glm::radians(125.0f + 15.0f * float(i)) * (0.7f - 0.3f * std::cos(0.5f * float(frame)));
         const auto joints = gf::sleeve_joint_matrices({glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, 1.0f), raise});
         take(gf::update_garment(g.sleeves[i], joints));
         must(gfv::upload(*g.animated, std::uint64_t(frame), g.ranges[i].first, g.sleeves[i].network.patches));
@@ -362,6 +367,12 @@ void record_views(const EngineScene& e, const FrameSlot& slot, const Garments& g
         engine::draw_mesh(cmd, e.pipelines, e.box, v.view_proj, e.box_model);
         draw_garments(g, cmd, frame, v.view_proj, v.eye, v.scissor.extent, scene, &slot.scene_set);
     }
+    // A gutter between the views, so that one view's floor does not butt into the other's sky.
+    const std::uint32_t gutter = std::max(2u, size.width / 320);
+    VkClearAttachment bar{VK_IMAGE_ASPECT_COLOR_BIT, 0, {}};
+    bar.clearValue.color = {{0.12f, 0.12f, 0.14f, 1.0f}};
+    const VkClearRect rect{{{std::int32_t(size.width / 2 - gutter / 2), 0}, {gutter, size.height}}, 0, 1};
+    vkCmdClearAttachments(cmd, 1, &bar, 1, &rect);
     vkCmdEndRendering(cmd);
 }
 
@@ -423,9 +434,14 @@ void run_scene(const Options& o, const engine::Gpu& gpu, EngineScene& e, Garment
     load_garments(g);
     const glm::mat4 one(1.0f);
     const glm::mat4 half = glm::scale(one, glm::vec3(0.5f));
-    g.models = {glm::translate(one, glm::vec3(-2.4f, 3.1f, 0.3f)) * half,
-                glm::translate(one, glm::vec3(2.4f, 3.1f, -0.3f)) * glm::rotate(one, glm::radians(180.0f), glm::vec3(0, 1, 0)) * half,
-                glm::translate(one, glm::vec3(0.0f, 1.6f, -0.15f)) * glm::scale(one, glm::vec3(1.1f)),
+    const auto yaw = [&](float degrees) { return glm::rotate(one, glm::radians(degrees), glm::vec3(0, 1, 0)); };
+    // Each sleeve's arm plane, and the banner, face the bisector of the two
+    // views (yaw 18 degrees), so that both views see the raise and the
+    // fold's lip from the side rather than down the tube; the sleeves hang
+    // above the banner, and the banner 0.35 above the box, clear of it.
+    g.models = {glm::translate(one, glm::vec3(-2.6f, 3.7f, -0.8f)) * yaw(18.0f) * half,
+                glm::translate(one, glm::vec3(2.6f, 3.0f, -0.8f)) * yaw(198.0f) * half,
+                glm::translate(one, glm::vec3(0.0f, 1.95f, 0.0f)) * yaw(18.0f) * glm::scale(one, glm::vec3(0.85f)),
                 glm::translate(one, glm::vec3(0.6f, 0.6f, 2.3f)) * glm::scale(one, glm::vec3(0.55f)) *
                     glm::rotate(one, glm::radians(90.0f), glm::vec3(0, 0, 1)) * glm::translate(one, glm::vec3(-6.4f, 3.85f, 1.5f))};
     create_gpu_side(g, gpu, e.pipelines.set_layout);

@@ -1,15 +1,18 @@
 #!/usr/bin/env python3
-"""Writes cloth.gltf: a banner of 6 x 4 quads (as triangles), 2 m wide and
-1.5 m high in x-y, waving in z, with TEXCOORD_0 running 0..1 across it, for
-the host_engine sample's textured garment. Run from this folder."""
+"""Writes cloth.gltf: a banner of 12 x 9 quads (as triangles), 2 m wide and
+1.5 m high in x-y, hanging nearly flat with two shallow vertical folds in z
+(0.05 m), with TEXCOORD_0 running 0..1 across it, for the host_engine
+sample's textured garment. Quads this small keep each patch nearly planar,
+so the patch build does not round the banner's corners or bow its edges (6 x
+4 quads with a 0.18 m wave read as a cushion). Run from this folder."""
 import base64, json, math, struct
 
-COLS, ROWS, W, H = 6, 4, 2.0, 1.5
+COLS, ROWS, W, H = 12, 9, 2.0, 1.5
 pos, uv, idx = [], [], []
 for j in range(ROWS + 1):
     for i in range(COLS + 1):
         x, y = W * i / COLS - W / 2, H * j / ROWS
-        pos.append((x, y, 0.18 * math.sin(math.pi * x) * (0.4 + y / H)))
+        pos.append((x, y, 0.05 * math.sin(2.0 * math.pi * x) * (1.0 - 0.5 * y / H)))
         uv.append((i / COLS, 1.0 - j / ROWS))
 for j in range(ROWS):
     for i in range(COLS):

@@ -2,6 +2,7 @@
 // texture (see engine.h). Nothing here calls Gregfold.
 #include <array>
 #include <cstring>
+#include <vector>
 
 #include "engine.h"
 #include "mesh.frag.spv.h"
@@ -50,6 +51,8 @@ void create_samplers(const Gpu& gpu, MeshPipelines& p) {
     check(vkCreateSampler(gpu.device, &si, nullptr, &p.shadow_sampler), "vkCreateSampler");
     si.compareEnable = VK_FALSE;
     si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR; // trilinear over the fabric's mip chain
+    si.maxLod = VK_LOD_CLAMP_NONE;
     check(vkCreateSampler(gpu.device, &si, nullptr, &p.fabric_sampler), "vkCreateSampler");
 }
 
@@ -204,7 +207,11 @@ VkDescriptorSet write_scene_set(const Gpu& gpu, VkDescriptorPool pool, const Mes
 }
 
 Image create_fabric_texture(const Gpu& gpu, std::uint32_t size) {
-    Buffer staging = create_buffer(gpu, VkDeviceSize(size) * size * 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+    std::uint32_t levels = 1;
+    while ((size >> levels) > 0) ++levels;
+    VkDeviceSize bytes = 0; // the chain, level after level: 4/3 of level 0
+    for (std::uint32_t l = 0; l < levels; ++l) bytes += VkDeviceSize(size >> l) * (size >> l) * 4;
+    Buffer staging = create_buffer(gpu, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
     auto* px = static_cast<std::uint8_t*>(staging.mapped);
     for (std::uint32_t y = 0; y < size; ++y) {
         for (std::uint32_t x = 0; x < size; ++x) {
@@ -215,8 +222,28 @@ Image create_fabric_texture(const Gpu& gpu, std::uint32_t size) {
             std::memcpy(px + (std::size_t(y) * size + x) * 4, rgba, 4);
         }
     }
+    std::vector<VkBufferImageCopy> regions;
+    VkDeviceSize offset = 0;
+    for (std::uint32_t l = 0; l < levels; ++l) {
+        const std::uint32_t n = size >> l;
+        regions.push_back({offset, 0, 0, {VK_IMAGE_ASPECT_COLOR_BIT, l, 0, 1}, {0, 0, 0}, {n, n, 1}});
+        if (l + 1 == levels) break;
+        const std::uint8_t* above = px + offset;
+        std::uint8_t* below = px + offset + VkDeviceSize(n) * n * 4;
+        for (std::uint32_t y = 0; y < n / 2; ++y) {
+            for (std::uint32_t x = 0; x < n / 2; ++x) {
+                for (std::uint32_t c = 0; c < 4; ++c) {
+                    const auto at = [&](std::uint32_t dx, std::uint32_t dy) {
+                        return unsigned(above[((std::size_t(2 * y + dy) * n) + 2 * x + dx) * 4 + c]);
+                    };
+                    below[(std::size_t(y) * (n / 2) + x) * 4 + c] = std::uint8_t((at(0, 0) + at(1, 0) + at(0, 1) + at(1, 1) + 2) / 4);
+                }
+            }
+        }
+        offset += VkDeviceSize(n) * n * 4;
+    }
     Image img = create_image(gpu, VK_FORMAT_R8G8B8A8_UNORM, {size, size},
-                             VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
+                             VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, VK_IMAGE_ASPECT_COLOR_BIT, levels);
     VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO, nullptr, gpu.pool,
                                    VK_COMMAND_BUFFER_LEVEL_PRIMARY, 1};
     VkCommandBuffer cmd = VK_NULL_HANDLE;
@@ -226,8 +253,8 @@ Image create_fabric_texture(const Gpu& gpu, std::uint32_t size) {
     check(vkBeginCommandBuffer(cmd, &bi), "vkBeginCommandBuffer");
     transition(cmd, {img.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                      VK_PIPELINE_STAGE_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, 0, VK_ACCESS_2_TRANSFER_WRITE_BIT});
-    const VkBufferImageCopy region{0, 0, 0, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1}, {0, 0, 0}, {size, size, 1}};
-    vkCmdCopyBufferToImage(cmd, staging.buffer, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    vkCmdCopyBufferToImage(cmd, staging.buffer, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, std::uint32_t(regions.size()),
+                           regions.data());
     transition(cmd, {img.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
