@@ -150,6 +150,19 @@ struct Reference {
         for (int k = 0; k < cv.size(); ++k) p += w[k] * points[std::size_t(cv[k])].p;
         return p;
     }
+
+    glm::dvec3 normal_at(int face, double u, double v) const {
+        const Far::PatchTable::PatchHandle* h = map->FindPatch(face, u, v);
+        double w[20], wu[20], wv[20];
+        table->EvaluateBasis(*h, u, v, w, wu, wv);
+        const Far::ConstIndexArray cv = table->GetPatchVertices(*h);
+        glm::dvec3 du(0.0), dv(0.0);
+        for (int k = 0; k < cv.size(); ++k) {
+            du += wu[k] * points[std::size_t(cv[k])].p;
+            dv += wv[k] * points[std::size_t(cv[k])].p;
+        }
+        return glm::normalize(glm::cross(du, dv));
+    }
 };
 
 std::unique_ptr<Reference> reference(const TriangleMesh& mesh, int isolation) {
@@ -291,14 +304,62 @@ void expect_limit_surface(const Case& c) {
                 f6.own, f0.size);
     EXPECT_LT(f0.corner, 1e-6 * f0.size);
     EXPECT_LT(f0.regular, 1e-6 * f0.size);
-    // Where the limit has no bicubic form: no further from it than twice
-    // OpenSubdiv's own Gregory end caps are.
-    EXPECT_LE(f6.capped, 2.0 * f6.own + 1e-6 * f0.size);
+    // Where the limit has no bicubic form: no further from it than
+    // OpenSubdiv's own Gregory end caps are (the sphere: 1.66e-2 against
+    // 1.68e-2; 2.49e-2 while connect_all also joined the poles' edges).
+    EXPECT_LE(f6.capped, f6.own + 1e-6 * f0.size);
 }
 
 TEST(LimitSurface, TubeIsTheWatertightG1LimitSurface) { expect_limit_surface({"tube", quad_tube(24, 12, 3.0f)}); }
 TEST(LimitSurface, FoldedGridIsTheWatertightG1LimitSurface) { expect_limit_surface({"folded grid", folded_grid(kGrid, 0.025f)}); }
 TEST(LimitSurface, SphereWithFanPolesIsTheWatertightG1LimitSurface) { expect_limit_surface({"sphere", uv_sphere(32, 16)}); }
+
+// The largest angle between a patch's normal and the limit's (OpenSubdiv at
+// isolation 6) at interior samples (9 x 9, edges included) of the patches
+// with a corner of valence over 8; with their count.
+struct PoleFigures {
+    std::size_t patches = 0;
+    double normal_degrees = 0.0, position = 0.0;
+};
+
+PoleFigures high_valence_errors(const GarmentBuild& b, const Reference& deep) {
+    std::vector<int> valence(deep.cage.positions.size(), 0);
+    for (const auto& q : deep.cage.faces) {
+        for (std::uint32_t v : q) ++valence[v];
+    }
+    PoleFigures f;
+    for (std::size_t p = 0; p < b.network.patches.size(); ++p) {
+        const auto& q = deep.cage.faces[p];
+        if (std::none_of(q.begin(), q.end(), [&](std::uint32_t v) { return valence[v] > 8; })) continue;
+        ++f.patches;
+        for (int j = 0; j <= 8; ++j) {
+            for (int i = 0; i <= 8; ++i) {
+                const double u = i / 8.0, v = j / 8.0;
+                if ((i == 0 || i == 8) && (j == 0 || j == 8)) continue; // a corner may be the pole, normal undefined in Far's basis
+                const SurfacePointD s = evaluate_precise(b.network.patches[p], u, v);
+                const double c = std::clamp(glm::dot(glm::normalize(s.normal), deep.normal_at(int(p), u, v)), -1.0, 1.0);
+                f.normal_degrees = std::max(f.normal_degrees, std::acos(c) * 57.29577951308232);
+                f.position = std::max(f.position, glm::length(s.position - deep.at(int(p), u, v)));
+            }
+        }
+    }
+    return f;
+}
+
+// The sphere's fan poles have valence 32. connect_all on the edges there bent
+// the normal beside the pole by 12.5 degrees; OpenSubdiv's end caps left as
+// they are there are 0.94 degrees off (docs/gltf.md#limit-surface).
+TEST(LimitSurface, SphereNormalsAroundTheValence32PolesFollowTheLimit) {
+    const TriangleMesh m = uv_sphere(32, 16);
+    Result<GarmentBuild> built = build_limit_surface(m, {false});
+    ASSERT_TRUE(built) << built.error().message;
+    const std::unique_ptr<Reference> deep = reference(m, 6);
+    const PoleFigures f = high_valence_errors(built.value(), *deep);
+    std::printf("sphere poles: %zu patches of %zu around them; normal up to %.3f deg and position up to %.2e from the level-6 limit\n",
+                f.patches, built.value().network.patches.size(), f.normal_degrees, f.position);
+    EXPECT_GT(f.patches, 0u);
+    EXPECT_LT(f.normal_degrees, 1.0);
+}
 
 // Three triangles on one edge (a fin): no limit surface; the error names the edge.
 TEST(LimitSurface, NonManifoldCageIsAnErrorNamingTheEdge) {

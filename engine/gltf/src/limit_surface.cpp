@@ -439,9 +439,13 @@ void share_boundaries(Patches& p, const EdgeTable& edges) {
     }
 }
 
+// The highest valence at which connect_all joins the end caps' edges
+// (docs/gltf.md#limit-surface).
+constexpr int kMaxConnectedValence = 8;
+
 struct Joined {
     std::vector<SharedEdge> all;     // every interior edge that is not a crease
-    std::vector<SharedEdge> capped;  // of those, the ones with an end cap on either side
+    std::vector<SharedEdge> capped;  // of those, the ones connect_all joins: an end cap on either side, no end at a high-valence vertex
     std::size_t boundary = 0, crease = 0;
 };
 
@@ -453,6 +457,10 @@ Joined joined_edges(const Refined& r, const EdgeTable& edges, const std::vector<
         return k == 2 ? q[3] : (k == 3 ? q[0] : q[std::size_t(k)]);
     };
     Joined out;
+    std::vector<int> valence(r.cage.positions.size(), 0);
+    for (const auto& q : r.cage.faces) {
+        for (std::uint32_t v : q) ++valence[v];
+    }
     for (const auto& [key, uses] : edges) {
         if (uses.size() == 1) {
             ++out.boundary;
@@ -466,7 +474,11 @@ Joined joined_edges(const Refined& r, const EdgeTable& edges, const std::vector<
         const EdgeUse &x = uses[0], &y = uses[1];
         const SharedEdge e{x.face, patch_edge[x.local], y.face, patch_edge[y.local], param_start(x.face, x.local) != param_start(y.face, y.local)};
         out.all.push_back(e);
-        if (gregory[x.face] || gregory[y.face]) out.capped.push_back(e);
+        // OpenSubdiv's end caps around a high-valence vertex are G1 with each
+        // other already; connect_all's twins there bend the normal beside the
+        // vertex by 12.5 degrees at valence 32 (docs/gltf.md#limit-surface).
+        const bool high_valence = valence[ends[0]] > kMaxConnectedValence || valence[ends[1]] > kMaxConnectedValence;
+        if ((gregory[x.face] || gregory[y.face]) && !high_valence) out.capped.push_back(e);
     }
     auto order = [](const SharedEdge& l, const SharedEdge& m) { return std::pair(l.a, int(l.ea)) < std::pair(m.a, int(m.ea)); };
     std::sort(out.all.begin(), out.all.end(), order);
