@@ -1,8 +1,8 @@
 // shoulder: the sample shoulder scene, headless by default.
 //
 // A figure of anime proportions, drawn by the sample itself as ordinary
-// meshes (the way a host engine draws its own geometry), its right arm
-// wearing a sleeve of 8 x 3 Gregory patches drawn by gregfold::vulkan. The
+// meshes (the way a host engine draws its own geometry), its left arm
+// (on the viewer's right: the figure faces the camera) wearing a sleeve of 8 x 3 Gregory patches drawn by gregfold::vulkan. The
 // arm rises and falls; the sleeve is the core's garment runtime
 // (gregfold/garment.h): the sample hands it the arm's two joint matrices a
 // frame, and it skins the cage, folds the ring seam near the shoulder by the
@@ -725,31 +725,56 @@ void stamp_text(headless::Image& img, std::string_view text, int x, int y, int s
     }
 }
 
-// --strip: the garment at 0, 90 and 180 degrees side by side, each tile
-// framed on the raised arm (shoulder to hand) and the garment's control
-// points at that raise, three-quarter from the front, and labelled with the
-// file's name and the raise: a row of the README's sheet of imported
-// garments (samples/shoulder/imported_garments.py stacks the rows).
+// The upper figure posed at `raise_deg` as bounds: the head and hair, the
+// torso to the waist, the other arm to the elbow and the raised arm to its
+// hand, so a picture holding them shows the head, both shoulders and
+// anything worn on the raised arm, the figure as large as that allows.
+void add_upper_figure_bounds(double raise_deg, std::vector<Bound>& out) {
+    const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(pose_of(raise_deg));
+    for (const BodyPart& p : body_parts()) {
+        if (p.joint == 0 && std::min(p.a.y, p.b.y) < -7.0f) continue; // hips, legs, the other forearm: may leave the picture
+        const glm::mat4& t = joints[p.joint];
+        for (const glm::vec3& q : {p.a, p.b}) out.push_back({glm::vec3(t * glm::vec4(q, 1.0f)), p.radius});
+    }
+}
+
+// `img` with a band of `rows` rows of its own top-left colour (the sky)
+// added above it, so a label written there covers none of the picture.
+headless::Image with_label_band(const headless::Image& img, std::uint32_t rows) {
+    headless::Image out;
+    out.width = img.width;
+    out.height = img.height + rows;
+    out.rgba.resize(std::size_t(out.width) * out.height * 4);
+    for (std::size_t i = 0; i < std::size_t(out.width) * rows; ++i) std::memcpy(&out.rgba[i * 4], img.rgba.data(), 4);
+    std::memcpy(&out.rgba[std::size_t(out.width) * rows * 4], img.rgba.data(), img.rgba.size());
+    return out;
+}
+
+// --strip: the garment at 0, 90 and 180 degrees side by side, three-quarter
+// from the front, each column's camera framed on the upper figure at that
+// raise alone (add_upper_figure_bounds), never on the garment, so every
+// file's row is seen through the same three cameras and the rows compare;
+// the file's name and the raise are written in a band above each tile: a
+// row of the README's sheet of imported garments
+// (samples/shoulder/imported_garments.py stacks the rows).
 Status write_strip(Gpu& gpu, WornGarment& g, const Options& opt) {
     std::vector<headless::Image> tiles;
     const std::string name = opt.garment.empty() ? std::string("built-in sleeve") : opt.garment.stem().string();
+    const int scale = opt.height >= 300 ? 2 : 1;
     for (double raise : {0.0, 90.0, 180.0}) {
         double us = 0.0;
         Result<Step> u = step_garment(g, raise, us);
         if (!u) return u.error();
         std::vector<Bound> bounds;
-        add_figure_bounds(raise, true, bounds);
-        for (const Patch& p : g.network().patches) {
-            for (const glm::vec3& q : p.points) bounds.push_back({q, 0.05f});
-        }
+        add_upper_figure_bounds(raise, bounds);
         const View view = framed_view(bounds, kThreeQuarterAzimuth, kThreeQuarterElevation, kLens,
                                       float(opt.width) / float(opt.height), 0.06f);
         headless::Image img;
         Result<double> ms = render_picture(gpu, g.network(), raise, view, img);
         if (!ms) return ms.error();
-        const int scale = opt.height >= 300 ? 2 : 1;
-        stamp_text(img, name + "  " + std::to_string(int(raise)) + " DEG", 4 * scale, 4 * scale, scale);
-        tiles.push_back(std::move(img));
+        headless::Image tile = with_label_band(img, std::uint32_t((kGlyphRows + 6) * scale));
+        stamp_text(tile, name + "  " + std::to_string(int(raise)) + " DEG", 4 * scale, 3 * scale, scale);
+        tiles.push_back(std::move(tile));
     }
     return headless::write_png(opt.strip, contact_sheet(tiles, 3));
 }

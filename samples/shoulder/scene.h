@@ -62,7 +62,7 @@ struct BodyPart {
     bool hair = false; // drawn in the hair's colour (hair, eyes)
 };
 
-inline constexpr float kTorsoX = 3.1f; // the body's centre line; the arm hangs 3.3 to the right of it
+inline constexpr float kTorsoX = 3.1f; // the body's centre line; the raised arm (the figure's left, on the viewer's right) hangs 3.3 to +x of it
 
 inline std::vector<BodyPart> body_parts() {
     const glm::vec3 j = kShoulderJoint, down{0.0f, -1.0f, 0.0f};

@@ -22,7 +22,7 @@
                        the fold driver in the mesh's extras (gregfold_fold,
                        docs/gltf.md#extras)
   fold_sleeve_quads.gltf  the same without the fan, all quads, its max_fold
-                       2 cm instead of 8 mm
+                       2.5 cm instead of 8 mm
 
 All carry TEXCOORD_0 and NORMAL; buffers are embedded (base64), so each
 fixture is one file. The output is deterministic: float32 values packed
@@ -229,6 +229,9 @@ def skinned_sleeve():
 
 
 FOLD_RING = 3
+MAX_FOLD_CAPPED, MAX_FOLD_QUADS = 0.008, 0.025  # the painted sleeves' max_fold (fold_sleeve's docstring)
+
+
 def fold_extras(max_fold):
     return {"gregfold_fold": {"joint": "upper_arm", "relative_to": "shoulder", "from_degrees": 20, "to_degrees": 120,
                               "curve": "ease_out", "max_fold": max_fold, "lift_side": [0, 1, 0]}}
@@ -239,8 +242,10 @@ def fold_sleeve(cap=True):
     max_fold: 8 mm with the cap (built as the limit surface its patches are
     half as long, and the garment runtime's area step breaks a fold that
     reaches much further past the seam than a patch, docs/gltf.md#fixtures),
-    2 cm without (a fold shorter than the 9 mm from a seam vertex to its
-    crossing point does not overhang)."""
+    2.5 cm without (a fold shorter than the 9 mm from a seam vertex to its
+    crossing point does not overhang; the largest the shoulder sample's
+    motion keeps G1: at 2.6 cm and over the reconnection finds a seam edge
+    with no tangent plane, measured 2026-12-15)."""
     g = Gltf()
     heights, positions, normals, uvs, triangles = sleeve_geometry()
     vertex_heights = [heights[i // (SLEEVE_AROUND + 1)] for i in range(len(positions))]
@@ -248,7 +253,7 @@ def fold_sleeve(cap=True):
         close_wrist(positions, normals, uvs, triangles, vertex_heights)
     ring = FOLD_RING * (SLEEVE_AROUND + 1)
     fold = [[1.0 if ring <= i < ring + SLEEVE_AROUND + 1 else 0.0] for i in range(len(positions))]
-    mesh = g.mesh("sleeve", positions, normals, uvs, triangles, {"_FOLD": g.floats(fold, "SCALAR")}, fold_extras(0.008 if cap else 0.02))
+    mesh = g.mesh("sleeve", positions, normals, uvs, triangles, {"_FOLD": g.floats(fold, "SCALAR")}, fold_extras(MAX_FOLD_CAPPED if cap else MAX_FOLD_QUADS))
     add_rig(g, mesh, vertex_heights)
     return g.text()
 
