@@ -57,6 +57,12 @@ if(GREGFOLD_READELF)
             -DSOVERSION=${core_soversion} -DREADELF=${GREGFOLD_READELF}
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_shared_soname -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
   set_tests_properties(Package.SharedLibrarySonameIsTheAbiVersion PROPERTIES TIMEOUT 900)
+  # The three built shared export only their API (export macros, hidden
+  # visibility): the consumer links them and runs, no private dependency leaks.
+  add_test(NAME Package.SharedLibrariesExportOnlyTheirApi
+    COMMAND ${CMAKE_COMMAND} -DMODE=shared_exports -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DREADELF=${GREGFOLD_READELF}
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_shared_exports -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
+  set_tests_properties(Package.SharedLibrariesExportOnlyTheirApi PROPERTIES TIMEOUT 1500)
 endif()
 
 # The demo runs and its connected seam is G1 (< 0.01 degrees).
@@ -325,8 +331,13 @@ foreach(lib gregfold_core gregfold_gltf gregfold_vulkan)
   endif()
 endforeach()
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/glm_aligned/public_headers.h CONTENT "${glm_aligned_includes}")
-add_executable(gregfold_glm_aligned_tests test_glm_aligned.cpp)
-target_compile_definitions(gregfold_glm_aligned_tests PRIVATE GLM_FORCE_DEFAULT_ALIGNED_GENTYPES GLM_FORCE_INTRINSICS)
+# glm_layout_library.cpp, without the options, gives the layout the libraries read.
+add_executable(gregfold_glm_aligned_tests test_glm_aligned.cpp glm_layout_library.cpp)
+set_source_files_properties(test_glm_aligned.cpp PROPERTIES
+  COMPILE_DEFINITIONS "GLM_FORCE_DEFAULT_ALIGNED_GENTYPES;GLM_FORCE_INTRINSICS")
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(gregfold_glm_aligned_tests PRIVATE -Wno-invalid-offsetof)
+endif()
 target_include_directories(gregfold_glm_aligned_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/glm_aligned)
 target_link_libraries(gregfold_glm_aligned_tests PRIVATE gregfold::core gregfold_warnings GTest::gtest_main)
 foreach(lib gltf vulkan)

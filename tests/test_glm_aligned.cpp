@@ -13,6 +13,7 @@
 #include <string>
 #include <type_traits>
 
+#include "glm_layout.h"
 #include "public_headers.h" // every header of every library built, gregfold/version.h included
 
 #ifndef GLM_FORCE_DEFAULT_ALIGNED_GENTYPES
@@ -51,6 +52,19 @@ Patch patch_written_by_host() {
 }
 
 } // namespace
+
+// Every public struct holding GLM types (tests/glm_layout.h lists them) has
+// the libraries' sizes and member offsets here: DrawSettings, Bounds, a
+// TriangleMesh's elements ... are read where the host wrote them.
+TEST(GlmAligned, EveryPublicStructHoldingGlmTypesHasTheLibrarysLayout) {
+    const std::vector<gregfold_test::LayoutEntry> host = GF_LAYOUT_HERE();
+    const std::vector<gregfold_test::LayoutEntry> library = gregfold_test::library_layout();
+    ASSERT_EQ(host.size(), library.size());
+    for (std::size_t i = 0; i < host.size(); ++i) {
+        ASSERT_EQ(host[i].name, library[i].name);
+        EXPECT_EQ(host[i].value, library[i].value) << host[i].name;
+    }
+}
 
 TEST(GlmAligned, APatchFilledByTheHostIsReadAlikeByTheLibrary) {
     // is_bezier() is compiled without the option: it sees the host's twins

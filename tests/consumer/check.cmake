@@ -10,8 +10,12 @@
 #   MODE=component_not_built: COMPONENTS vulkan from PREFIX (an install
 #                 built without it) fails, saying so.
 #   MODE=shared_soname: the core built shared has the soname SOVERSION.
+#   MODE=shared_exports: the three libraries built shared and installed; the
+#                 consumer links them and runs; no .so exports a symbol of
+#                 nlohmann-json, tinygltf or gregfold's internal namespaces.
 # Inputs: MODE, SOURCE_DIR (repository root), BUILD_DIR (main build), WORK_DIR;
-# PREFIX (component_not_built); VERSION, SOVERSION, READELF (shared_soname).
+# PREFIX (component_not_built); VERSION, SOVERSION, READELF (shared_soname);
+# READELF (shared_exports).
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 
@@ -107,6 +111,51 @@ if(MODE STREQUAL "shared_soname")
     message(FATAL_ERROR "soname of ${lib} is '${CMAKE_MATCH_1}', not libgregfold_core.so.${SOVERSION}")
   endif()
   message(STATUS "soname ${CMAKE_MATCH_1}")
+  return()
+endif()
+
+if(MODE STREQUAL "shared_exports")
+  run(${CMAKE_COMMAND} -S "${SOURCE_DIR}" -B "${WORK_DIR}/lib" -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON
+      -DGREGFOLD_BUILD_TESTS=OFF -DGREGFOLD_BUILD_SAMPLES=OFF -DGREGFOLD_BUILD_BENCHMARKS=OFF -DGREGFOLD_INSTALL=ON)
+  run(${CMAKE_COMMAND} --build "${WORK_DIR}/lib" -j 2)
+  run(${CMAKE_COMMAND} --install "${WORK_DIR}/lib" --prefix "${WORK_DIR}/prefix")
+  foreach(lib core gltf vulkan)
+    file(GLOB_RECURSE so "${WORK_DIR}/prefix/*/libgregfold_${lib}.so")
+    if(NOT so)
+      message(FATAL_ERROR "no libgregfold_${lib}.so installed under ${WORK_DIR}/prefix")
+    endif()
+    list(GET so 0 so)
+    execute_process(COMMAND ${READELF} --dyn-syms -W "${so}" OUTPUT_VARIABLE table RESULT_VARIABLE rc)
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "readelf failed on ${so}")
+    endif()
+    # Defined (not UND), non-local symbols: what the library exports.
+    string(REPLACE "\n" ";" rows "${table}")
+    set(exported 0)
+    set(leaked "")
+    foreach(row IN LISTS rows)
+      if(row MATCHES "^ *[0-9]+: [0-9a-f]+ +[0-9]+ [A-Z_]+ +(GLOBAL|WEAK|UNIQUE) +[A-Z]+ +[0-9]+ (.*)$")
+        math(EXPR exported "${exported} + 1")
+        set(name "${CMAKE_MATCH_2}")
+        if(name MATCHES "nlohmann|tinygltf|8gregfold6detail|8gregfold6vulkan6detail|8gregfold11gltf_detail")
+          list(APPEND leaked "${name}")
+        endif()
+      endif()
+    endforeach()
+    if(leaked)
+      list(LENGTH leaked n)
+      list(JOIN leaked "\n  " names)
+      message(FATAL_ERROR "libgregfold_${lib}.so exports ${n} internal symbols:\n  ${names}")
+    endif()
+    if(exported EQUAL 0)
+      message(FATAL_ERROR "libgregfold_${lib}.so exports nothing (readelf's table not parsed?)")
+    endif()
+    message(STATUS "libgregfold_${lib}.so exports ${exported} symbols, none internal")
+  endforeach()
+  run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/consumer" -B "${WORK_DIR}/build"
+      -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix")
+  run(${CMAKE_COMMAND} --build "${WORK_DIR}/build" -j 2)
+  run("${WORK_DIR}/build/consumer")
   return()
 endif()
 

@@ -4,6 +4,9 @@
 // the figure of docs/fold.md#penetration.
 #pragma once
 
+#include "gregfold/core_export.h"
+#include "gregfold/packed_types.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -24,37 +27,37 @@ namespace gregfold {
 // them into the pose (the radius is not scaled).
 struct Capsule {
     std::uint32_t joint = 0;
-    glm::vec3 a{0.0f};
-    glm::vec3 b{0.0f};
+    PackedVec3 a{0.0f};
+    PackedVec3 b{0.0f};
     float radius = 0.0f;
 };
 
 // A capsule in the pose.
 struct PosedCapsule {
-    glm::vec3 a{0.0f};
-    glm::vec3 b{0.0f};
+    PackedVec3 a{0.0f};
+    PackedVec3 b{0.0f};
     float radius = 0.0f;
 };
 
 // Errors name the capsule: non-finite ends, a radius that is not positive
 // and finite. Joint indices are checked against the matrices when posing.
-Status validate_capsules(std::span<const Capsule> capsules);
+GREGFOLD_CORE_API Status validate_capsules(std::span<const Capsule> capsules);
 
 // out[i] = capsules[i] moved by its joint's matrix. Errors name the capsule
 // whose joint is past joint_matrices, or whose matrix is not finite.
 // Allocates nothing on success.
-Status pose_capsules(std::span<const Capsule> capsules, std::span<const glm::mat4> joint_matrices,
+GREGFOLD_CORE_API Status pose_capsules(std::span<const Capsule> capsules, std::span<const glm::mat4> joint_matrices,
                      std::span<PosedCapsule> out);
 
 // The point of segment a-b nearest to p.
-glm::vec3 closest_point_on_axis(const PosedCapsule& c, const glm::vec3& p);
+GREGFOLD_CORE_API glm::vec3 closest_point_on_axis(const PosedCapsule& c, const glm::vec3& p);
 
 // Signed distance from p to the capsule's surface: negative inside.
-float signed_distance(const PosedCapsule& c, const glm::vec3& p);
+GREGFOLD_CORE_API float signed_distance(const PosedCapsule& c, const glm::vec3& p);
 
 // signed_distance(c, points[i]) into out[i] for every i below both sizes:
 // the same bits, several points at a time (for per-frame checks).
-void signed_distances(const PosedCapsule& c, std::span<const glm::vec3> points, std::span<float> out);
+GREGFOLD_CORE_API void signed_distances(const PosedCapsule& c, std::span<const glm::vec3> points, std::span<float> out);
 
 // The smallest signed distance to any capsule of the body (+infinity for an
 // empty body), and which capsule gives it.
@@ -62,21 +65,21 @@ struct BodyDistance {
     float distance = std::numeric_limits<float>::infinity();
     std::uint32_t capsule = 0;
 };
-BodyDistance signed_distance(std::span<const PosedCapsule> body, const glm::vec3& p);
+GREGFOLD_CORE_API BodyDistance signed_distance(std::span<const PosedCapsule> body, const glm::vec3& p);
 
 // p moved out of every capsule to at least radius + clearance (+ extra[i]
 // for capsule i, when extra is not empty) from its axis, along the capsule's
 // normal (the direction from the axis to p); capsules in order, `sweeps`
 // times (a point between two capsules settles in a few). A point exactly on
 // an axis goes out along a fixed direction normal to it.
-glm::vec3 push_out(std::span<const PosedCapsule> body, const glm::vec3& p, float clearance,
+GREGFOLD_CORE_API glm::vec3 push_out(std::span<const PosedCapsule> body, const glm::vec3& p, float clearance,
                    std::span<const float> extra = {}, int sweeps = 2);
 
 // push_out(body, points[j], clearance, margins j, 2) for every point, in
 // place: margins is empty (none) or holds body.size() entries a point, point
 // j's at [j * body.size(), (j + 1) * body.size()). The same bits, several
 // points at a time (for per-frame use; allocates nothing).
-void push_out_points(std::span<const PosedCapsule> body, float clearance, std::span<const float> margins,
+GREGFOLD_CORE_API void push_out_points(std::span<const PosedCapsule> body, float clearance, std::span<const float> margins,
                      std::span<glm::vec3> points);
 
 // docs/fold.md#penetration on the tessellated surface: every patch sampled
@@ -94,17 +97,17 @@ struct Penetration {
 // so the measurement allocates nothing per frame.
 struct SurfaceSampler {
     GridBasis basis;
-    std::vector<glm::vec3> positions;
-    std::vector<glm::vec3> normals;
+    std::vector<PackedVec3> positions;
+    std::vector<PackedVec3> normals;
 };
 // n in [2, 1025] samples a side.
-Result<SurfaceSampler> make_surface_sampler(std::size_t patch_count, int n);
+GREGFOLD_CORE_API Result<SurfaceSampler> make_surface_sampler(std::size_t patch_count, int n);
 
 // Errors when the sampler was made for another patch count, or for
 // non-finite control points (evaluate_grid's message).
-Result<Penetration> measure_penetration(SurfaceSampler& sampler, std::span<const Patch> patches,
+GREGFOLD_CORE_API Result<Penetration> measure_penetration(SurfaceSampler& sampler, std::span<const Patch> patches,
                                         std::span<const PosedCapsule> body);
 // The same with a sampler made for the call.
-Result<Penetration> measure_penetration(std::span<const Patch> patches, std::span<const PosedCapsule> body, int n);
+GREGFOLD_CORE_API Result<Penetration> measure_penetration(std::span<const Patch> patches, std::span<const PosedCapsule> body, int n);
 
 } // namespace gregfold

@@ -3,6 +3,8 @@
 // edge is.
 #pragma once
 
+#include "gregfold/core_export.h"
+
 #include "gregfold/patch.h"
 #include "gregfold/result.h"
 
@@ -51,20 +53,20 @@ struct G1Connection {
 // ErrorCode::not_watertight. Non-finite points give ErrorCode::non_finite; a
 // collapsed edge, or a cross-boundary vector parallel to the edge at an end
 // point, ErrorCode::degenerate. On error neither patch is changed.
-Result<G1Connection> connect_g1(Patch& a, Edge edge_a, Patch& b, Edge edge_b, bool reversed,
+GREGFOLD_CORE_API Result<G1Connection> connect_g1(Patch& a, Edge edge_a, Patch& b, Edge edge_b, bool reversed,
                                 const G1Options& options = {});
 
 // True when the shared edge pairs the two patches with the same orientation
 // (their normals du x dv agree on a smooth surface); false when one of them
 // is mirrored, which g1_error_degrees compensates for.
-bool consistent_orientation(Edge edge_a, Edge edge_b, bool reversed);
+GREGFOLD_CORE_API bool consistent_orientation(Edge edge_a, Edge edge_b, bool reversed);
 
 // G1 error of a shared edge: the largest angle, in degrees, between the two
 // patches' unit normals at `samples` evenly spaced points along it (101 by
 // default, end points included), computed in double precision. Orientation
 // is compensated (see consistent_orientation), so a fold-back reads 180.
 // ErrorCode::degenerate where a normal is undefined on the edge.
-Result<double> g1_error_degrees(const Patch& a, Edge edge_a, const Patch& b, Edge edge_b, bool reversed,
+GREGFOLD_CORE_API Result<double> g1_error_degrees(const Patch& a, Edge edge_a, const Patch& b, Edge edge_b, bool reversed,
                                 int samples = 101);
 
 } // namespace gregfold

@@ -10,6 +10,9 @@
 // blended angle and keeps its size (docs/fold.md#skinning-the-cage).
 #pragma once
 
+#include "gregfold/core_export.h"
+#include "gregfold/packed_types.h"
+
 #include <cstdint>
 #include <span>
 
@@ -25,8 +28,8 @@ namespace gregfold {
 // A rigid motion p -> rotate(real, p) + t, with dual = t * real / 2 (t a
 // pure quaternion). real is a unit quaternion.
 struct DualQuaternion {
-    glm::quat real{1.0f, 0.0f, 0.0f, 0.0f};
-    glm::quat dual{0.0f, 0.0f, 0.0f, 0.0f};
+    PackedQuat real{1.0f, 0.0f, 0.0f, 0.0f};
+    PackedQuat dual{0.0f, 0.0f, 0.0f, 0.0f};
 };
 
 // q and -q are the same rotation, but a blend of two joints turns the way
@@ -42,7 +45,7 @@ enum class QuaternionSign : std::uint8_t {
 // and a translation (orthonormal columns within 1e-3, determinant positive,
 // last row 0 0 0 1) with finite entries; errors name the joint (out is then
 // unchanged). Allocates nothing. out holds one entry per matrix.
-Status to_dual_quaternions(std::span<const glm::mat4> joint_matrices, std::span<DualQuaternion> out,
+GREGFOLD_CORE_API Status to_dual_quaternions(std::span<const glm::mat4> joint_matrices, std::span<DualQuaternion> out,
                            QuaternionSign sign = QuaternionSign::near_identity);
 
 // The blend of a point's joints, weights renormalised, normalised; each
@@ -51,16 +54,16 @@ Status to_dual_quaternions(std::span<const glm::mat4> joint_matrices, std::span<
 // flip jumps from one way round to the other). A point with all weights 0
 // gets the identity. Joint indices must be valid (skin_points_dual_quaternion
 // checks).
-DualQuaternion blend(const PointSkin& skin, std::span<const DualQuaternion> joints);
+GREGFOLD_CORE_API DualQuaternion blend(const PointSkin& skin, std::span<const DualQuaternion> joints);
 
 // The motion applied to a point and to a direction.
-glm::vec3 transform_point(const DualQuaternion& q, const glm::vec3& p);
-glm::vec3 transform_direction(const DualQuaternion& q, const glm::vec3& d);
+GREGFOLD_CORE_API glm::vec3 transform_point(const DualQuaternion& q, const glm::vec3& p);
+GREGFOLD_CORE_API glm::vec3 transform_direction(const DualQuaternion& q, const glm::vec3& d);
 
 // skin_points with blended rigid motions: rest and out hold the same number
 // of patches, skin 20 entries a patch. Errors for mismatched sizes or a
 // joint index past joints. Allocates nothing.
-Status skin_points_dual_quaternion(std::span<const Patch> rest, std::span<const PointSkin> skin,
+GREGFOLD_CORE_API Status skin_points_dual_quaternion(std::span<const Patch> rest, std::span<const PointSkin> skin,
                                    std::span<const DualQuaternion> joints, std::span<Patch> out);
 
 } // namespace gregfold

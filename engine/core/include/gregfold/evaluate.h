@@ -1,6 +1,9 @@
 // gregfold/evaluate.h: points, partial derivatives and normals of a Gregory patch.
 #pragma once
 
+#include "gregfold/core_export.h"
+#include "gregfold/packed_types.h"
+
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -13,10 +16,10 @@
 namespace gregfold {
 
 struct SurfacePoint {
-    glm::vec3 position{0.0f};
-    glm::vec3 du{0.0f};     // dS/du, analytic (including the rational blend's derivative)
-    glm::vec3 dv{0.0f};     // dS/dv
-    glm::vec3 normal{0.0f}; // unit du x dv; see evaluate() for degenerate points
+    PackedVec3 position{0.0f};
+    PackedVec3 du{0.0f};     // dS/du, analytic (including the rational blend's derivative)
+    PackedVec3 dv{0.0f};     // dS/dv
+    PackedVec3 normal{0.0f}; // unit du x dv; see evaluate() for degenerate points
 };
 
 // S(u, v) of docs/gregory-patch.md#formula for (u, v) in [0,1]^2 (clamped), with both first
@@ -24,17 +27,17 @@ struct SurfacePoint {
 // included. Where du x dv vanishes (a collapsed edge at a corner) the normal
 // is the limit taken from slightly inside the patch; where the whole patch is
 // degenerate it is zero. Non-finite control points give non-finite output.
-SurfacePoint evaluate(const Patch& patch, float u, float v);
+GREGFOLD_CORE_API SurfacePoint evaluate(const Patch& patch, float u, float v);
 
 // The same evaluation in double precision, for measurements (lengths, areas,
 // G1 error) that need more than float's seven digits.
 struct SurfacePointD {
-    glm::dvec3 position{0.0};
-    glm::dvec3 du{0.0};
-    glm::dvec3 dv{0.0};
-    glm::dvec3 normal{0.0};
+    PackedDVec3 position{0.0};
+    PackedDVec3 du{0.0};
+    PackedDVec3 dv{0.0};
+    PackedDVec3 normal{0.0};
 };
-SurfacePointD evaluate_precise(const Patch& patch, double u, double v);
+GREGFOLD_CORE_API SurfacePointD evaluate_precise(const Patch& patch, double u, double v);
 
 // Evaluation on a fixed grid of samples, shared by every patch: because the
 // Gregory weights depend only on (u, v), each sample is a fixed linear
@@ -51,7 +54,7 @@ struct GridBasis {
 };
 
 // Weights of an nu x nv grid; nu, nv in [2, 1025].
-Result<GridBasis> make_grid_basis(int nu, int nv);
+GREGFOLD_CORE_API Result<GridBasis> make_grid_basis(int nu, int nv);
 
 // Positions and unit normals of every grid sample of every patch.
 // positions and normals must each hold patches.size() * nu * nv entries and
@@ -69,7 +72,7 @@ Result<GridBasis> make_grid_basis(int nu, int nv);
 // coordinate is within 6 ulps of max(|coordinate|, the patch's extent from
 // P0) and a normal component within 6 x 2^-24 of the normal's rounding
 // sensitivity (docs/figures.md#evaluation-rate; tested).
-Status evaluate_grid(const GridBasis& basis, std::span<const Patch> patches,
+GREGFOLD_CORE_API Status evaluate_grid(const GridBasis& basis, std::span<const Patch> patches,
                      std::span<glm::vec3> positions, std::span<glm::vec3> normals);
 
 } // namespace gregfold

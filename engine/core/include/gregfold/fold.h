@@ -14,6 +14,9 @@
 // Each correction can be switched off to reproduce the seed's figures.
 #pragma once
 
+#include "gregfold/core_export.h"
+#include "gregfold/packed_types.h"
+
 #include <glm/vec3.hpp>
 
 #include "gregfold/connect.h"
@@ -23,7 +26,7 @@
 namespace gregfold {
 
 struct SeedFoldOptions {
-    glm::vec3 direction{1.0f, 0.2f, 0.0f}; // per unit of t: x : y = 5 : 1, z fixed (eq. 4.1)
+    PackedVec3 direction{1.0f, 0.2f, 0.0f}; // per unit of t: x : y = 5 : 1, z fixed (eq. 4.1)
     bool seam_correction = true;           // step 2's S1_100, S1_130 opposite to a0, a3
     bool cloth_correction = true;          // step 3
 };
@@ -36,12 +39,12 @@ struct TwoPatchFold {
 };
 
 // Checks that S0's u=1 edge is S1's u=0 edge (same points, same direction).
-Result<TwoPatchFold> make_two_patch_fold(const Patch& s0, const Patch& s1);
+GREGFOLD_CORE_API Result<TwoPatchFold> make_two_patch_fold(const Patch& s0, const Patch& s1);
 
 // The seed's set-up: two flat w x h Bezier patches side by side in the
 // y = 0 plane (y is up, the fold lifts along +y), S0 over x in [0, w],
 // S1 over [w, 2w], v running along -z so that du x dv = +y.
-TwoPatchFold seed_rest_pair(float width = 3.0f, float depth = 3.0f);
+GREGFOLD_CORE_API TwoPatchFold seed_rest_pair(float width = 3.0f, float depth = 3.0f);
 
 struct SeedFoldResult {
     Patch s0, s1;
@@ -51,6 +54,6 @@ struct SeedFoldResult {
 };
 
 // Steps 1-3 for fold amount t (any real; 0 is rest) from the rest state.
-Result<SeedFoldResult> apply_seed_fold(const TwoPatchFold& rest, double t, const SeedFoldOptions& options = {});
+GREGFOLD_CORE_API Result<SeedFoldResult> apply_seed_fold(const TwoPatchFold& rest, double t, const SeedFoldOptions& options = {});
 
 } // namespace gregfold

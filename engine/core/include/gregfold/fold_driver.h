@@ -8,6 +8,9 @@
 // (docs/fold.md#fold-drivers).
 #pragma once
 
+#include "gregfold/core_export.h"
+#include "gregfold/packed_types.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <numbers>
@@ -31,8 +34,8 @@ struct JointAngleDriver {
     std::uint32_t reference_joint = 0; // the joint it is measured against (the torso)
     // Directions in the joints' bind (rest) space; the joint matrices'
     // linear parts carry them into the pose. Both at rest: the arm down.
-    glm::vec3 bone{0.0f, -1.0f, 0.0f};
-    glm::vec3 reference{0.0f, -1.0f, 0.0f};
+    PackedVec3 bone{0.0f, -1.0f, 0.0f};
+    PackedVec3 reference{0.0f, -1.0f, 0.0f};
     float angle_from = 0.0f;                   // radians: drive 0 at or below
     float angle_to = std::numbers::pi_v<float>; // radians: drive 1 at or above (may be below angle_from: the drive falls)
     DriveCurve curve = DriveCurve::linear;
@@ -40,18 +43,18 @@ struct JointAngleDriver {
 
 // Errors name the field: non-finite or zero directions, non-finite angles,
 // angle_from == angle_to, an unknown curve.
-Status validate_driver(const JointAngleDriver& driver);
+GREGFOLD_CORE_API Status validate_driver(const JointAngleDriver& driver);
 
 // The angle in radians (0..pi) between the posed bone and the posed
 // reference, by atan2 (accurate near 0 and pi). Errors for a joint index
 // past joint_matrices, non-finite matrices or a direction a matrix sends to
 // zero. Allocates nothing on success.
-Result<double> joint_angle(const JointAngleDriver& driver, std::span<const glm::mat4> joint_matrices);
+GREGFOLD_CORE_API Result<double> joint_angle(const JointAngleDriver& driver, std::span<const glm::mat4> joint_matrices);
 
 // The curve alone: angle (radians) -> drive in [0, 1].
-double drive_of_angle(const JointAngleDriver& driver, double angle);
+GREGFOLD_CORE_API double drive_of_angle(const JointAngleDriver& driver, double angle);
 
 // drive_of_angle(joint_angle(...)).
-Result<double> drive_from_pose(const JointAngleDriver& driver, std::span<const glm::mat4> joint_matrices);
+GREGFOLD_CORE_API Result<double> drive_from_pose(const JointAngleDriver& driver, std::span<const glm::mat4> joint_matrices);
 
 } // namespace gregfold

@@ -13,6 +13,9 @@
 // so measure_fold allocates nothing per frame.
 #pragma once
 
+#include "gregfold/core_export.h"
+#include "gregfold/packed_types.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -41,7 +44,7 @@ struct LayerSampler {
     GridBasis basis; // n x n
     int n = 0;
     float reach = 0.0f; // D: half the mean rest length of the patches' edges
-    std::vector<glm::vec3> positions, normals; // n * n a patch, patch-major
+    std::vector<PackedVec3> positions, normals; // n * n a patch, patch-major
     // A tree of boxes over each patch's cells, the same shape for every
     // patch: node k covers cells [i0, i1) x [j0, j1); its subtree ends
     // before node `skip`; a leaf holds at most 2 x 2 cells. The nodes are in
@@ -53,16 +56,16 @@ struct LayerSampler {
         bool leaf;
     };
     std::vector<Node> nodes;
-    std::vector<glm::vec3> box_lo, box_hi; // patches * nodes
+    std::vector<PackedVec3> box_lo, box_hi; // patches * nodes
 };
 
 // n in [2, 129] samples a patch side (a tessellation at level n - 1). D comes
 // from `rest`'s boundary curves. Errors for a bad n or an empty network.
-Result<LayerSampler> make_layer_sampler(const PatchNetwork& rest, int n = 17);
+GREGFOLD_CORE_API Result<LayerSampler> make_layer_sampler(const PatchNetwork& rest, int n = 17);
 
 // docs/fold.md#layered-share. Errors when the sampler was made for another
 // patch count or a patch is not finite.
-Result<LayeredShare> measure_layered_share(LayerSampler& sampler, std::span<const Patch> patches);
+GREGFOLD_CORE_API Result<LayeredShare> measure_layered_share(LayerSampler& sampler, std::span<const Patch> patches);
 
 // One seam vertex's two crossing lines on the tessellation: the lifting
 // patch's boundary through V and A, and the tucking patch's through V and B,
@@ -84,14 +87,14 @@ struct OverhangPlan {
 // The lines of each seam vertex of `fold`, found on `rest` (the network the
 // fold was made on), for an n x n grid. Errors when a vertex has no copy of
 // A in its lifting patch or no tucking patch with V as a corner.
-Result<OverhangPlan> make_overhang_plan(const PatchNetwork& rest, const NetworkFold& fold, int n);
+GREGFOLD_CORE_API Result<OverhangPlan> make_overhang_plan(const PatchNetwork& rest, const NetworkFold& fold, int n);
 
 // docs/fold.md#overhang at every vertex of the plan, from grid samples a
 // LayerSampler (or anything with the same layout) evaluated for `patches`:
 // along d, the unit direction from the lifted line's far end to the tucked
 // line's, the lifted line's furthest sample minus the tucked line's
 // nearest. 0 at rest; positive where the lifted cloth reaches past the tuck.
-void measure_overhang(OverhangPlan& plan, std::span<const glm::vec3> grid_positions, int n);
+GREGFOLD_CORE_API void measure_overhang(OverhangPlan& plan, std::span<const glm::vec3> grid_positions, int n);
 
 // Both figures for a garment: one sampler, one overhang plan a seam.
 struct FoldMeasure {
@@ -106,9 +109,9 @@ struct FoldFigures {
     std::span<const double> overhang;             // seam 0's, per vertex (into the measure; valid until the next call)
 };
 
-Result<FoldMeasure> make_fold_measure(const Garment& garment, int n = 17);
+GREGFOLD_CORE_API Result<FoldMeasure> make_fold_measure(const Garment& garment, int n = 17);
 
 // The figures of garment.network (this frame's). Allocates nothing.
-Result<FoldFigures> measure_fold(FoldMeasure& measure, const Garment& garment);
+GREGFOLD_CORE_API Result<FoldFigures> measure_fold(FoldMeasure& measure, const Garment& garment);
 
 } // namespace gregfold

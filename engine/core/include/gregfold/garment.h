@@ -25,6 +25,9 @@
 // on the garment, so the result is bitwise that of one thread.
 #pragma once
 
+#include "gregfold/core_export.h"
+#include "gregfold/packed_types.h"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -92,7 +95,7 @@ struct PointGroups {
 // The area step's plan (docs/fold.md#area-hold), made once.
 struct AreaHoldPlan {
     std::vector<std::uint32_t> slide_groups; // groups three or more control-point steps from a seam
-    std::vector<glm::vec3> slide_rest;       // per slide group: unit direction towards the seam, at rest
+    std::vector<PackedVec3> slide_rest;       // per slide group: unit direction towards the seam, at rest
     std::vector<std::uint32_t> held_patches; // patches with a point within three steps of a seam: their area is held
     std::vector<std::uint32_t> free_patches; // the others
     double rest_area = 0.0;                  // of held_patches, the 4 x 4 on 2 x 2 rule
@@ -160,20 +163,20 @@ struct Garment {
     std::vector<DualQuaternion> joint_motions; // this frame's; their signs follow the last frame's (docs/fold.md#skinning-the-cage)
     std::vector<PosedCapsule> posed_body;
     std::vector<float> margins;               // group * capsules + capsule: held this much further out than the clearance
-    std::vector<glm::vec3> cluster_move;      // per cluster, this trial
+    std::vector<PackedVec3> cluster_move;      // per cluster, this trial
     double held_area = 0.0;                   // of area.held_patches, this trial
-    std::vector<glm::vec3> slide_direction;   // per slide group, this frame
+    std::vector<PackedVec3> slide_direction;   // per slide group, this frame
     // The skin's distinct entries (bitwise), each blended once a frame for
     // dual-quaternion skinning: point_class[patch * 20 + point] and
     // slide_class[slide group] index them.
     std::vector<PointSkin> skin_classes;
     std::vector<std::uint32_t> point_class, slide_class;
     std::vector<DualQuaternion> class_motion;
-    std::vector<glm::vec3> class_translation;
+    std::vector<PackedVec3> class_translation;
     SurfaceSampler sampler;                   // its basis; one patch's samples
     // The surface check's samples, one patch's worth per chunk of patches
     // (chunks run at once on the host's threads).
-    std::vector<glm::vec3> chunk_positions, chunk_normals;
+    std::vector<PackedVec3> chunk_positions, chunk_normals;
     std::vector<double> surface_bounds;       // patch * capsules + capsule: the surface check's bound (+infinity: done or not looked at)
     std::vector<double> patch_areas;          // per entry of area.held_patches or area.free_patches, this trial
     std::vector<double> drives, fold_amounts; // per seam, this frame
@@ -182,7 +185,7 @@ struct Garment {
 // Errors name the problem: a network make_connect_plan rejects, a skin of
 // the wrong size or with non-finite or negative weights, a bad capsule or
 // clearance, a seam make_network_fold rejects, a bad driver.
-Result<Garment> make_garment(const PatchNetwork& rest, std::span<const PointSkin> skin, const GarmentDesc& desc);
+GREGFOLD_CORE_API Result<Garment> make_garment(const PatchNetwork& rest, std::span<const PointSkin> skin, const GarmentDesc& desc);
 
 // The procedural sleeve as a garment: its network, its ring seam as a
 // NetworkFold (fold weights, max_fold and lift_ratio from the sleeve), a
@@ -190,15 +193,15 @@ Result<Garment> make_garment(const PatchNetwork& rest, std::span<const PointSkin
 // the arm is the sleeve's ring weight) and a driver on the arm's raise
 // (SleeveDesc's drive_curve from drive_from to drive_to degrees: by default
 // linear, 0 at 0 and 1 at 180; the shoulder sample front-loads it).
-Result<Garment> garment_from_sleeve(const Sleeve& sleeve, const BodyConstraintDesc& body,
+GREGFOLD_CORE_API Result<Garment> garment_from_sleeve(const Sleeve& sleeve, const BodyConstraintDesc& body,
                                     SkinMethod skin_method = SkinMethod::dual_quaternion);
 
 // The joint matrices garment_from_sleeve's skin expects for an ArmPose:
 // the torso still, the arm turned about the shoulder joint.
-std::array<glm::mat4, 2> sleeve_joint_matrices(const ArmPose& pose);
+GREGFOLD_CORE_API std::array<glm::mat4, 2> sleeve_joint_matrices(const ArmPose& pose);
 
 struct GarmentFromBuildDesc {
-    glm::vec3 lift_side{0.0f, 1.0f, 0.0f}; // of each seam edge's patches, the one further this way lifts
+    PackedVec3 lift_side{0.0f, 1.0f, 0.0f}; // of each seam edge's patches, the one further this way lifts
     JointAngleDriver driver;
     BodyConstraintDesc body;
     SkinMethod skin_method = SkinMethod::linear_blend;
@@ -206,7 +209,7 @@ struct GarmentFromBuildDesc {
 
 // A built garment (garment_builder.h) with its skin and, when the mesh
 // painted one, its fold seam. Errors when the build has no skin.
-Result<Garment> garment_from_build(const GarmentBuild& build, const GarmentFromBuildDesc& desc);
+GREGFOLD_CORE_API Result<Garment> garment_from_build(const GarmentBuild& build, const GarmentFromBuildDesc& desc);
 
 // The frame's figures (GarmentFrame) cost more than the rest of the frame
 // together at 10,000 patches (docs/fold.md#garment-runtime): a host that
@@ -241,7 +244,7 @@ struct GarmentFrame {
 // inverse bind). The result is in garment.network. Errors (joint index out
 // of range, non-finite or, for dual_quaternion, non-rigid matrices, an
 // override of the wrong size) leave the network as it was.
-Result<GarmentFrame> update_garment(Garment& garment, std::span<const glm::mat4> joint_matrices,
+GREGFOLD_CORE_API Result<GarmentFrame> update_garment(Garment& garment, std::span<const glm::mat4> joint_matrices,
                                     const GarmentUpdateOptions& options = {});
 
 } // namespace gregfold

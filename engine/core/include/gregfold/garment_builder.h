@@ -26,6 +26,8 @@
 // 4. connect_all makes every interior edge G1.
 #pragma once
 
+#include "gregfold/core_export.h"
+
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -88,6 +90,6 @@ struct GarmentBuild {
 // non-finite positions, degenerate triangles (a repeated vertex or zero area).
 // Repeated triangles (duplicates, two-sided copies) are not errors: they are
 // dropped and reported (GarmentBuildReport::duplicate_triangles, warnings).
-Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildOptions& options = {});
+GREGFOLD_CORE_API Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildOptions& options = {});
 
 } // namespace gregfold

@@ -2,6 +2,8 @@
 // (from glTF or any other loader) before it becomes a patch network.
 #pragma once
 
+#include "gregfold/packed_types.h"
+
 #include <cstdint>
 #include <vector>
 
@@ -12,13 +14,13 @@
 namespace gregfold {
 
 struct TriangleMesh {
-    std::vector<glm::vec3> positions;     // required
-    std::vector<glm::vec3> normals;       // empty, or one per position
-    std::vector<glm::vec2> uvs;           // empty, or one per position
+    std::vector<PackedVec3> positions;     // required
+    std::vector<PackedVec3> normals;       // empty, or one per position
+    std::vector<PackedVec2> uvs;           // empty, or one per position
     std::vector<std::uint32_t> indices;   // three per triangle, counter-clockwise seen from outside
     // Skinning, when the source has it: four joints and weights per position.
-    std::vector<glm::uvec4> joints;
-    std::vector<glm::vec4> weights;
+    std::vector<PackedUVec4> joints;
+    std::vector<PackedVec4> weights;
     // Where folds go, painted by the artist: a weight 0..1 per position (the
     // glTF attribute _FOLD). Empty when not given.
     std::vector<float> fold;

@@ -1,6 +1,8 @@
 // gregfold/network.h: a garment's patches and the edges they share.
 #pragma once
 
+#include "gregfold/core_export.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -35,12 +37,12 @@ struct SharedEdgeSearch {
 // The shared edges of patches whose boundary curves have bitwise-equal
 // control points (in the same or the opposite order), as a mesh-to-patch
 // builder or a copy produces them. O(n log n).
-SharedEdgeSearch find_shared_edges(std::span<const Patch> patches);
+GREGFOLD_CORE_API SharedEdgeSearch find_shared_edges(std::span<const Patch> patches);
 
 // Checks indices (patches in range, no patch edge shared twice, no edge
 // shared with itself), finite control points and that every shared edge's
 // boundary points coincide. The message names the edge or patch at fault.
-Status validate(const PatchNetwork& network);
+GREGFOLD_CORE_API Status validate(const PatchNetwork& network);
 
 struct ConnectReport {
     int shared_vertices = 0;         // vertices where two or more patches meet
@@ -59,7 +61,7 @@ struct ConnectReport {
 // network stays watertight); each edge is governed by its own
 // twins, so the order does not matter. On error the network may be partly
 // connected; call validate() first to rule out bad input.
-Result<ConnectReport> connect_all(PatchNetwork& network);
+GREGFOLD_CORE_API Result<ConnectReport> connect_all(PatchNetwork& network);
 
 // The host's job system, optionally lent to connect_all through its plan.
 // run(host, count, task, task_data) must call task(task_data, i) exactly once
@@ -99,7 +101,7 @@ struct ConnectPlan {
 };
 
 // Validates the network (see validate()) and builds its plan.
-Result<ConnectPlan> make_connect_plan(const PatchNetwork& network);
+GREGFOLD_CORE_API Result<ConnectPlan> make_connect_plan(const PatchNetwork& network);
 
 // connect_all with a plan made for this network's topology: allocates
 // nothing, for per-frame use (with plan.parallel_for, on the host's threads).
@@ -109,9 +111,9 @@ Result<ConnectPlan> make_connect_plan(const PatchNetwork& network);
 // before it are connected, each segment of its colour up to its own first
 // failing edge, and the error names the failing edge of the first such
 // segment.
-Result<ConnectReport> connect_all(PatchNetwork& network, const ConnectPlan& plan);
+GREGFOLD_CORE_API Result<ConnectReport> connect_all(PatchNetwork& network, const ConnectPlan& plan);
 
 // The largest g1_error_degrees over all shared edges (0 with no edges).
-Result<double> max_g1_error_degrees(const PatchNetwork& network);
+GREGFOLD_CORE_API Result<double> max_g1_error_degrees(const PatchNetwork& network);
 
 } // namespace gregfold

@@ -18,6 +18,9 @@
 // every frame).
 #pragma once
 
+#include "gregfold/core_export.h"
+#include "gregfold/packed_types.h"
+
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -30,7 +33,7 @@
 namespace gregfold {
 
 struct FoldWeight {
-    glm::vec3 position; // a seam vertex, exactly (bitwise) as in the network
+    PackedVec3 position; // a seam vertex, exactly (bitwise) as in the network
     float weight;       // its share of the fold, 0..1
 };
 
@@ -46,7 +49,7 @@ enum class FoldUnit : std::uint8_t {
 
 struct NetworkFoldDesc {
     std::vector<std::uint32_t> seam;  // indices into network.edges, a chain or a ring
-    glm::vec3 lift_side{0, 1, 0};     // of each seam edge's two patches, the one whose centre lies further this way lifts
+    PackedVec3 lift_side{0, 1, 0};     // of each seam edge's two patches, the one whose centre lies further this way lifts
     std::vector<FoldWeight> weights;  // seam vertices not listed get weight 1
     float lift_ratio = 0.2f;          // the seed's 5 : 1
     float max_fold = 2.0f;            // fold amount at drive 1, in `unit`s
@@ -75,10 +78,10 @@ struct NetworkFold {
 // name the seam edge at fault (out of range, not a chain, a vertex without
 // crossing points on one side), or the field (max_fold or lift_ratio not
 // finite, max_fold negative, an unknown unit).
-Result<NetworkFold> make_network_fold(const PatchNetwork& network, const NetworkFoldDesc& desc);
+GREGFOLD_CORE_API Result<NetworkFold> make_network_fold(const PatchNetwork& network, const NetworkFoldDesc& desc);
 
 // Steps 1-2 of the fold on the network's current points (drive clamped to
 // [0, 1]). It does not reconnect: call connect_all next. Allocates nothing.
-Status apply_fold(PatchNetwork& network, const NetworkFold& fold, double drive);
+GREGFOLD_CORE_API Status apply_fold(PatchNetwork& network, const NetworkFold& fold, double drive);
 
 } // namespace gregfold

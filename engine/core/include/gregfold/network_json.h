@@ -20,6 +20,8 @@
 //   (e.g. the shoulder sample's drive value).
 #pragma once
 
+#include "gregfold/core_export.h"
+
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -29,7 +31,7 @@
 
 namespace gregfold {
 
-std::string to_json(const PatchNetwork& network);
+GREGFOLD_CORE_API std::string to_json(const PatchNetwork& network);
 
 // Parses the format above. Errors name `source` (a file name, for messages)
 // and the offending element, e.g. "garment.json: patches[3][7]: ...".
@@ -39,14 +41,14 @@ std::string to_json(const PatchNetwork& network);
 // events fill the network directly, so beyond the caller's text this holds
 // the network it returns (240 bytes a patch, 24 an edge while reading),
 // at most twice that while its vectors grow, and the longest single token.
-Result<PatchNetwork> from_json(std::string_view text, std::string_view source = "<json>");
+GREGFOLD_CORE_API Result<PatchNetwork> from_json(std::string_view text, std::string_view source = "<json>");
 
-Status save_json(const PatchNetwork& network, const std::filesystem::path& path);
+GREGFOLD_CORE_API Status save_json(const PatchNetwork& network, const std::filesystem::path& path);
 
 // Reads and parses a file; files over 1 GiB are refused rather than read.
 // The file is streamed through the parser, never held whole: the memory is
 // from_json's without the text (a 185 MB file of 250,000 patches peaks at
 // 68 MB). Same results and messages as from_json, `source` being the path.
-Result<PatchNetwork> load_json(const std::filesystem::path& path);
+GREGFOLD_CORE_API Result<PatchNetwork> load_json(const std::filesystem::path& path);
 
 } // namespace gregfold

@@ -17,6 +17,9 @@
 // the bicubic Bezier patch of its 4x4 grid.
 #pragma once
 
+#include "gregfold/core_export.h"
+#include "gregfold/packed_types.h"
+
 #include <array>
 #include <cstdint>
 
@@ -36,14 +39,8 @@ constexpr int point_index(int i, int j, int k = 0) {
     return 16 + (i - 1) + 2 * (j - 1);
 }
 
-// A control point as uploaded: three tightly packed floats. In a normal
-// build this is glm::vec3 itself (GLM's default qualifier is packed_highp);
-// a host built with GLM_FORCE_DEFAULT_ALIGNED_GENTYPES, whose glm::vec3 is
-// 16 bytes, still gets 12-byte points, so Patch keeps the library's layout
-// (and converts to and from its glm::vec3 implicitly; GLM's arithmetic
-// operators take one qualifier, so such a host converts before mixing them:
-// `p.at(i, j) = glm::vec3(p.at(i, j)) + offset`).
-using PackedVec3 = glm::vec<3, float, glm::packed_highp>;
+// A control point as uploaded: three tightly packed floats (PackedVec3,
+// gregfold/packed_types.h), whatever GLM options the host is built with.
 
 struct Patch {
     std::array<PackedVec3, kPatchPoints> points{}; // canonical order, see above
@@ -57,43 +54,43 @@ static_assert(sizeof(Patch) == kPatchPoints * 3 * sizeof(float), "Patch must pac
 // v1 the edge v=1 run along u (t = u), and so on.
 enum class Edge : std::uint8_t { u0, u1, v0, v1 };
 
-const char* to_string(Edge edge);
+GREGFOLD_CORE_API const char* to_string(Edge edge);
 
 // A cubic Bezier curve, e.g. a patch boundary.
 struct CubicBezier {
-    std::array<glm::vec3, 4> points{};
+    std::array<PackedVec3, 4> points{};
 };
 
 struct Bounds {
-    glm::vec3 min{0.0f};
-    glm::vec3 max{0.0f};
+    PackedVec3 min{0.0f};
+    PackedVec3 max{0.0f};
 };
 
 // The Gregory patch equal to the bicubic Bezier patch of grid[i + 4*j]: each
 // interior twin pair gets the grid's interior point.
-Patch make_bezier_patch(const std::array<glm::vec3, 16>& grid);
+GREGFOLD_CORE_API Patch make_bezier_patch(const std::array<glm::vec3, 16>& grid);
 
 // True when every interior twin pair is equal (the patch is a Bezier patch).
-bool is_bezier(const Patch& patch);
+GREGFOLD_CORE_API bool is_bezier(const Patch& patch);
 
 // The boundary curve of one edge, ordered by increasing edge parameter t.
-CubicBezier boundary_curve(const Patch& patch, Edge edge);
+GREGFOLD_CORE_API CubicBezier boundary_curve(const Patch& patch, Edge edge);
 
 // Axis-aligned bounds of the 20 control points. The surface lies in their
 // convex hull (the basis is non-negative and sums to one), hence in these bounds.
-Bounds control_bounds(const Patch& patch);
+GREGFOLD_CORE_API Bounds control_bounds(const Patch& patch);
 
 // ErrorCode::non_finite naming the first NaN or infinite control point, if
 // any. evaluate() does not check (NaN in, NaN out); the functions that can
 // fail do, through this.
-Status check_finite(const Patch& patch);
+GREGFOLD_CORE_API Status check_finite(const Patch& patch);
 
 // (u, v) of the point at parameter t along an edge.
 struct UV {
     float u;
     float v;
 };
-UV edge_uv(Edge edge, float t);
+GREGFOLD_CORE_API UV edge_uv(Edge edge, float t);
 
 // Canonical indices of one edge, ordered by increasing edge parameter t:
 // boundary[i] are its four boundary points V_i, inner[i] the points next to
@@ -103,6 +100,6 @@ struct EdgeIndices {
     std::array<int, 4> boundary;
     std::array<int, 4> inner;
 };
-EdgeIndices edge_indices(Edge edge);
+GREGFOLD_CORE_API EdgeIndices edge_indices(Edge edge);
 
 } // namespace gregfold

@@ -7,6 +7,8 @@
 // for any other (docs/gltf.md#texture-coordinates).
 #pragma once
 
+#include "gregfold/packed_types.h"
+
 #include <array>
 
 #include <glm/vec2.hpp>
@@ -16,7 +18,7 @@ namespace gregfold {
 struct PatchUv {
     // At the patch's corners, in the order of their control points 0, 3, 12,
     // 15: (u, v) = (0, 0), (1, 0), (0, 1), (1, 1).
-    std::array<glm::vec2, 4> corners{};
+    std::array<PackedVec2, 4> corners{};
 };
 
 // The garment UV at the patch's (u, v): bilinear in the corners.

@@ -12,6 +12,9 @@
 // build_garment uses the same matching.
 #pragma once
 
+#include "gregfold/core_export.h"
+#include "gregfold/packed_types.h"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -28,7 +31,7 @@ namespace gregfold {
 
 struct CageFace {
     std::array<std::uint32_t, 4> v{};       // cage vertices, counter-clockwise; v[3] unused for a triangle
-    std::array<glm::vec3, 4> normal{};      // the corner normals (NORMAL, or area-weighted); unequal across an edge: a crease
+    std::array<PackedVec3, 4> normal{};      // the corner normals (NORMAL, or area-weighted); unequal across an edge: a crease
     std::array<std::uint32_t, 4> source{};  // the mesh index each corner came from (for per-corner attributes such as UVs)
     std::uint8_t corners = 4;               // 3 or 4
 };
@@ -43,13 +46,13 @@ struct QuadRecoveryReport {
 };
 
 struct QuadCage {
-    std::vector<glm::vec3> positions;   // welded: bitwise-equal mesh positions are one vertex
+    std::vector<PackedVec3> positions;   // welded: bitwise-equal mesh positions are one vertex
     std::vector<CageFace> faces;        // quads first, then the triangles left, each in input order of its first triangle
     std::vector<std::uint32_t> welded;  // mesh position -> cage vertex
     // Per cage vertex, when the mesh has them (else empty): the skin of the
     // first mesh vertex welded into it, and the largest fold weight (0..1).
-    std::vector<glm::uvec4> joints;
-    std::vector<glm::vec4> weights;
+    std::vector<PackedUVec4> joints;
+    std::vector<PackedVec4> weights;
     std::vector<float> fold;
     QuadRecoveryReport report;
 };
@@ -57,6 +60,6 @@ struct QuadCage {
 // The same errors as build_garment (out-of-range indices, non-finite
 // positions, degenerate triangles, mismatched attribute sizes), named
 // "recover_quads: ...".
-Result<QuadCage> recover_quads(const TriangleMesh& mesh);
+GREGFOLD_CORE_API Result<QuadCage> recover_quads(const TriangleMesh& mesh);
 
 } // namespace gregfold

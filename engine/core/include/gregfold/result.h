@@ -14,6 +14,8 @@
 // to be read and written from two threads at once.
 #pragma once
 
+#include "gregfold/core_export.h"
+
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -33,7 +35,7 @@ enum class ErrorCode {
     graphics_api,     // a graphics API call failed (its result code is in Error::api_result)
 };
 
-const char* to_string(ErrorCode code);
+GREGFOLD_CORE_API const char* to_string(ErrorCode code);
 
 struct Error {
     ErrorCode code;

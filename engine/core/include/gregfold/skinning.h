@@ -8,6 +8,9 @@
 // cost at 20 points a patch; connect_all afterwards restores G1.
 #pragma once
 
+#include "gregfold/core_export.h"
+#include "gregfold/packed_types.h"
+
 #include <cstdint>
 #include <span>
 
@@ -20,14 +23,14 @@
 namespace gregfold {
 
 struct PointSkin {
-    glm::uvec4 joints{0u};
-    glm::vec4 weights{0.0f}; // sum 1 (or all 0: the point stays at rest)
+    PackedUVec4 joints{0u};
+    PackedVec4 weights{0.0f}; // sum 1 (or all 0: the point stays at rest)
 };
 
 // rest and out hold the same number of patches; skin holds 20 entries a
 // patch, in canonical order. Errors for mismatched sizes or a joint index
 // past joint_matrices. Allocates nothing.
-Status skin_points(std::span<const Patch> rest, std::span<const PointSkin> skin, std::span<const glm::mat4> joint_matrices,
+GREGFOLD_CORE_API Status skin_points(std::span<const Patch> rest, std::span<const PointSkin> skin, std::span<const glm::mat4> joint_matrices,
                    std::span<Patch> out);
 
 } // namespace gregfold

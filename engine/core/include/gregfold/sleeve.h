@@ -22,6 +22,9 @@
 //   4. reconnects every shared edge G1 (connect_all with a precomputed plan).
 #pragma once
 
+#include "gregfold/core_export.h"
+#include "gregfold/packed_types.h"
+
 #include <cstdint>
 #include <numbers>
 #include <vector>
@@ -40,9 +43,9 @@ namespace gregfold {
 // the first row and folds further and earlier in the raise
 // (docs/fold.md#the-samples-fold).
 struct SleeveDesc {
-    glm::vec3 top_center{0.0f, -0.3f, 0.0f}; // centre of the shoulder-end ring, rest pose
-    glm::vec3 axis{0.0f, -1.0f, 0.0f};       // unit, from the shoulder down the arm at rest
-    glm::vec3 lateral{1.0f, 0.0f, 0.0f};     // unit, normal to axis: where the fold is deepest
+    PackedVec3 top_center{0.0f, -0.3f, 0.0f}; // centre of the shoulder-end ring, rest pose
+    PackedVec3 axis{0.0f, -1.0f, 0.0f};       // unit, from the shoulder down the arm at rest
+    PackedVec3 lateral{1.0f, 0.0f, 0.0f};     // unit, normal to axis: where the fold is deepest
     float radius = 1.05f;
     float length = 4.2f;
     int around = 8;   // patches around the arm, >= 4
@@ -70,16 +73,16 @@ struct SleeveDesc {
 };
 
 struct ArmPose {
-    glm::vec3 joint{0.0f};                  // the shoulder joint
-    glm::vec3 rotation_axis{0.0f, 0.0f, 1.0f}; // unit
+    PackedVec3 joint{0.0f};                  // the shoulder joint
+    PackedVec3 rotation_axis{0.0f, 0.0f, 1.0f}; // unit
     float angle = 0.0f;                     // radians; the raise
 };
 
 struct Sleeve {
     SleeveDesc desc;
     int rings = 0, columns = 0;          // lattice of 4x4 control points: (3 along + 1) x (3 around)
-    std::vector<glm::vec3> rest;         // lattice at rest, ring-major
-    std::vector<glm::vec3> lattice;      // this frame's lattice
+    std::vector<PackedVec3> rest;         // lattice at rest, ring-major
+    std::vector<PackedVec3> lattice;      // this frame's lattice
     std::vector<float> ring_weight;      // skin weight per ring
     std::vector<float> fold_weight;      // per seam vertex (around)
     PatchNetwork network;                // this frame's patches, patch = row * around + column
@@ -95,7 +98,7 @@ struct Sleeve {
 
 // Builds the sleeve at rest: a tube of Bezier patches (cubic arcs around)
 // and its shared edges. Errors name the field out of range.
-Result<Sleeve> make_sleeve(const SleeveDesc& desc);
+GREGFOLD_CORE_API Result<Sleeve> make_sleeve(const SleeveDesc& desc);
 
 struct SleeveUpdate {
     double fold_amount = 0.0;  // max_fold * drive
@@ -106,6 +109,6 @@ struct SleeveUpdate {
 
 // One frame: body, fold (drive in [0, 1], clamped), area, reconnection.
 // The result is in sleeve.network.
-Result<SleeveUpdate> update_sleeve(Sleeve& sleeve, const ArmPose& pose, double drive);
+GREGFOLD_CORE_API Result<SleeveUpdate> update_sleeve(Sleeve& sleeve, const ArmPose& pose, double drive);
 
 } // namespace gregfold

@@ -7,6 +7,9 @@
 // the file and the mesh, primitive, accessor or index at fault.
 #pragma once
 
+#include "gregfold/gltf_export.h"
+#include "gregfold/packed_types.h"
+
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -43,9 +46,9 @@ struct GltfOptions {
 
 // A node's local transform, glTF's T * R * S (docs/gltf.md#skeleton).
 struct GltfTrs {
-    glm::vec3 translation{0.0f};
-    glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f}; // unit (glm's constructor takes w first)
-    glm::vec3 scale{1.0f};
+    PackedVec3 translation{0.0f};
+    PackedQuat rotation{1.0f, 0.0f, 0.0f, 0.0f}; // unit (glm's constructor takes w first)
+    PackedVec3 scale{1.0f};
 };
 
 // One node of a skin's skeleton: a joint, or an ancestor of one.
@@ -55,12 +58,12 @@ struct GltfSkeletonNode {
     std::int32_t parent = -1; // index in GltfSkinInfo::nodes; -1: a root of the file's node tree
     GltfTrs rest;             // the file's translation, rotation and scale (identity where absent)
     bool has_matrix = false;  // the file gives `matrix` instead: never animated (glTF forbids it)
-    glm::mat4 local{1.0f};    // the local transform at rest: the matrix, or rest as T * R * S
+    PackedMat4 local{1.0f};    // the local transform at rest: the matrix, or rest as T * R * S
 };
 
 struct GltfSkinInfo {
     std::vector<std::string> joint_names;   // of the first skin used by an imported node
-    std::vector<glm::mat4> inverse_bind;    // one per joint (identity when the file gives none)
+    std::vector<PackedMat4> inverse_bind;    // one per joint (identity when the file gives none)
     // The skeleton (docs/gltf.md#skeleton): every joint and every ancestor
     // of one, parents before children, and each joint's place among them.
     std::vector<GltfSkeletonNode> nodes;
@@ -68,7 +71,7 @@ struct GltfSkinInfo {
     // The inverse of the transform the import applied to the skinned mesh
     // (its node's world transform), so joint matrices act on the imported
     // positions (docs/gltf.md#joint-matrices).
-    glm::mat4 world_to_mesh{1.0f};
+    PackedMat4 world_to_mesh{1.0f};
     int skin = -1; // the skin's index in the file; -1 when there is none
 };
 
@@ -83,7 +86,7 @@ struct GltfChannel {
     std::vector<float> times; // seconds, finite, strictly increasing, at least one
     // One value per key (xyz; a rotation is a unit quaternion x, y, z, w),
     // or for cubic_spline three per key: in-tangent, value, out-tangent.
-    std::vector<glm::vec4> values;
+    std::vector<PackedVec4> values;
 };
 
 struct GltfAnimation {
@@ -104,13 +107,13 @@ struct GltfFoldDriver {
     JointAngleDriver driver;       // joint indices into GltfSkinInfo::joint_names; angles in radians
     float max_fold = 0.0f;
     float lift_ratio = 0.2f;
-    glm::vec3 lift_side{0.0f, 1.0f, 0.0f};
+    PackedVec3 lift_side{0.0f, 1.0f, 0.0f};
 };
 
 // The file's fold amount and lifting side on a seam (the seam and its
 // weights are the builder's, from _FOLD): max_fold as a length, lift_ratio,
 // lift_side. A driver that is not given leaves the seam as it is.
-void use_fold_driver(const GltfFoldDriver& file_driver, NetworkFoldDesc& seam);
+GREGFOLD_GLTF_API void use_fold_driver(const GltfFoldDriver& file_driver, NetworkFoldDesc& seam);
 
 struct GltfMesh {
     TriangleMesh mesh;       // all imported primitives, node transforms applied, world space
@@ -159,13 +162,13 @@ struct GltfMesh {
 // The fold's driver (docs/gltf.md#extras): extras.gregfold_fold on an
 // imported node or its mesh, every value checked from the raw JSON and its
 // joints resolved against the skin, in GltfMesh::fold_driver.
-Result<GltfMesh> load_gltf(const std::filesystem::path& path, const GltfOptions& options = {});
+GREGFOLD_GLTF_API Result<GltfMesh> load_gltf(const std::filesystem::path& path, const GltfOptions& options = {});
 
 // What posing a skeleton works in: one entry per skeleton node. Sized on
 // first use; reused, it makes the functions below allocate nothing.
 struct GltfPoseScratch {
     std::vector<GltfTrs> local;
-    std::vector<glm::mat4> world;
+    std::vector<PackedMat4> world;
 };
 
 // A channel's value at `time` (docs/gltf.md#sampling): clamped to the first
@@ -173,19 +176,19 @@ struct GltfPoseScratch {
 // STEP held, CUBICSPLINE by its Hermite tangents; a rotation comes out a
 // unit quaternion (x, y, z, w). A channel without keys, or with fewer
 // values than its keys need, gives (0, 0, 0, 0).
-glm::vec4 channel_value_at(const GltfChannel& channel, double time);
+GREGFOLD_GLTF_API glm::vec4 channel_value_at(const GltfChannel& channel, double time);
 
 // The skin's joint matrices with every node at rest: joint_matrices[j] =
 // world(joint j) * inverse_bind[j] * world_to_mesh (docs/gltf.md#joint-matrices),
 // what skin_points and update_garment take. Errors when joint_matrices
 // does not hold one matrix per joint.
-Status rest_joint_matrices(const GltfSkinInfo& skin, GltfPoseScratch& scratch, std::span<glm::mat4> joint_matrices);
+GREGFOLD_GLTF_API Status rest_joint_matrices(const GltfSkinInfo& skin, GltfPoseScratch& scratch, std::span<glm::mat4> joint_matrices);
 
 // The same with `clip` evaluated at `time` (seconds; clamped to each
 // channel's keys): animated nodes take their channels' values, the rest
 // their rest transforms. Errors for a non-finite time, a clip whose
 // channels name nodes the skin lacks, or a joint_matrices size mismatch.
-Status animated_joint_matrices(const GltfSkinInfo& skin, const GltfAnimation& clip, double time, GltfPoseScratch& scratch,
+GREGFOLD_GLTF_API Status animated_joint_matrices(const GltfSkinInfo& skin, const GltfAnimation& clip, double time, GltfPoseScratch& scratch,
                                std::span<glm::mat4> joint_matrices);
 
 } // namespace gregfold

@@ -28,6 +28,9 @@
 // limit_surface_available() is false.
 #pragma once
 
+#include "gregfold/gltf_export.h"
+#include "gregfold/packed_types.h"
+
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -49,19 +52,19 @@ struct LimitSurfaceOptions {
 // its infinitely sharp edges. Plain data, for checking the build against an
 // independent evaluation of the same limit surface.
 struct LimitCage {
-    std::vector<glm::vec3> positions;
+    std::vector<PackedVec3> positions;
     std::vector<std::array<std::uint32_t, 4>> faces;
     std::vector<std::array<std::uint32_t, 2>> creases;
     bool refined = false; // the recovered cage had a non-quad and was refined once
 };
 
-bool limit_surface_available();
+GREGFOLD_GLTF_API bool limit_surface_available();
 
 // The errors of recover_quads (named "build_limit_surface: ..."), and
 // ErrorCode::invalid_argument for a non-manifold cage edge (three or more
 // faces) or inconsistent winding, which the limit surface cannot have.
-Result<LimitCage> limit_cage(const QuadCage& cage);
+GREGFOLD_GLTF_API Result<LimitCage> limit_cage(const QuadCage& cage);
 
-Result<GarmentBuild> build_limit_surface(const TriangleMesh& mesh, const LimitSurfaceOptions& options = {});
+GREGFOLD_GLTF_API Result<GarmentBuild> build_limit_surface(const TriangleMesh& mesh, const LimitSurfaceOptions& options = {});
 
 } // namespace gregfold

@@ -62,6 +62,8 @@
 // one PatchBuffer at once.
 #pragma once
 
+#include "gregfold/vulkan_export.h"
+
 #include <cstdint>
 
 #include <vulkan/vulkan.h>
@@ -84,9 +86,9 @@ struct EvaluatorCreateInfo {
 
 struct Evaluator; // opaque
 
-[[nodiscard]] Result<Evaluator*> create_evaluator(const EvaluatorCreateInfo& info);
+[[nodiscard]] GREGFOLD_VULKAN_API Result<Evaluator*> create_evaluator(const EvaluatorCreateInfo& info);
 // Null is ignored; the GPU must be done with every command buffer it recorded into.
-void destroy_evaluator(Evaluator* evaluator);
+GREGFOLD_VULKAN_API void destroy_evaluator(Evaluator* evaluator);
 
 // Sizes of what record_evaluate writes for `patches` patches at `level`,
 // tightly packed (the default strides).
@@ -98,7 +100,7 @@ struct EvaluateOutputBytes {
     std::uint64_t uv_bytes = 0;       // 8 a vertex (vec2)
     std::uint64_t index_bytes = 0;    // 4 an index (uint32)
 };
-EvaluateOutputBytes evaluate_output_bytes(std::uint64_t patches, std::uint32_t level);
+GREGFOLD_VULKAN_API EvaluateOutputBytes evaluate_output_bytes(std::uint64_t patches, std::uint32_t level);
 
 // One output stream: a range of the host's buffer, created with
 // VK_BUFFER_USAGE_STORAGE_BUFFER_BIT (and whatever it is used for next, e.g.
@@ -148,7 +150,7 @@ struct EvaluateStats {
 // both); a target with no stream; indices past 2^32 - 1; more than
 // evaluates_per_frame calls for one frame. A stream past the device's
 // maxStorageBufferRange is unsupported (evaluate fewer patches per call).
-[[nodiscard]] Result<EvaluateStats> record_evaluate(Evaluator& evaluator, VkCommandBuffer cmd,
+[[nodiscard]] GREGFOLD_VULKAN_API Result<EvaluateStats> record_evaluate(Evaluator& evaluator, VkCommandBuffer cmd,
                                                     const PatchBuffer& patches, std::uint64_t frame, PatchRange range,
                                                     std::uint32_t level, const EvaluateTarget& target);
 

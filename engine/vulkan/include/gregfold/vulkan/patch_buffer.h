@@ -43,6 +43,8 @@
 // draw one buffer at once. Different buffers are independent.
 #pragma once
 
+#include "gregfold/vulkan_export.h"
+
 #include <cstdint>
 #include <span>
 
@@ -102,26 +104,26 @@ struct PatchBufferCreateInfo {
 // buffer too): the regions, then the UV stream (160 bytes a patch), then the
 // cage indices (224 bytes a patch), each rounded up to 256 bytes. 0 for an
 // invalid info.
-VkDeviceSize patch_buffer_bytes(const PatchBufferCreateInfo& info);
+GREGFOLD_VULKAN_API VkDeviceSize patch_buffer_bytes(const PatchBufferCreateInfo& info);
 
 // Usage flags a HostBuffer must have been created with. The buffer draws
 // read: VERTEX_BUFFER | INDEX_BUFFER (the cage lines), with TRANSFER_DST
 // for device_local; add STORAGE_BUFFER to evaluate it with the compute path
 // (evaluator.h). The staging buffer: TRANSFER_SRC. The library's own
 // buffer draws read has STORAGE_BUFFER too.
-VkBufferUsageFlags patch_buffer_usage(PatchMemory memory, bool staging = false);
+GREGFOLD_VULKAN_API VkBufferUsageFlags patch_buffer_usage(PatchMemory memory, bool staging = false);
 
 struct PatchBuffer; // opaque
 
 // Errors (invalid_argument): max_patches 0, frames_in_flight outside
 // [1, 8], a HostBuffer too small, misaligned, unmapped where it must be
 // mapped, or lacking a usage flag (each message names which).
-[[nodiscard]] Result<PatchBuffer*> create_patch_buffer(const Context& context, const PatchBufferCreateInfo& info);
+[[nodiscard]] GREGFOLD_VULKAN_API Result<PatchBuffer*> create_patch_buffer(const Context& context, const PatchBufferCreateInfo& info);
 
 // Waits for nothing; the host must have retired the GPU work using this
 // buffer (e.g. vkDeviceWaitIdle at shutdown). Frees only what the library
 // allocated; a HostBuffer stays the host's. Null is ignored.
-void destroy_patch_buffer(PatchBuffer* buffer);
+GREGFOLD_VULKAN_API void destroy_patch_buffer(PatchBuffer* buffer);
 // The earlier form; the context is not needed.
 [[deprecated("use destroy_patch_buffer(buffer)")]] inline void destroy_patch_buffer(const Context&, PatchBuffer* buffer) {
     destroy_patch_buffer(buffer);
@@ -129,7 +131,7 @@ void destroy_patch_buffer(PatchBuffer* buffer);
 
 // The region frame number `frame` picks: frame % frames_in_flight, or 0 for
 // a persistent buffer.
-std::uint32_t frame_region(const PatchBuffer& buffer, std::uint64_t frame);
+GREGFOLD_VULKAN_API std::uint32_t frame_region(const PatchBuffer& buffer, std::uint64_t frame);
 
 // Copies the patches into indices first_patch.. of frame `frame`'s region
 // (the staging copy of it for device_local) and marks them uploaded for that
@@ -147,10 +149,10 @@ std::uint32_t frame_region(const PatchBuffer& buffer, std::uint64_t frame);
 // (shaders/gregory.tesc), and its cage lines have zero length. No NaN or
 // infinity ever reaches the GPU. The upload still succeeds; upload_stats()
 // reports how many were skipped and the first one's index in `patches`.
-[[nodiscard]] Status upload(PatchBuffer& buffer, std::uint64_t frame, std::uint32_t first_patch,
+[[nodiscard]] GREGFOLD_VULKAN_API Status upload(PatchBuffer& buffer, std::uint64_t frame, std::uint32_t first_patch,
                             std::span<const Patch> patches);
 // The whole-garment form: first_patch 0.
-[[nodiscard]] Status upload(PatchBuffer& buffer, std::uint64_t frame, std::span<const Patch> patches);
+[[nodiscard]] GREGFOLD_VULKAN_API Status upload(PatchBuffer& buffer, std::uint64_t frame, std::span<const Patch> patches);
 
 // The garment UVs (gregfold/patch_uv.h) of patches first_patch.., into the
 // UV stream shared by every frame (vertex binding 2: 20 vec2 a patch, one
@@ -158,7 +160,7 @@ std::uint32_t frame_region(const PatchBuffer& buffer, std::uint64_t frame);
 // Patches never given UVs read zeros. Written while no submitted work reads
 // the buffer (see above). A range past max_patches is an error, and nothing
 // is written.
-[[nodiscard]] Status upload_uvs(PatchBuffer& buffer, std::uint32_t first_patch, std::span<const PatchUv> uvs);
+[[nodiscard]] GREGFOLD_VULKAN_API Status upload_uvs(PatchBuffer& buffer, std::uint32_t first_patch, std::span<const PatchUv> uvs);
 
 // Device-local buffers: records into `cmd`, outside any rendering, the copy
 // of what upload() and upload_uvs() staged since the last record_upload() of
@@ -168,7 +170,7 @@ std::uint32_t frame_region(const PatchBuffer& buffer, std::uint64_t frame);
 // vertex input (and to compute shaders) of later commands. record_draw() of
 // a frame with staged patches not yet recorded is an error. A host-visible
 // buffer needs no copy: this records nothing and succeeds.
-[[nodiscard]] Status record_upload(PatchBuffer& buffer, VkCommandBuffer cmd, std::uint64_t frame);
+[[nodiscard]] GREGFOLD_VULKAN_API Status record_upload(PatchBuffer& buffer, VkCommandBuffer cmd, std::uint64_t frame);
 
 inline constexpr std::uint32_t kNoPatch = 0xFFFFFFFFu;
 
@@ -183,6 +185,6 @@ struct UploadStats {
     std::uint32_t frames_in_flight = 0;    // regions: 1 for a persistent buffer
     std::uint32_t max_patches = 0;
 };
-UploadStats upload_stats(const PatchBuffer& buffer);
+GREGFOLD_VULKAN_API UploadStats upload_stats(const PatchBuffer& buffer);
 
 } // namespace gregfold::vulkan

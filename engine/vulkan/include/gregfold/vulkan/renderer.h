@@ -18,6 +18,9 @@
 // (u, v)), given a view-projection into Vulkan clip space (y down).
 #pragma once
 
+#include "gregfold/vulkan_export.h"
+#include "gregfold/packed_types.h"
+
 #include <cstddef>
 #include <cstdint>
 
@@ -116,30 +119,30 @@ inline constexpr std::uint32_t kUnsplitDraws = 0xFFFFFFFFu;
 
 struct Renderer; // opaque
 
-[[nodiscard]] Result<Renderer*> create_renderer(const RendererCreateInfo& info);
-void destroy_renderer(Renderer* renderer); // null is ignored; the GPU must be done with it
+[[nodiscard]] GREGFOLD_VULKAN_API Result<Renderer*> create_renderer(const RendererCreateInfo& info);
+GREGFOLD_VULKAN_API void destroy_renderer(Renderer* renderer); // null is ignored; the GPU must be done with it
 
 // The library's shading (without a host material): uv shows gf_uv (the
 // garment's UVs, or each patch's (u, v) where none were uploaded).
 enum class Shading : std::uint32_t { cel = 0, normals = 1, uv = 2, patch_id = 3 };
 
 struct DrawSettings {
-    glm::mat4 view_proj{1.0f};                 // world -> Vulkan clip space
+    PackedMat4 view_proj{1.0f};                 // world -> Vulkan clip space
     // Local -> world: the patches' control points are in the garment's own
     // frame; world positions and normals (the light and rim, the ink lines'
     // directions) are the model matrix applied, normals by its inverse
     // transpose. Must be invertible.
-    glm::mat4 model{1.0f};
+    PackedMat4 model{1.0f};
     // The previous frame's model and view-projection, for motion vectors
     // (the tessellation evaluation stage's previous positions, see
     // gregfold/gpu/interface.glsl). With has_previous false they are this
     // frame's: no motion.
     bool has_previous = false;
-    glm::mat4 previous_model{1.0f};
-    glm::mat4 previous_view_proj{1.0f};
-    glm::vec3 camera_position{0.0f, 0.0f, 5.0f}; // world, for the rim light
-    glm::vec3 light_direction{0.3f, 0.8f, 0.5f}; // towards the light, world (normalised here)
-    glm::vec3 base_color{0.85f, 0.35f, 0.40f};
+    PackedMat4 previous_model{1.0f};
+    PackedMat4 previous_view_proj{1.0f};
+    PackedVec3 camera_position{0.0f, 0.0f, 5.0f}; // world, for the rim light
+    PackedVec3 light_direction{0.3f, 0.8f, 0.5f}; // towards the light, world (normalised here)
+    PackedVec3 base_color{0.85f, 0.35f, 0.40f};
     std::uint32_t width = 0, height = 0; // target size in pixels: the adaptive levels' and ink lines' pixels
     // Viewport and scissor: with set_viewport record_draw sets them to
     // `viewport` (or, when its size is 0, to the whole width x height);
@@ -171,9 +174,9 @@ struct DrawSettings {
     float depth_bias_clamp = 0.0f;
     bool outline = false;         // ink lines on silhouettes (a fold's lip included), anime style
     float outline_pixels = 1.5f;  // line width, in [0, 15]
-    glm::vec3 outline_color{0.16f, 0.09f, 0.12f};
-    glm::vec3 wire_color{0.1f, 0.1f, 0.15f};
-    glm::vec3 cage_color{0.2f, 0.9f, 0.3f};
+    PackedVec3 outline_color{0.16f, 0.09f, 0.12f};
+    PackedVec3 wire_color{0.1f, 0.1f, 0.15f};
+    PackedVec3 cage_color{0.2f, 0.9f, 0.3f};
 
     // The host's material sets, bound at sets 1.. of pipeline_layout() before
     // the surface is drawn (null: the host bound them itself with that
@@ -202,21 +205,21 @@ struct DrawStats {
 // different slots; the slot is bound as set 0's dynamic uniform buffer.
 // The host's per-frame fence guards the slots as it guards the patch
 // buffer's region: frame f's are rewritten by frame f + frames_in_flight.
-[[nodiscard]] Result<DrawStats> record_draw(const Renderer& renderer, VkCommandBuffer cmd, const PatchBuffer& patches,
+[[nodiscard]] GREGFOLD_VULKAN_API Result<DrawStats> record_draw(const Renderer& renderer, VkCommandBuffer cmd, const PatchBuffer& patches,
                               std::uint64_t frame, const DrawSettings& settings);
 
 // The layout every pipeline of the renderer uses: set 0 the library's, sets
 // 1.. the host's material_set_layouts, the 128 bytes of push constants
 // (gregfold/gpu/layout.h). A host binding its material sets itself binds
 // them with this layout. Owned by the renderer.
-VkPipelineLayout pipeline_layout(const Renderer& renderer);
+GREGFOLD_VULKAN_API VkPipelineLayout pipeline_layout(const Renderer& renderer);
 
 // Where capturing draws append their vertices: a storage buffer of a 16-byte
 // header (uint count, capacity, two pad words) and then one
 // gregfold::gpu::CapturedVertex (gregfold/gpu/layout.h, 48 bytes) per vertex.
 // The host zeroes count, sets capacity, and reads it back after the draw.
 // Call only while no submitted work uses the renderer.
-[[nodiscard]] Status set_capture_buffer(Renderer& renderer, VkBuffer buffer, VkDeviceSize offset, VkDeviceSize size);
+[[nodiscard]] GREGFOLD_VULKAN_API Status set_capture_buffer(Renderer& renderer, VkBuffer buffer, VkDeviceSize offset, VkDeviceSize size);
 
 // How the renderer splits its draws (RendererCreateInfo::max_vertices_per_draw).
 struct SplitRule {
@@ -224,10 +227,10 @@ struct SplitRule {
     bool automatic = false;                  // chosen from the driver (the create info gave 0)
     VkDriverId driver_id = VkDriverId(0);     // the device's driver (0 where it reports none)
 };
-[[nodiscard]] SplitRule split_rule(const Renderer& renderer);
+[[nodiscard]] GREGFOLD_VULKAN_API SplitRule split_rule(const Renderer& renderer);
 
 // Patches per draw call at tessellation level `level` under the split rule
 // (at least 1; kUnsplitDraws when draws are not split).
-std::uint32_t patches_per_draw(const Renderer& renderer, float level);
+GREGFOLD_VULKAN_API std::uint32_t patches_per_draw(const Renderer& renderer, float level);
 
 } // namespace gregfold::vulkan
