@@ -13,6 +13,7 @@
 add_library(gregfold_gpu_headers INTERFACE)
 target_include_directories(gregfold_gpu_headers INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/shaders/include>)
 
+include(${PROJECT_SOURCE_DIR}/cmake/GregfoldExportApi.cmake)
 add_subdirectory(core)
 if(GREGFOLD_BUILD_GLTF)
   add_subdirectory(gltf)

@@ -16,6 +16,25 @@
 
 namespace gregfold::test {
 
+// Neighbouring samples of a patch (9 x 9) whose normals turn by more than
+// 60 degrees: a cusp or a fold-over.
+inline std::size_t cusps(const PatchNetwork& net) {
+    std::size_t n = 0;
+    for (const Patch& p : net.patches) {
+        glm::dvec3 normal[9][9];
+        for (int j = 0; j < 9; ++j) {
+            for (int i = 0; i < 9; ++i) normal[i][j] = evaluate_precise(p, i / 8.0, j / 8.0).normal;
+        }
+        for (int j = 0; j < 9; ++j) {
+            for (int i = 0; i < 9; ++i) {
+                if (i + 1 < 9 && glm::dot(normal[i][j], normal[i + 1][j]) < 0.5) ++n;
+                if (j + 1 < 9 && glm::dot(normal[i][j], normal[i][j + 1]) < 0.5) ++n;
+            }
+        }
+    }
+    return n;
+}
+
 struct TriangleSoup {
     std::vector<glm::vec3> vertices;
     std::vector<std::array<std::uint32_t, 3>> triangles;

@@ -17,6 +17,8 @@
 #include <gregfold/network.h>
 #include <gregfold/network_fold.h>
 
+#include "geometry_util.h"
+
 #include "gltf/cages.h"
 
 using namespace gregfold;
@@ -59,24 +61,7 @@ Deviation deviation(const PatchNetwork& net, bool cylinder, double skip_z = 2.0)
     return d;
 }
 
-// Neighbouring samples of a patch (9 x 9) whose normals turn by more than
-// 60 degrees: a cusp or a fold-over.
-std::size_t cusps(const PatchNetwork& net) {
-    std::size_t n = 0;
-    for (const Patch& p : net.patches) {
-        glm::dvec3 normal[9][9];
-        for (int j = 0; j < 9; ++j) {
-            for (int i = 0; i < 9; ++i) normal[i][j] = evaluate_precise(p, i / 8.0, j / 8.0).normal;
-        }
-        for (int j = 0; j < 9; ++j) {
-            for (int i = 0; i < 9; ++i) {
-                if (i + 1 < 9 && glm::dot(normal[i][j], normal[i + 1][j]) < 0.5) ++n;
-                if (j + 1 < 9 && glm::dot(normal[i][j], normal[i][j + 1]) < 0.5) ++n;
-            }
-        }
-    }
-    return n;
-}
+using test::cusps;
 
 // A tube of 24 x 12 quads closed at z = 0 by a fan of 24 triangles about a
 // centre vertex (the wrist of a sleeve), with `_FOLD` painted on ring `ring`.

@@ -81,22 +81,5 @@ configure_file(include/gregfold/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include
 target_sources(gregfold_core PUBLIC FILE_SET HEADERS BASE_DIRS ${CMAKE_CURRENT_BINARY_DIR}/include
   FILES ${CMAKE_CURRENT_BINARY_DIR}/include/gregfold/version.h)
 
-# Shared builds export only what the headers mark GREGFOLD_CORE_API (from
-# gregfold/core_export.h, generated here and installed with the headers): the
-# private dependencies' symbols (nlohmann-json) and gregfold::detail stay
-# inside the library. A static build defines GREGFOLD_CORE_STATIC_DEFINE so the
-# macro is empty for its consumers.
-include(GenerateExportHeader)
-generate_export_header(gregfold_core BASE_NAME gregfold_core EXPORT_MACRO_NAME GREGFOLD_CORE_API
-  EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/include/gregfold/core_export.h)
-set_target_properties(gregfold_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-get_target_property(gregfold_core_type gregfold_core TYPE)
-if(gregfold_core_type STREQUAL "STATIC_LIBRARY")
-  target_compile_definitions(gregfold_core PUBLIC GREGFOLD_CORE_STATIC_DEFINE)
-elseif(gregfold_core_type STREQUAL "SHARED_LIBRARY" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
-  # cmake/hide_detail.map: GCC exports target_clones functions whatever their visibility.
-  target_link_options(gregfold_core PRIVATE "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/hide_detail.map")
-  set_property(TARGET gregfold_core APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/hide_detail.map)
-endif()
-target_sources(gregfold_core PUBLIC FILE_SET HEADERS BASE_DIRS ${CMAKE_CURRENT_BINARY_DIR}/include
-  FILES ${CMAKE_CURRENT_BINARY_DIR}/include/gregfold/core_export.h)
+# Shared builds export only what the headers mark GREGFOLD_CORE_API.
+gregfold_export_api(gregfold_core core) # cmake/GregfoldExportApi.cmake

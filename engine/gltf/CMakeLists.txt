@@ -25,25 +25,8 @@ target_link_libraries(gregfold_gltf
   PUBLIC gregfold_core
   PRIVATE TinyGLTF::TinyGLTF $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:gregfold_warnings>)
 
-# Shared builds export only what the headers mark GREGFOLD_GLTF_API (from
-# gregfold/gltf_export.h, generated here and installed with the headers): the
-# private dependencies' symbols (nlohmann-json, tinygltf) and gregfold::detail stay
-# inside the library. A static build defines GREGFOLD_GLTF_STATIC_DEFINE so the
-# macro is empty for its consumers.
-include(GenerateExportHeader)
-generate_export_header(gregfold_gltf BASE_NAME gregfold_gltf EXPORT_MACRO_NAME GREGFOLD_GLTF_API
-  EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/include/gregfold/gltf_export.h)
-set_target_properties(gregfold_gltf PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-get_target_property(gregfold_gltf_type gregfold_gltf TYPE)
-if(gregfold_gltf_type STREQUAL "STATIC_LIBRARY")
-  target_compile_definitions(gregfold_gltf PUBLIC GREGFOLD_GLTF_STATIC_DEFINE)
-elseif(gregfold_gltf_type STREQUAL "SHARED_LIBRARY" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
-  # cmake/hide_detail.map: GCC exports target_clones functions whatever their visibility.
-  target_link_options(gregfold_gltf PRIVATE "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/hide_detail.map")
-  set_property(TARGET gregfold_gltf APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/hide_detail.map)
-endif()
-target_sources(gregfold_gltf PUBLIC FILE_SET HEADERS BASE_DIRS ${CMAKE_CURRENT_BINARY_DIR}/include
-  FILES ${CMAKE_CURRENT_BINARY_DIR}/include/gregfold/gltf_export.h)
+# Shared builds export only what the headers mark GREGFOLD_GLTF_API.
+gregfold_export_api(gregfold_gltf gltf) # cmake/GregfoldExportApi.cmake
 
 # The Catmull-Clark limit surface (gregfold/limit_surface.h) is built on
 # OpenSubdiv's Far (Debian libosd-dev). Its OpenSubdivConfig.cmake names a

@@ -74,25 +74,8 @@ target_link_libraries(gregfold_vulkan
   PUBLIC gregfold_core Vulkan::Headers
   PRIVATE $<BUILD_INTERFACE:gregfold_warnings>)
 
-# Shared builds export only what the headers mark GREGFOLD_VULKAN_API (from
-# gregfold/vulkan_export.h, generated here and installed with the headers): the
-# private dependencies' symbols (nlohmann-json) and gregfold::detail stay
-# inside the library. A static build defines GREGFOLD_VULKAN_STATIC_DEFINE so the
-# macro is empty for its consumers.
-include(GenerateExportHeader)
-generate_export_header(gregfold_vulkan BASE_NAME gregfold_vulkan EXPORT_MACRO_NAME GREGFOLD_VULKAN_API
-  EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/include/gregfold/vulkan_export.h)
-set_target_properties(gregfold_vulkan PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-get_target_property(gregfold_vulkan_type gregfold_vulkan TYPE)
-if(gregfold_vulkan_type STREQUAL "STATIC_LIBRARY")
-  target_compile_definitions(gregfold_vulkan PUBLIC GREGFOLD_VULKAN_STATIC_DEFINE)
-elseif(gregfold_vulkan_type STREQUAL "SHARED_LIBRARY" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
-  # cmake/hide_detail.map: GCC exports target_clones functions whatever their visibility.
-  target_link_options(gregfold_vulkan PRIVATE "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/hide_detail.map")
-  set_property(TARGET gregfold_vulkan APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/hide_detail.map)
-endif()
-target_sources(gregfold_vulkan PUBLIC FILE_SET HEADERS BASE_DIRS ${CMAKE_CURRENT_BINARY_DIR}/include
-  FILES ${CMAKE_CURRENT_BINARY_DIR}/include/gregfold/vulkan_export.h)
+# Shared builds export only what the headers mark GREGFOLD_VULKAN_API.
+gregfold_export_api(gregfold_vulkan vulkan) # cmake/GregfoldExportApi.cmake
 
 # The library's own shader sources, for a host that composes its own stages
 # from them (share/gregfold/shaders/; they include gregfold/gpu/*, installed

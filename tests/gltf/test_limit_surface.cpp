@@ -21,6 +21,8 @@
 #include <gregfold/limit_surface.h>
 #include <gregfold/network.h>
 #include <gregfold/network_fold.h>
+
+#include "geometry_util.h"
 #include <gregfold/quad_recovery.h>
 
 #if GREGFOLD_HAVE_OPENSUBDIV
@@ -260,24 +262,7 @@ Figures compare(const GarmentBuild& b, const Reference& r, const Reference& end_
     return f;
 }
 
-// Neighbouring samples of a patch (9 x 9) whose normals turn by more than
-// 60 degrees: a cusp or a fold-over.
-std::size_t cusps(const PatchNetwork& net) {
-    std::size_t n = 0;
-    for (const Patch& p : net.patches) {
-        glm::dvec3 normal[9][9];
-        for (int j = 0; j < 9; ++j) {
-            for (int i = 0; i < 9; ++i) normal[i][j] = evaluate_precise(p, i / 8.0, j / 8.0).normal;
-        }
-        for (int j = 0; j < 9; ++j) {
-            for (int i = 0; i < 9; ++i) {
-                if (i + 1 < 9 && glm::dot(normal[i][j], normal[i + 1][j]) < 0.5) ++n;
-                if (j + 1 < 9 && glm::dot(normal[i][j], normal[i][j + 1]) < 0.5) ++n;
-            }
-        }
-    }
-    return n;
-}
+using test::cusps;
 
 struct Case {
     const char* name;

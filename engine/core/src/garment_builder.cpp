@@ -87,39 +87,8 @@ struct EdgeUse {
     int local; // edge local from v[local] to v[local + 1]
 };
 
-// A skin as joint -> weight, blended freely and cut to four at the end.
-struct SkinMix {
-    std::array<std::pair<std::uint32_t, float>, 16> w{};
-    int n = 0;
-    void add(std::uint32_t joint, float weight) {
-        if (weight == 0.0f) return;
-        for (int i = 0; i < n; ++i) {
-            if (w[std::size_t(i)].first == joint) {
-                w[std::size_t(i)].second += weight;
-                return;
-            }
-        }
-        if (n < 16) w[std::size_t(n++)] = {joint, weight};
-    }
-    void add(const SkinMix& o, float scale) {
-        for (int i = 0; i < o.n; ++i) add(o.w[std::size_t(i)].first, scale * o.w[std::size_t(i)].second);
-    }
-    PointSkin top4() const {
-        std::array<std::pair<std::uint32_t, float>, 16> s = w;
-        std::sort(s.begin(), s.begin() + n, [](const auto& a, const auto& b) { return a.second > b.second; });
-        PointSkin out;
-        float total = 0.0f;
-        for (int i = 0; i < std::min(n, 4); ++i) total += s[std::size_t(i)].second;
-        for (int i = 0; i < std::min(n, 4) && total > 0.0f; ++i) {
-            out.joints[i] = s[std::size_t(i)].first;
-            out.weights[i] = s[std::size_t(i)].second / total;
-        }
-        return out;
-    }
-};
-
-SkinMix normalized_skin(const glm::uvec4& joints, const glm::vec4& weights) {
-    SkinMix m;
+SkinBlend normalized_skin(const glm::uvec4& joints, const glm::vec4& weights) {
+    SkinBlend m;
     for (int k = 0; k < 4; ++k) {
         if (std::isfinite(weights[k]) && weights[k] > 0.0f) m.add(joints[k], weights[k]);
     }
@@ -156,7 +125,7 @@ Status check_sizes(const TriangleMesh& mesh) {
 // The patch mesh's vertices: the welded positions, then the local split's new ones.
 struct Vertices {
     std::vector<glm::vec3> pos;
-    std::vector<SkinMix> skin; // one per vertex when the mesh has a skin, else empty
+    std::vector<SkinBlend> skin; // one per vertex when the mesh has a skin, else empty
     std::vector<float> fold;   // one per vertex when the mesh has fold weights, else empty
 };
 
@@ -765,7 +734,7 @@ private:
     void add_vertex(const glm::vec3& p, std::initializer_list<std::uint32_t> from, std::initializer_list<float> share) {
         verts_.pos.push_back(p);
         if (!verts_.skin.empty()) {
-            SkinMix mix;
+            SkinBlend mix;
             auto w = share.begin();
             for (std::uint32_t v : from) mix.add(verts_.skin[v], *w++);
             verts_.skin.push_back(mix);
@@ -881,14 +850,14 @@ std::vector<Face> all_quads(Pairing paired, Vertices& verts, GarmentBuildReport&
 
 // Each control point's skin: the corners' skins blended bilinearly at the
 // point's grid position (twins share their grid position's).
-std::vector<PointSkin> control_point_skins(const std::vector<Face>& faces, const std::vector<SkinMix>& vskin) {
+std::vector<PointSkin> control_point_skins(const std::vector<Face>& faces, const std::vector<SkinBlend>& vskin) {
     std::vector<PointSkin> skin(faces.size() * kPatchPoints);
     for (std::size_t fi = 0; fi < faces.size(); ++fi) {
         const Face& f = faces[fi];
         for (int j = 0; j < 4; ++j) {
             for (int i = 0; i < 4; ++i) {
                 const float u = float(i) / 3.0f, v = float(j) / 3.0f;
-                SkinMix m;
+                SkinBlend m;
                 m.add(vskin[f.v[0]], (1 - u) * (1 - v));
                 m.add(vskin[f.v[1]], u * (1 - v));
                 m.add(vskin[f.v[2]], u * v);

@@ -1,5 +1,6 @@
 #include "gregfold/skinning.h"
 
+#include <algorithm>
 #include <string>
 
 #include "skinning_detail.h"
@@ -27,6 +28,35 @@ void skin_patches_linear(const Patch* rest, const PointSkin* skin, const glm::ma
 }
 
 } // namespace detail
+
+void SkinBlend::add(std::uint32_t joint, float weight) {
+    if (weight == 0.0f) return;
+    for (int i = 0; i < n; ++i) {
+        if (w[std::size_t(i)].first == joint) {
+            w[std::size_t(i)].second += weight;
+            return;
+        }
+    }
+    if (n < int(w.size())) w[std::size_t(n++)] = {joint, weight};
+}
+
+void SkinBlend::add(const SkinBlend& other, float scale) {
+    for (int i = 0; i < other.n; ++i) add(other.w[std::size_t(i)].first, scale * other.w[std::size_t(i)].second);
+}
+
+PointSkin SkinBlend::top4() const {
+    std::array<std::pair<std::uint32_t, float>, 16> s = w;
+    std::sort(s.begin(), s.begin() + n, [](const auto& a, const auto& b) { return a.second > b.second; });
+    PointSkin out;
+    float total = 0.0f;
+    const int k = std::min(n, 4);
+    for (int i = 0; i < k; ++i) total += std::max(s[std::size_t(i)].second, 0.0f);
+    for (int i = 0; i < k && total > 0.0f; ++i) {
+        out.joints[i] = s[std::size_t(i)].first;
+        out.weights[i] = std::max(s[std::size_t(i)].second, 0.0f) / total;
+    }
+    return out;
+}
 
 Status skin_points(std::span<const Patch> rest, std::span<const PointSkin> skin, std::span<const glm::mat4> joints,
                    std::span<Patch> out) {

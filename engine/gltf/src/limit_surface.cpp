@@ -44,40 +44,11 @@ struct Point {
     void AddWithWeight(const Point& s, float w) { p += w * s.p; }
 };
 
-// A skin as joint -> weight, blended by the same stencils as the positions
-// and cut to the four largest at the end.
-struct Skin {
-    std::array<std::pair<std::uint32_t, float>, 16> w{};
-    int n = 0;
+// A skin blended by the same stencils as the positions (SkinBlend, with
+// the two members OpenSubdiv's primvar refiner calls).
+struct Skin : SkinBlend {
     void Clear(void* = nullptr) { n = 0; }
-    void add(std::uint32_t joint, float weight) {
-        if (weight == 0.0f) return;
-        for (int i = 0; i < n; ++i) {
-            if (w[std::size_t(i)].first == joint) {
-                w[std::size_t(i)].second += weight;
-                return;
-            }
-        }
-        if (n < 16) w[std::size_t(n++)] = {joint, weight};
-    }
-    void AddWithWeight(const Skin& o, float s) {
-        for (int i = 0; i < o.n; ++i) add(o.w[std::size_t(i)].first, s * o.w[std::size_t(i)].second);
-    }
-    // Boundary stencils fold phantom points in with negative weights: only
-    // positive shares count.
-    PointSkin top4() const {
-        std::array<std::pair<std::uint32_t, float>, 16> s = w;
-        std::sort(s.begin(), s.begin() + n, [](const auto& a, const auto& b) { return a.second > b.second; });
-        PointSkin out;
-        float total = 0.0f;
-        const int k = std::min(n, 4);
-        for (int i = 0; i < k; ++i) total += std::max(s[std::size_t(i)].second, 0.0f);
-        for (int i = 0; i < k && total > 0.0f; ++i) {
-            out.joints[i] = s[std::size_t(i)].first;
-            out.weights[i] = std::max(s[std::size_t(i)].second, 0.0f) / total;
-        }
-        return out;
-    }
+    void AddWithWeight(const Skin& o, float s) { add(o, s); }
 };
 
 // A fold weight refined linearly, with the share of unpainted corners: a

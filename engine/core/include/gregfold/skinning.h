@@ -11,8 +11,10 @@
 #include "gregfold/core_export.h"
 #include "gregfold/packed_types.h"
 
+#include <array>
 #include <cstdint>
 #include <span>
+#include <utility>
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec4.hpp>
@@ -25,6 +27,21 @@ namespace gregfold {
 struct PointSkin {
     PackedUVec4 joints{0u};
     PackedVec4 weights{0.0f}; // sum 1 (or all 0: the point stays at rest)
+};
+
+// A skin being blended, as a mesh builder makes new points from old ones:
+// joint -> weight for up to 16 joints, summed as the points are (by the
+// builder's interpolation or refinement weights), then cut to the four
+// largest shares. Negative shares (a refinement stencil's phantom points)
+// count as 0.
+struct GREGFOLD_CORE_API SkinBlend {
+    std::array<std::pair<std::uint32_t, float>, 16> w{};
+    int n = 0; // joints in w
+
+    void add(std::uint32_t joint, float weight); // 0 is ignored; past 16 joints, dropped
+    void add(const SkinBlend& other, float scale);
+    // The four largest, renormalised to sum 1 (all 0 when none is positive).
+    PointSkin top4() const;
 };
 
 // rest and out hold the same number of patches; skin holds 20 entries a
