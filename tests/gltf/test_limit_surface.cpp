@@ -16,6 +16,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <gregfold/connect.h>
 #include <gregfold/evaluate.h>
 #include <gregfold/garment_builder.h>
 #include <gregfold/limit_surface.h>
@@ -290,8 +291,8 @@ void expect_limit_surface(const Case& c) {
     EXPECT_LT(f0.corner, 1e-6 * f0.size);
     EXPECT_LT(f0.regular, 1e-6 * f0.size);
     // Where the limit has no bicubic form: no further from it than
-    // OpenSubdiv's own Gregory end caps are (the sphere: 1.66e-2 against
-    // 1.68e-2; 2.49e-2 while connect_all also joined the poles' edges).
+    // OpenSubdiv's own Gregory end caps are (the sphere: 1.68e-2, the build
+    // being those end caps; 2.49e-2 while connect_all joined the poles' edges).
     EXPECT_LE(f6.capped, f6.own + 1e-6 * f0.size);
 }
 
@@ -344,6 +345,84 @@ TEST(LimitSurface, SphereNormalsAroundTheValence32PolesFollowTheLimit) {
                 f.patches, built.value().network.patches.size(), f.normal_degrees, f.position);
     EXPECT_GT(f.patches, 0u);
     EXPECT_LT(f.normal_degrees, 1.0);
+}
+
+// The valence of every vertex of the cage the patches are the faces of.
+std::vector<int> valences(const LimitCage& cage) {
+    std::vector<int> valence(cage.positions.size(), 0);
+    for (const auto& q : cage.faces) {
+        for (std::uint32_t v : q) ++valence[v];
+    }
+    return valence;
+}
+
+// The sphere as the golden image has it (tests/vulkan/test_golden.cpp): its
+// pole axis turned off every coordinate axis, so no coordinate is exact.
+TriangleMesh turned_sphere() {
+    TriangleMesh m = uv_sphere(32, 16);
+    const glm::vec3 axis = glm::normalize(glm::vec3(-0.3f, 0.9f, 0.0f)), x(0.0f, 0.0f, 1.0f), y = glm::cross(axis, x);
+    for (glm::vec3& p : m.positions) p = p.x * x + p.y * y + p.z * axis;
+    return m;
+}
+
+// The end caps around the sphere's poles that have no corner at a pole:
+// those beside the valence-3 vertices the fan triangles' refinement makes,
+// where the shadow edge of the golden image runs. Their normals against the
+// limit's at 17 x 17 samples, edges included: 2.26 degrees off while
+// connect_all joined their edges, 0.37 now (docs/gltf.md#limit-surface).
+TEST(LimitSurface, SphereNormalsBesideThePolesValence3VerticesFollowTheLimit) {
+    const TriangleMesh m = uv_sphere(32, 16);
+    Result<GarmentBuild> built = build_limit_surface(m, {false});
+    ASSERT_TRUE(built) << built.error().message;
+    const std::unique_ptr<Reference> deep = reference(m, 6);
+    const std::vector<int> valence = valences(deep->cage);
+    std::size_t patches = 0;
+    double worst = 0.0;
+    for (std::size_t p = 0; p < built.value().network.patches.size(); ++p) {
+        const auto& q = deep->cage.faces[p];
+        const bool beside_valence3 = std::any_of(q.begin(), q.end(), [&](std::uint32_t v) { return valence[v] == 3; });
+        const bool at_pole = std::any_of(q.begin(), q.end(), [&](std::uint32_t v) { return valence[v] > 8; });
+        if (!beside_valence3 || at_pole) continue;
+        ++patches;
+        for (int j = 0; j <= 16; ++j) {
+            for (int i = 0; i <= 16; ++i) {
+                const SurfacePointD s = evaluate_precise(built.value().network.patches[p], i / 16.0, j / 16.0);
+                const double c = std::clamp(glm::dot(glm::normalize(s.normal), deep->normal_at(int(p), i / 16.0, j / 16.0)), -1.0, 1.0);
+                worst = std::max(worst, std::acos(c) * 57.29577951308232);
+            }
+        }
+    }
+    std::printf("sphere: %zu end caps beside the poles' valence-3 vertices, normal up to %.3f deg from the level-6 limit\n", patches, worst);
+    EXPECT_EQ(patches, 128u); // two of the three quads of each of the 64 fan triangles
+    EXPECT_LT(worst, 0.5);
+}
+
+// Turned as the golden image has it, the sphere's end caps summed in float
+// were 1.46e-2 degrees out of G1 at the valence-32 poles; every edge of a
+// patch around a pole stays within the build's G1 bound.
+TEST(LimitSurface, TurnedSphereIsG1AcrossEveryEdgeAroundItsPoles) {
+    const TriangleMesh m = turned_sphere();
+    Result<GarmentBuild> built = build_limit_surface(m, {false});
+    ASSERT_TRUE(built) << built.error().message;
+    const GarmentBuild& b = built.value();
+    const LimitCage cage = limit_cage(recover_quads(m).value()).value();
+    const std::vector<int> valence = valences(cage);
+    auto around_pole = [&](std::uint32_t p) {
+        const auto& q = cage.faces[p];
+        return std::any_of(q.begin(), q.end(), [&](std::uint32_t v) { return valence[v] == 3 || valence[v] > 8; });
+    };
+    std::size_t edges = 0;
+    double worst = 0.0;
+    for (const SharedEdge& e : b.network.edges) {
+        if (!around_pole(e.a) && !around_pole(e.b)) continue;
+        ++edges;
+        Result<double> g1 = g1_error_degrees(b.network.patches[e.a], e.ea, b.network.patches[e.b], e.eb, e.reversed);
+        ASSERT_TRUE(g1) << g1.error().message;
+        worst = std::max(worst, g1.value());
+    }
+    std::printf("turned sphere: %zu edges around the poles, G1 up to %.2e deg\n", edges, worst);
+    EXPECT_GT(edges, 0u);
+    EXPECT_LT(worst, 0.01);
 }
 
 // Three triangles on one edge (a fin): no limit surface; the error names the edge.

@@ -267,7 +267,9 @@ TEST_F(Golden, ImportedGarment) {
 // (32 x 16, fan poles, a pole on the shadow edge), by the interpolating build
 // and by the limit surface.
 // One clean shadow edge down the tube (no fluting), none of the sphere's
-// lumps; the limit surface lies inside the cage (1.1% on the tube).
+// lumps; the limit surface lies inside the cage (1.1% on the tube). Beside
+// the limit sphere's pole the shadow edge keeps 1-2 pixel teeth: the
+// Catmull-Clark limit's own (docs/gltf.md#the-shadow-edge-at-the-spheres-poles).
 namespace {
 vulkan::DrawSettings fairness_camera(const glm::vec3& eye, const glm::vec3& target, std::uint32_t w, std::uint32_t h) {
     vulkan::DrawSettings s;

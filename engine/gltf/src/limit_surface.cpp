@@ -37,11 +37,15 @@ namespace {
 namespace Far = OpenSubdiv::Far;
 namespace Sdc = OpenSubdiv::Sdc;
 
-// OpenSubdiv's primvar interface (Clear, AddWithWeight) over a position.
+// OpenSubdiv's primvar interface (Clear, AddWithWeight) over a position,
+// summed in double: an end cap's points at a valence-32 pole are sums over
+// its whole ring, and summed in float they put the neighbouring caps at the
+// turned sphere's pole 1.46e-2 degrees out of G1 (3.3e-3 in double;
+// docs/gltf.md#limit-surface).
 struct Point {
-    glm::vec3 p{0.0f};
-    void Clear(void* = nullptr) { p = glm::vec3(0.0f); }
-    void AddWithWeight(const Point& s, float w) { p += w * s.p; }
+    glm::dvec3 p{0.0};
+    void Clear(void* = nullptr) { p = glm::dvec3(0.0); }
+    void AddWithWeight(const Point& s, float w) { p += double(w) * s.p; }
 };
 
 // A skin blended by the same stencils as the positions (SkinBlend, with
@@ -197,10 +201,10 @@ Result<Refined> refine_once(const QuadCage& cage, const FlatFaces& faces, const 
     Far::PrimvarRefiner primvar(*refiner);
     Refined out;
     std::vector<Point> src(cage.positions.size()), dst(std::size_t(level.GetNumVertices()));
-    for (std::size_t v = 0; v < src.size(); ++v) src[v].p = cage.positions[v];
+    for (std::size_t v = 0; v < src.size(); ++v) src[v].p = glm::dvec3(cage.positions[v]);
     Point* d = dst.data();
     primvar.Interpolate(1, src.data(), d);
-    for (const Point& p : dst) out.cage.positions.push_back(p.p);
+    for (const Point& p : dst) out.cage.positions.push_back(glm::vec3(p.p));
     if (!cage.joints.empty()) {
         const std::vector<Skin> skin = cage_skins(cage);
         out.skin.resize(dst.size());
@@ -336,9 +340,11 @@ struct Patches {
     std::vector<PointSkin> skin;
 };
 
+// One patch per face: its stencil applied to the patch table's points,
+// the corners then on the exact limit, bitwise the same in every patch there.
 Result<Patches> limit_patches(const Refined& r, const Far::TopologyRefiner& refiner, const Far::PatchTable& table) {
     std::vector<Point> base(r.cage.positions.size());
-    for (std::size_t v = 0; v < base.size(); ++v) base[v].p = r.cage.positions[v];
+    for (std::size_t v = 0; v < base.size(); ++v) base[v].p = glm::dvec3(r.cage.positions[v]);
     const std::vector<Point> points = with_local_points(table, base);
     const std::vector<Skin> skins = r.skin.empty() ? std::vector<Skin>() : with_local_points(table, r.skin);
     std::vector<Point> limit(base.size());
@@ -366,18 +372,17 @@ Result<Patches> limit_patches(const Refined& r, const Far::TopologyRefiner& refi
             for (int c = 0; c < s.count; ++c) {
                 const double w = s.weight[std::size_t(k)][std::size_t(c)];
                 if (w == 0.0) continue;
-                p += w * glm::dvec3(points[std::size_t(s.cv[std::size_t(c)])].p);
+                p += w * points[std::size_t(s.cv[std::size_t(c)])].p;
                 if (!skins.empty()) skin.AddWithWeight(skins[std::size_t(s.cv[std::size_t(c)])], float(w));
             }
             out.patches[f].points[std::size_t(k)] = glm::vec3(p);
             if (!skins.empty()) out.skin[f * kPatchPoints + std::size_t(k)] = skin.top4();
         }
-        // The exact limit at the corners, bitwise the same in every patch there.
         const auto& q = r.cage.faces[f];
-        out.patches[f].at(0, 0) = limit[q[0]].p;
-        out.patches[f].at(3, 0) = limit[q[1]].p;
-        out.patches[f].at(3, 3) = limit[q[2]].p;
-        out.patches[f].at(0, 3) = limit[q[3]].p;
+        out.patches[f].at(0, 0) = glm::vec3(limit[q[0]].p);
+        out.patches[f].at(3, 0) = glm::vec3(limit[q[1]].p);
+        out.patches[f].at(3, 3) = glm::vec3(limit[q[2]].p);
+        out.patches[f].at(0, 3) = glm::vec3(limit[q[3]].p);
     }
     return out;
 }
@@ -410,28 +415,74 @@ void share_boundaries(Patches& p, const EdgeTable& edges) {
     }
 }
 
-// The highest valence at which connect_all joins the end caps' edges
+// The cage vertices where an end cap has a corner, inside the surface and on
+// no crease: where the edge points go onto one plane.
+std::vector<bool> end_cap_vertices(const Refined& r, const EdgeTable& edges, const std::vector<bool>& gregory) {
+    std::vector<bool> at(r.cage.positions.size(), false);
+    for (std::size_t f = 0; f < r.cage.faces.size(); ++f) {
+        if (!gregory[f]) continue;
+        for (std::uint32_t v : r.cage.faces[f]) at[v] = true;
+    }
+    for (const auto& [key, uses] : edges) {
+        const std::array<std::uint32_t, 2> ends = {std::uint32_t(key >> 32), std::uint32_t(key & 0xffffffffu)};
+        if (uses.size() == 2 && !std::binary_search(r.cage.creases.begin(), r.cage.creases.end(), ends)) continue;
+        at[ends[0]] = at[ends[1]] = false;
+    }
+    return at;
+}
+
+// Every patch's two edge points at such a vertex projected, in double, onto
+// the plane through the vertex normal to the mean of its corners' normals:
+// the end caps are G1 with each other by construction but their edge points
+// there are off one plane by rounding (the turned sphere: 3.3e-3 degrees
+// between neighbours at a vertex without this, 2.3e-3 with it). The plane
+// is the end caps' own, not the limit's: at a valence-3 vertex theirs is
+// 0.11 degrees off the limit's, and their twins follow theirs (projecting
+// onto the limit's broke G1 by 0.61 degrees). Each copy of an edge point
+// moves alike, so shared boundary curves stay bitwise shared
 // (docs/gltf.md#limit-surface).
-constexpr int kMaxConnectedValence = 8;
+void put_edge_points_on_one_plane(Patches& p, const Refined& r, const std::vector<bool>& at) {
+    // Corner k of a face (cage order) as canonical indices: the corner, then
+    // its two edge points in the order whose cross product is du x dv.
+    constexpr int corner[4][3] = {{0, 1, 4}, {3, 7, 2}, {15, 14, 11}, {12, 8, 13}};
+    std::vector<glm::dvec3> normal(r.cage.positions.size(), glm::dvec3(0.0));
+    for (int pass = 0; pass < 2; ++pass) {
+        for (std::size_t f = 0; f < r.cage.faces.size(); ++f) {
+            for (std::size_t k = 0; k < 4; ++k) {
+                const std::uint32_t v = r.cage.faces[f][k];
+                if (!at[v]) continue;
+                Patch& patch = p.patches[f];
+                const glm::dvec3 origin(patch.points[std::size_t(corner[k][0])]);
+                const glm::dvec3 e1 = glm::dvec3(patch.points[std::size_t(corner[k][1])]) - origin;
+                const glm::dvec3 e2 = glm::dvec3(patch.points[std::size_t(corner[k][2])]) - origin;
+                if (pass == 0) {
+                    const glm::dvec3 c = glm::cross(e1, e2);
+                    if (glm::length(c) > 0.0) normal[v] += glm::normalize(c);
+                    continue;
+                }
+                const double len = glm::length(normal[v]);
+                if (!(len > 1e-9)) continue; // no plane (opposing corners): left as they are
+                const glm::dvec3 n = normal[v] / len;
+                patch.points[std::size_t(corner[k][1])] = glm::vec3(origin + e1 - glm::dot(e1, n) * n);
+                patch.points[std::size_t(corner[k][2])] = glm::vec3(origin + e2 - glm::dot(e2, n) * n);
+            }
+        }
+    }
+}
 
 struct Joined {
-    std::vector<SharedEdge> all;     // every interior edge that is not a crease
-    std::vector<SharedEdge> capped;  // of those, the ones connect_all joins: an end cap on either side, no end at a high-valence vertex
+    std::vector<SharedEdge> all; // every interior edge that is not a crease
     std::size_t boundary = 0, crease = 0;
 };
 
 // Quad edge k as a patch edge and where its parameter starts, as build_garment.
-Joined joined_edges(const Refined& r, const EdgeTable& edges, const std::vector<bool>& gregory) {
+Joined joined_edges(const Refined& r, const EdgeTable& edges) {
     const Edge patch_edge[4] = {Edge::v0, Edge::u1, Edge::v1, Edge::u0};
     auto param_start = [&](std::uint32_t f, int k) {
         const auto& q = r.cage.faces[f];
         return k == 2 ? q[3] : (k == 3 ? q[0] : q[std::size_t(k)]);
     };
     Joined out;
-    std::vector<int> valence(r.cage.positions.size(), 0);
-    for (const auto& q : r.cage.faces) {
-        for (std::uint32_t v : q) ++valence[v];
-    }
     for (const auto& [key, uses] : edges) {
         if (uses.size() == 1) {
             ++out.boundary;
@@ -445,15 +496,9 @@ Joined joined_edges(const Refined& r, const EdgeTable& edges, const std::vector<
         const EdgeUse &x = uses[0], &y = uses[1];
         const SharedEdge e{x.face, patch_edge[x.local], y.face, patch_edge[y.local], param_start(x.face, x.local) != param_start(y.face, y.local)};
         out.all.push_back(e);
-        // OpenSubdiv's end caps around a high-valence vertex are G1 with each
-        // other already; connect_all's twins there bend the normal beside the
-        // vertex by 12.5 degrees at valence 32 (docs/gltf.md#limit-surface).
-        const bool high_valence = valence[ends[0]] > kMaxConnectedValence || valence[ends[1]] > kMaxConnectedValence;
-        if ((gregory[x.face] || gregory[y.face]) && !high_valence) out.capped.push_back(e);
     }
     auto order = [](const SharedEdge& l, const SharedEdge& m) { return std::pair(l.a, int(l.ea)) < std::pair(m.a, int(m.ea)); };
     std::sort(out.all.begin(), out.all.end(), order);
-    std::sort(out.capped.begin(), out.capped.end(), order);
     return out;
 }
 
@@ -531,14 +576,16 @@ Result<GarmentBuild> build_limit_surface(const TriangleMesh& mesh, const LimitSu
     Result<EdgeTable> edges = edge_table(flat_faces(r.cage.faces), "build_limit_surface");
     if (!edges) return edges.error();
     share_boundaries(p, edges.value());
-    Joined joined = joined_edges(r, edges.value(), p.gregory);
+    put_edge_points_on_one_plane(p, r, end_cap_vertices(r, edges.value(), p.gregory));
+    Joined joined = joined_edges(r, edges.value());
 
+    // No connect_all: OpenSubdiv's end caps are G1 with each other and with
+    // the exact bicubics beside them already, and connect_all's twins (A's
+    // cross derivative made linear, docs/g1-connection.md#choosing-a1-and-a2)
+    // turned the normal 2.26 degrees off the limit's at the sphere's
+    // valence-3 end caps and 12.6 at its poles (docs/gltf.md#limit-surface).
     GarmentBuild out;
     out.network.patches = std::move(p.patches);
-    out.network.edges = std::move(joined.capped);
-    // G1 where an end cap meets anything; regular neighbours are C1 already.
-    Result<ConnectReport> connected = connect_all(out.network);
-    if (!connected) return Error{connected.error().code, "build_limit_surface: " + connected.error().message};
     out.network.edges = std::move(joined.all);
     out.skin = std::move(p.skin);
     out.fold = fold_seam(r, out.network);

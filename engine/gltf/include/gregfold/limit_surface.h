@@ -13,12 +13,12 @@
 //    OpenSubdiv Gregory basis end cap elsewhere. Corners are the exact limit
 //    positions (Far::PrimvarRefiner::Limit); neighbours share their boundary
 //    curves exactly (a regular side's curve wins).
-// 4. connect_all on the edges of the Gregory patches for exact G1, except
-//    the edges at a vertex of valence over 8, where the end caps are G1
-//    with each other already (within 0.01 degrees) and connect_all would
-//    bend the normal beside the vertex; the edges between two regular
-//    patches are C1 already and keep the exact limit. Split normals become
-//    infinitely sharp creases, left unjoined.
+// 4. No connect_all: the end caps are G1 with each other and with the
+//    regular patches beside them already (within 0.01 degrees once the edge
+//    points around each end-cap vertex are put on one plane), and
+//    connect_all's twins would turn the normal away from the limit's (2.3
+//    degrees beside a valence-3 vertex, 12.6 beside a valence-32 pole).
+//    Split normals become infinitely sharp creases, left unjoined.
 // Skin and _FOLD weights reach the control points as positions do (the
 // same refinement and stencils for the skin; the fold weights interpolated
 // along painted edges only, so a seam painted one vertex wide stays one).
