@@ -229,7 +229,7 @@ def skinned_sleeve():
 
 
 FOLD_RING = 3
-MAX_FOLD_CAPPED, MAX_FOLD_QUADS = 0.008, 0.025  # the painted sleeves' max_fold (fold_sleeve's docstring)
+MAX_FOLD_CAPPED, MAX_FOLD_QUADS = 0.016, 0.05  # the painted sleeves' max_fold (fold_sleeve's docstring)
 
 
 def fold_extras(max_fold):
@@ -239,13 +239,15 @@ def fold_extras(max_fold):
 
 def fold_sleeve(cap=True):
     """The sleeve painted and driven; with the cap it has triangles. Its
-    max_fold: 8 mm with the cap (built as the limit surface its patches are
-    half as long, and the garment runtime's area step breaks a fold that
-    reaches much further past the seam than a patch, docs/gltf.md#fixtures),
-    2.5 cm without (a fold shorter than the 9 mm from a seam vertex to its
-    crossing point does not overhang; the largest the shoulder sample's
-    motion keeps G1: at 2.6 cm and over the reconnection finds a seam edge
-    with no tangent plane, measured 2026-12-15)."""
+    max_fold: 1.6 cm with the cap, 5 cm without. The shoulder sample folds
+    them over a reach of 0.71 of that (docs/gltf.md#placing-a-garment-on-the-sample),
+    and the garment runtime's area step slides the cloth past that band by
+    about one control point's spacing at most before the net folds over
+    itself: 2 cm on the capped sleeve (built as the limit surface, its
+    patches half as long, placed 17% larger) reaches G1 180 degrees at a
+    full raise (1.8 cm: 0.0065 degrees), and 5.5 cm without the cap drifts
+    0.92% in area, the issue's bound 1% (measured
+    2026-12-15, docs/gltf.md#fixtures)."""
     g = Gltf()
     heights, positions, normals, uvs, triangles = sleeve_geometry()
     vertex_heights = [heights[i // (SLEEVE_AROUND + 1)] for i in range(len(positions))]

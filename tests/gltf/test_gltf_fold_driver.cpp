@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <utility>
@@ -58,7 +59,7 @@ TEST(GltfFoldDriver, TheFixturesDriverIsReadWithItsJointsResolved) {
     EXPECT_EQ(d.driver.curve, DriveCurve::ease_out);
     EXPECT_NEAR(d.driver.angle_from, glm::radians(20.0f), 1e-6f);
     EXPECT_NEAR(d.driver.angle_to, glm::radians(120.0f), 1e-6f);
-    EXPECT_FLOAT_EQ(d.max_fold, 0.008f);
+    EXPECT_FLOAT_EQ(d.max_fold, 0.016f);
     EXPECT_EQ(d.lift_side, glm::vec3(0.0f, 1.0f, 0.0f));
 }
 
@@ -228,4 +229,69 @@ TEST(NetworkFoldAmount, InCrossingEdgeUnitsAFinerGarmentFoldsLess) {
     const double fine = fold_distance(painted_tube(24, 12), FoldUnit::crossing_edge, 1.0f);
     RecordProperty("distances", std::to_string(coarse) + " " + std::to_string(fine));
     EXPECT_NEAR(fine / coarse, 0.5, 0.05) << coarse << " " << fine;
+}
+
+namespace {
+
+// How far from the seam, at rest along the tube, the fold moves the surface
+// (each patch on a 9 x 9 grid): the farthest sample that moves more than 5%
+// of the largest move, with `reach` as NetworkFoldDesc::reach.
+double fold_footprint(const TriangleMesh& mesh, float max_fold, float reach) {
+    Result<GarmentBuild> b = build_garment(mesh);
+    EXPECT_TRUE(b) << b.error().message;
+    NetworkFoldDesc desc = b.value().fold;
+    desc.unit = FoldUnit::length;
+    desc.max_fold = max_fold;
+    desc.reach = reach;
+    Result<NetworkFold> fold = make_network_fold(b.value().network, desc);
+    EXPECT_TRUE(fold) << fold.error().message;
+    PatchNetwork folded = b.value().network;
+    EXPECT_TRUE(apply_fold(folded, fold.value(), 1.0));
+    EXPECT_TRUE(connect_all(folded));
+    std::vector<std::pair<double, double>> moves; // (distance from the seam's ring at y = -1, move)
+    double largest = 0.0;
+    for (std::size_t p = 0; p < folded.patches.size(); ++p) {
+        for (int i = 0; i <= 8; ++i) {
+            for (int j = 0; j <= 8; ++j) {
+                const glm::vec3 a = evaluate(b.value().network.patches[p], float(i) / 8.0f, float(j) / 8.0f).position;
+                const glm::vec3 c = evaluate(folded.patches[p], float(i) / 8.0f, float(j) / 8.0f).position;
+                moves.push_back({std::abs(double(a.y) + 1.0), double(glm::length(c - a))});
+                largest = std::max(largest, moves.back().second);
+            }
+        }
+    }
+    double footprint = 0.0;
+    for (const auto& [from_seam, move] : moves) {
+        if (move > 0.05 * largest) footprint = std::max(footprint, from_seam);
+    }
+    return footprint;
+}
+
+} // namespace
+
+// docs/fold.md#fold-reach: with a reach the fold bends the same stretch of
+// cloth on either side of the seam however finely the garment is divided;
+// without one it bends one patch each side, half as far on the finer tube.
+TEST(NetworkFoldReach, TheFoldBendsTheSameStretchOfClothHoweverFinelyTheGarmentIsDivided) {
+    const double coarse = fold_footprint(painted_tube(12, 6), 0.3f, 0.6f);
+    const double fine = fold_footprint(painted_tube(24, 12), 0.3f, 0.6f);
+    const double coarse_patch = fold_footprint(painted_tube(12, 6), 0.3f, 0.0f);
+    const double fine_patch = fold_footprint(painted_tube(24, 12), 0.3f, 0.0f);
+    RecordProperty("footprints", std::to_string(coarse) + " " + std::to_string(fine) + " " + std::to_string(coarse_patch) + " " +
+                                     std::to_string(fine_patch));
+    EXPECT_NEAR(fine / coarse, 1.0, 0.2) << coarse << " " << fine;
+    EXPECT_GT(fine, 0.5) << "the band reaches past the seam's own patches (0.25 long on the fine tube)";
+    EXPECT_NEAR(fine_patch / coarse_patch, 0.5, 0.1) << coarse_patch << " " << fine_patch;
+}
+
+TEST(NetworkFoldReach, ANegativeOrNonFiniteReachIsAnErrorNamingIt) {
+    Result<GarmentBuild> b = build_garment(painted_tube(12, 6));
+    ASSERT_TRUE(b) << b.error().message;
+    for (float reach : {-0.1f, std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN()}) {
+        NetworkFoldDesc desc = b.value().fold;
+        desc.reach = reach;
+        Result<NetworkFold> fold = make_network_fold(b.value().network, desc);
+        ASSERT_FALSE(fold) << reach;
+        EXPECT_NE(fold.error().message.find("reach"), std::string::npos) << fold.error().message;
+    }
 }

@@ -144,8 +144,14 @@ AreaHoldPlan area_hold_plan(const PatchNetwork& net, const PointGroups& g, std::
     }
     const PointGraph graph = point_graph(net, g);
     const std::vector<std::uint32_t> steps = steps_from_seams(net, g, graph, seams);
+    // A fold with a reach bends the cloth further than the seam patches
+    // (docs/fold.md#fold-reach): the slide starts past its band, at the
+    // next patch boundary (a multiple of 3 steps), and the held patches
+    // grow with it.
+    std::uint32_t slide_steps = kSlideSteps;
+    for (const GarmentSeam& s : folds) slide_steps = std::max(slide_steps, s.fold.band_steps);
     for (std::uint32_t group = 0; group < g.size(); ++group) {
-        if (steps[group] == kFar || steps[group] < kSlideSteps) continue;
+        if (steps[group] == kFar || steps[group] < slide_steps) continue;
         glm::vec3 towards(0.0f);
         for (std::uint32_t m : graph.next[group]) {
             const glm::vec3 d = graph.position[m] - graph.position[group];
@@ -159,7 +165,7 @@ AreaHoldPlan area_hold_plan(const PatchNetwork& net, const PointGroups& g, std::
     for (std::uint32_t p = 0; p < net.patches.size(); ++p) {
         std::uint32_t nearest = kFar;
         for (int slot = 0; slot < 16; ++slot) nearest = std::min(nearest, steps[node_of(g, p, slot)]);
-        if (nearest > kSlideSteps) {
+        if (nearest > slide_steps) {
             plan.free_patches.push_back(p);
             continue;
         }
@@ -180,7 +186,8 @@ AreaHoldPlan area_hold_plan(const PatchNetwork& net, const PointGroups& g, std::
             plan.seam_length += polyline_length(boundary_curve(net.patches[net.edges[e].a], net.edges[e].ea), 8);
         }
     }
-    plan.max_slide = vertices ? 0.5 * across / double(vertices) : 0.0;
+    // Half the band across the seam: 3 |A - V| a patch, slide_steps / 3 patches.
+    plan.max_slide = vertices ? 0.5 * across / double(vertices) * double(slide_steps / kSlideSteps) : 0.0;
     return plan;
 }
 

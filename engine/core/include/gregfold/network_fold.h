@@ -54,6 +54,12 @@ struct NetworkFoldDesc {
     float lift_ratio = 0.2f;          // the seed's 5 : 1
     float max_fold = 2.0f;            // fold amount at drive 1, in `unit`s
     FoldUnit unit = FoldUnit::crossing_edge;
+    // How far from the seam the fold bends the cloth, a length in the
+    // garment's units (docs/fold.md#fold-reach). 0: only the crossing points
+    // A and B move (the seed's and the sleeve's fold, one patch each side);
+    // > 0: every boundary point within `reach` of the seam on either side
+    // moves, so the fold's size is the garment's, not its patches'.
+    float reach = 0.0f;
 };
 
 struct PointRef {
@@ -72,12 +78,29 @@ struct NetworkFold {
     float lift_ratio = 0.2f;
     float max_fold = 2.0f;
     FoldUnit unit = FoldUnit::crossing_edge;
+    float reach = 0.0f;
+    // The band (docs/fold.md#fold-reach): every boundary point fewer than
+    // band_steps control-point steps from the seam (the first patch boundary
+    // past twice `reach`), each a group of copies
+    // band_refs[band_start[k] .. band_start[k + 1]). It moves by
+    // band_coefficient[k] times the seam's move and band_pull[k] times its
+    // pull, both interpolated between seam vertices band_from[k] and
+    // band_to[k] at band_along[k] (0..1). Empty when reach is 0; the area
+    // step's slide starts at band_steps.
+    std::uint32_t band_steps = 0;
+    std::vector<std::uint32_t> band_start;
+    std::vector<PointRef> band_refs;
+    std::vector<std::uint32_t> band_from, band_to;
+    std::vector<float> band_along, band_coefficient, band_pull;
+    // apply_fold's per-vertex moves and pulls, sized once here so that it
+    // allocates nothing; one apply_fold at a time per NetworkFold.
+    mutable std::vector<PackedVec3> vertex_moves, vertex_pulls;
 };
 
 // Finds the seam vertices and the copies of their crossing points. Errors
 // name the seam edge at fault (out of range, not a chain, a vertex without
 // crossing points on one side), or the field (max_fold or lift_ratio not
-// finite, max_fold negative, an unknown unit).
+// finite, max_fold negative, an unknown unit, reach negative or not finite).
 GREGFOLD_CORE_API Result<NetworkFold> make_network_fold(const PatchNetwork& network, const NetworkFoldDesc& desc);
 
 // Steps 1-2 of the fold on the network's current points (drive clamped to
