@@ -475,6 +475,25 @@ TEST(Garment, SurfaceFigureIsTheNearestOfEverySampleAlthoughMostPatchesAreNotSam
     }
 }
 
+TEST(Garment, PointClearanceIsTheNearestOfEveryControlPointAlthoughMostPatchesAreSkipped) {
+    // The figure skips patches whose bound from the surface check is above
+    // the nearest control point found so far: over the motion it must be
+    // the smallest signed distance of every control point, to the bit, on
+    // one chunk and on several.
+    for (bool long_sleeve : {false, true}) {
+        Garment g = long_sleeve ? fine_sleeve_garment() : sleeve_garment();
+        for (double deg : motion()) {
+            Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(deg)));
+            ASSERT_TRUE(f);
+            double nearest = std::numeric_limits<double>::infinity();
+            for (const Patch& p : g.network.patches) {
+                for (const glm::vec3& q : p.points) nearest = std::min(nearest, double(signed_distance(g.posed_body, q).distance));
+            }
+            EXPECT_EQ(f.value().min_point_clearance, nearest) << (long_sleeve ? "100 x 6" : "8 x 3") << " at " << deg << " deg";
+        }
+    }
+}
+
 TEST(Garment, SurfaceFigureFindsSamplesInsideTheClearanceAsTheArmGrowsThroughTheCloth) {
     // No re-runs: the check only measures, so samples nearer than the
     // clearance (and inside the arm) stay; as the arm grows past the
@@ -809,4 +828,73 @@ TEST(Garment, AreasSixteenPatchesAtATimeAreEachPatchsAreaBitwise) {
         differing += std::memcmp(&want, &areas[i], sizeof(double)) != 0 ? 1 : 0;
     }
     EXPECT_EQ(differing, 0u) << "of " << list.size();
+}
+
+namespace {
+
+// A tube like tube_mesh's, closed at its far end by a round cap (rings of
+// quads, a fan at the pole), rigid on joint 0 and without a fold, worn on
+// an arm capsule that runs on past the cap: the capsule goes through it.
+Garment capped_tube_through_a_capsule(int surface_iterations) {
+    TriangleMesh m;
+    constexpr int kAround = 12, kTube = 6, kCap = 3, kRings = kTube + kCap;
+    for (int r = 0; r < kRings; ++r) {
+        const float phi = 0.5f * std::numbers::pi_v<float> * float(std::max(0, r - kTube + 1)) / float(kCap + 1);
+        const float y = r < kTube ? -0.3f - 4.2f * float(r) / float(kTube - 1) : -4.5f - 1.05f * std::sin(phi);
+        for (int k = 0; k < kAround; ++k) {
+            const float a = 2.0f * std::numbers::pi_v<float> * float(k) / float(kAround);
+            m.positions.push_back({1.05f * std::cos(phi) * std::cos(a), y, 1.05f * std::cos(phi) * std::sin(a)});
+        }
+    }
+    m.positions.push_back({0.0f, -5.55f, 0.0f}); // the cap's pole
+    const auto at = [&](int r, int k) { return std::uint32_t(r * kAround + (k % kAround)); };
+    for (int r = 0; r + 1 < kRings; ++r) {
+        for (int k = 0; k < kAround; ++k) {
+            m.indices.insert(m.indices.end(), {at(r, k), at(r, k + 1), at(r + 1, k + 1), at(r, k), at(r + 1, k + 1), at(r + 1, k)});
+        }
+    }
+    const std::uint32_t middle = std::uint32_t(m.positions.size() - 1);
+    for (int k = 0; k < kAround; ++k) m.indices.insert(m.indices.end(), {at(kRings - 1, k + 1), at(kRings - 1, k), middle});
+    m.joints.assign(m.positions.size(), {0, 0, 0, 0});
+    m.weights.assign(m.positions.size(), {1.0f, 0.0f, 0.0f, 0.0f});
+    GarmentFromBuildDesc d;
+    d.body.capsules.push_back({0, {0.4f, 0.0f, 0.0f}, {0.4f, -7.0f, 0.0f}, 0.5f}); // off the pole, clear of the wall
+    d.body.surface_iterations = surface_iterations;
+    Result<GarmentBuild> built = build_garment(m);
+    EXPECT_TRUE(built) << built.error().message;
+    Result<Garment> g = garment_from_build(built.value(), d);
+    EXPECT_TRUE(g) << g.error().message;
+    return std::move(g.value());
+}
+
+} // namespace
+
+TEST(Garment, CapsuleThroughAClosedCapStopsRaisingMarginsWhenTheDeficitStopsShrinking) {
+    // The cap cannot be pushed off a capsule that goes through it: each
+    // re-run raised its margins by 2.5 times the deficit again (to 3.9 after
+    // 6 re-runs, 7.0 after 27, the cap ballooning out on a tube of radius
+    // 1.05). A re-run that does not shrink the deficit must end the frame
+    // with that raise undone: the frame of a garment allowed one re-run,
+    // its figure the surface's own, below zero.
+    const std::array<glm::mat4, 1> joints = {glm::mat4(1.0f)};
+    Garment once = capped_tube_through_a_capsule(1);
+    Result<GarmentFrame> first = update_garment(once, joints);
+    ASSERT_TRUE(first) << first.error().message;
+    EXPECT_EQ(first.value().surface_iterations, 1);
+    EXPECT_LT(first.value().min_surface_clearance, 0.0) << "the capsule is through the cap";
+    for (int iterations : {6, 32}) {
+        Garment g = capped_tube_through_a_capsule(iterations);
+        Result<GarmentFrame> f = update_garment(g, joints);
+        ASSERT_TRUE(f) << f.error().message;
+        const float largest = *std::max_element(g.margins.begin(), g.margins.end());
+        std::printf("  capped tube, %d re-runs allowed: %d run, nearest sample %.4f, largest margin %.4f\n", iterations,
+                    f.value().surface_iterations, f.value().min_surface_clearance, double(largest));
+        EXPECT_EQ(f.value().surface_iterations, 1) << iterations << " allowed";
+        EXPECT_LT(double(largest), 1.05) << "the margins stay below the tube's radius";
+        EXPECT_EQ(std::memcmp(g.margins.data(), once.margins.data(), g.margins.size() * sizeof(float)), 0);
+        EXPECT_EQ(std::memcmp(g.network.patches.data(), once.network.patches.data(), g.network.patches.size() * sizeof(Patch)), 0);
+        EXPECT_EQ(f.value().min_surface_clearance, first.value().min_surface_clearance);
+        const Penetration pen = measure_penetration(g.network.patches, g.posed_body, g.body.surface_samples).value();
+        EXPECT_NEAR(pen.min_clearance, f.value().min_surface_clearance, 1e-6) << "the figure is the surface's";
+    }
 }

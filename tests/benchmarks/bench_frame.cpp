@@ -18,7 +18,9 @@
 // With --benchmark_repetitions=N the summary takes each row's fastest run.
 // After the timings it checks that every path gives the same garment: the
 // G1 error of the last frame, the area drift of every frame, and whether the
-// control points are bitwise equal.
+// control points are bitwise equal; and the garment runtime's 8 frames on
+// one thread against two (and against a file of an earlier build's, with
+// GREGFOLD_GARMENT_REFERENCE=FILE: written when missing, else compared).
 //
 //   gregfold_bench_frame [--benchmark_repetitions=5] [google-benchmark flags]
 #include <benchmark/benchmark.h>
@@ -28,6 +30,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <numbers>
@@ -560,6 +563,67 @@ std::size_t differing_floats(const std::vector<Patch>& x, const std::vector<Patc
     return n;
 }
 
+// The garment path's 8 frames (garment_path's cycle, with its figures) on
+// `threads` threads: every frame's control points and figures.
+struct GarmentOutcome {
+    std::vector<Patch> patches;  // frame after frame
+    std::vector<double> figures; // per frame: G1, area drift, held drift, point and surface clearance, slide, trials, re-runs
+};
+
+GarmentOutcome garment_frames(int threads) {
+    Garment g = garment_10k();
+    SpinPool pool(threads - 1);
+    if (threads > 1) g.plan.parallel_for = pool.parallel_for();
+    GarmentOutcome out;
+    for (int f = 0; f < kGarmentCycle; ++f) {
+        double drive = 0.0;
+        Result<GarmentFrame> u = update_garment(g, sleeve_joint_matrices(pose_of_frame(7 * f, drive)));
+        const GarmentFrame r = u ? u.value() : GarmentFrame{};
+        out.figures.insert(out.figures.end(), {r.max_g1_error_degrees, r.area_drift_percent, r.held_area_drift_percent, r.min_point_clearance,
+                                               r.min_surface_clearance, r.slide, double(r.area_evaluations), double(r.surface_iterations)});
+        out.patches.insert(out.patches.end(), g.network.patches.begin(), g.network.patches.end());
+    }
+    return out;
+}
+
+// The garment's frames on one thread against two, and, where the
+// environment names a file (GREGFOLD_GARMENT_REFERENCE), against the one
+// thread frames written there by an earlier build (written when missing).
+void print_garment_bits() {
+    const GarmentOutcome one = garment_frames(1), two = garment_frames(2);
+    double g1 = 0.0, drift = 0.0;
+    for (std::size_t f = 0; f < one.figures.size(); f += 8) {
+        g1 = std::max(g1, one.figures[f]);
+        drift = std::max(drift, std::abs(one.figures[f + 1]));
+    }
+    std::printf("  garment runtime over its %d frames: max G1 %.3e deg, largest |area drift| %.3e%%; 2 threads vs 1: %zu of %zu "
+                "floats differ, figures %s\n",
+                kGarmentCycle, g1, drift, differing_floats(one.patches, two.patches), one.patches.size() * kPatchPoints * 3,
+                std::memcmp(one.figures.data(), two.figures.data(), one.figures.size() * sizeof(double)) == 0 ? "equal" : "DIFFER");
+    const char* path = std::getenv("GREGFOLD_GARMENT_REFERENCE");
+    if (path == nullptr) return;
+    GarmentOutcome ref{std::vector<Patch>(one.patches.size()), std::vector<double>(one.figures.size())};
+    if (FILE* in = std::fopen(path, "rb")) {
+        const bool read = std::fread(ref.patches.data(), sizeof(Patch), ref.patches.size(), in) == ref.patches.size() &&
+                          std::fread(ref.figures.data(), sizeof(double), ref.figures.size(), in) == ref.figures.size();
+        std::fclose(in);
+        float largest = 0.0f;
+        for (std::size_t p = 0; read && p < ref.patches.size(); ++p) {
+            for (int k = 0; k < kPatchPoints; ++k) largest = std::max(largest, glm::length(ref.patches[p].points[k] - one.patches[p].points[k]));
+        }
+        std::printf("  against %s: %s%zu floats differ (largest move %.3e), figures %s\n", path, read ? "" : "unreadable; ",
+                    differing_floats(ref.patches, one.patches), double(largest),
+                    std::memcmp(ref.figures.data(), one.figures.data(), one.figures.size() * sizeof(double)) == 0 ? "equal" : "DIFFER");
+        return;
+    }
+    if (FILE* out = std::fopen(path, "wb")) {
+        std::fwrite(one.patches.data(), sizeof(Patch), one.patches.size(), out);
+        std::fwrite(one.figures.data(), sizeof(double), one.figures.size(), out);
+        std::fclose(out);
+        std::printf("  wrote the garment's frames to %s\n", path);
+    }
+}
+
 void print_summary(TimeReporter& rep) {
     auto cpu = [&](const char* n) { return rep.cpu_us[n]; };
     auto wall = [&](const char* n) { return rep.wall_us[n]; };
@@ -604,6 +668,7 @@ void print_summary(TimeReporter& rep) {
                 "2 threads vs 1 thread: %zu\n",
                 differing_floats(t.patches, one.patches), differing_floats(t.patches, two.patches),
                 t.patches.size() * kPatchPoints * 3, differing_floats(one.patches, two.patches));
+    print_garment_bits();
 }
 
 } // namespace

@@ -324,8 +324,25 @@ Status size_buffers(Garment& g) {
     g.joint_motions.resize(g.joint_count);
     g.posed_body.resize(g.body.capsules.size());
     g.margins.assign(g.groups.size() * g.body.capsules.size(), 0.0f);
+    g.margins_before.assign(g.margins.size(), 0.0f);
     g.cluster_move.resize(g.constraint.clusters.size());
     g.slide_direction.resize(g.area.slide_groups.size());
+    g.slot_slide.assign(g.rest.patches.size() * 16, PointGroups::kNoGroup);
+    for (std::size_t i = 0; i < g.area.slide_groups.size(); ++i) {
+        const std::uint32_t group = g.area.slide_groups[i];
+        for (std::uint32_t k = g.groups.start[group]; k < g.groups.start[group + 1]; ++k) {
+            g.slot_slide[std::size_t(g.groups.refs[k].patch) * 16 + g.groups.refs[k].point] = std::uint32_t(i);
+        }
+    }
+    g.patch_groups.assign(g.rest.patches.size() + 1, std::uint32_t(g.groups.size()));
+    for (std::size_t group = g.groups.size(); group-- > 0;) { // numbered by first copy: each patch's groups are a run
+        g.patch_groups[g.groups.refs[g.groups.start[group]].patch] = std::uint32_t(group);
+    }
+    for (std::size_t p = g.rest.patches.size(); p-- > 0;) g.patch_groups[p] = std::min(g.patch_groups[p], g.patch_groups[p + 1]);
+    for (std::size_t group = 1; group < g.groups.size(); ++group) { // else the trials copy and slide one step at a time
+        if (g.groups.refs[g.groups.start[group]].patch < g.groups.refs[g.groups.start[group - 1]].patch) g.patch_groups.clear();
+    }
+    g.group_position.resize(g.groups.size());
     std::map<std::array<std::uint32_t, 8>, std::uint32_t> classes; // a skin's bits
     auto class_of = [&](const PointSkin& skin) {
         std::array<std::uint32_t, 8> key;
@@ -351,6 +368,7 @@ Status size_buffers(Garment& g) {
     g.chunk_positions.resize(samples);
     g.chunk_normals.resize(samples);
     g.surface_bounds.resize(g.rest.patches.size() * g.body.capsules.size());
+    g.point_bounds.assign(g.rest.patches.size(), -std::numeric_limits<double>::infinity());
     g.patch_areas.resize(g.rest.patches.size());
     return {};
 }

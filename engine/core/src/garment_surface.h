@@ -15,9 +15,12 @@ namespace gregfold::detail {
 // points) holding its points is clear of the capsule by more than
 // `clearance`, the pairs the surface figure does not look at; else a lower
 // bound on the signed distance to the capsule of every point of the
-// patch's surface as evaluate_grid samples it. Returns the first patch with
-// a non-finite point (its bounds are not to be used), or `count`.
+// patch's surface as evaluate_grid samples it. With point_bounds, also per
+// patch a lower bound on every control point's signed distance to the body
+// (the surface's bound, or the ball's where the pair is not looked at).
+// Returns the first patch with a non-finite point (its bounds are not to be
+// used), or `count`.
 std::size_t surface_bounds(const Patch* patches, std::size_t count, std::span<const PosedCapsule> body, float clearance,
-                           double* bounds);
+                           double* bounds, double* point_bounds = nullptr);
 
 } // namespace gregfold::detail

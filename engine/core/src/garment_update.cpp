@@ -13,6 +13,10 @@
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
+
 #include "garment_area.h"
 #include "connect_kernels.h"
 #include "garment_chunks.h"
@@ -92,7 +96,7 @@ Status check_input(const Garment& g, std::span<const glm::mat4> joints, const Ga
     return {};
 }
 
-void push_each(Garment& g, PatchNetwork& net, bool with_margins);
+void push_each(Garment& g, PatchNetwork& net, bool with_margins, const glm::vec3* positions = nullptr);
 void slide_directions(Garment& g, std::span<const glm::mat4> joints, std::size_t first, std::size_t end);
 
 // The direction d carried by one control point's skin (unit).
@@ -113,6 +117,27 @@ glm::vec3 skinned_direction(const Garment& g, const PointSkin& s, std::span<cons
     return l > 0.0f ? r / l : d;
 }
 
+// group_position of the groups first copied in patches [lo, hi) of net,
+// read while those patches are at hand (for push_each).
+// A group's first copy is its lowest slot in its first patch: the slots are
+// walked downwards, each of the patch's own groups written at each of its
+// slots, so the last write is that copy (slot_group read in order, instead
+// of each group's first ref).
+void read_group_positions(Garment& g, const PatchNetwork& net, std::size_t lo, std::size_t hi) {
+    const std::uint32_t* __restrict slot_group = g.groups.slot_group.data();
+    const std::uint32_t* __restrict first = g.patch_groups.data();
+    glm::vec3* __restrict out = g.group_position.data();
+    for (std::size_t p = lo; p < hi; ++p) {
+        const std::uint32_t own = first[p], count = first[p + 1] - own;
+        if (count == 0) continue;
+        const glm::vec3* points = net.patches[p].points.data();
+        for (std::size_t s = 16; s-- > 0;) {
+            const std::uint32_t m = slot_group[p * 16 + s];
+            if (m - own < count) out[m] = points[s]; // kNoGroup and other patches' groups fall outside
+        }
+    }
+}
+
 // 1. Skin (and, with a body, push the skinned cage out of it: the fold is
 // made on cloth that lies outside the body, in its frame).
 Status skin_cage(Garment& g, std::span<const glm::mat4> joints) {
@@ -131,8 +156,9 @@ Status skin_cage(Garment& g, std::span<const glm::mat4> joints) {
         } else {
             detail::skin_patches_linear(g.rest.patches.data(), g.skin.data(), joints.data(), g.folded.patches.data(), lo, hi);
         }
+        if (!g.patch_groups.empty()) read_group_positions(g, g.folded, lo, hi);
     });
-    if (!g.posed_body.empty()) push_each(g, g.folded, false);
+    if (!g.posed_body.empty()) push_each(g, g.folded, false, g.patch_groups.empty() ? nullptr : g.group_position.data());
     for_chunks(g, g.area.slide_groups.size(), detail::kGarmentGroupGrain,
                [&](std::size_t, std::size_t lo, std::size_t hi) { slide_directions(g, joints, lo, hi); });
     return {};
@@ -223,19 +249,25 @@ void move_group(Garment& g, PatchNetwork& net, std::uint32_t group, const glm::v
 
 // Each group on its own out of the body by the clearance (plus its margin),
 // every copy set alike.
-void push_each(Garment& g, PatchNetwork& net, bool with_margins) {
+// positions: each group's point (its first copy), else read from net.
+void push_each(Garment& g, PatchNetwork& net, bool with_margins, const glm::vec3* positions) {
     constexpr std::size_t kBlock = 256;
     const std::size_t k = g.posed_body.size();
     for_chunks(g, g.groups.size(), detail::kGarmentGroupGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
-        glm::vec3 before[kBlock], after[kBlock];
+        glm::vec3 gathered[kBlock], after[kBlock];
         for (std::size_t block = lo; block < hi; block += kBlock) { // groups own disjoint points
             const std::size_t n = std::min(kBlock, hi - block);
-            for (std::size_t j = 0; j < n; ++j) before[j] = after[j] = at(net, g.groups.refs[g.groups.start[block + j]]);
+            const glm::vec3* before = positions != nullptr ? positions + block : gathered;
+            if (positions == nullptr) {
+                for (std::size_t j = 0; j < n; ++j) gathered[j] = at(net, g.groups.refs[g.groups.start[block + j]]);
+            }
+            std::copy_n(before, n, after);
             const std::span<const float> margins =
                 with_margins ? std::span<const float>(g.margins).subspan(block * k, n * k) : std::span<const float>();
             push_out_points(g.posed_body, g.body.clearance, margins, std::span(after, n));
             for (std::size_t j = 0; j < n; ++j) {
-                if (after[j] == before[j]) continue;
+                // after == before, its three compares in one test (the same answer, one branch)
+                if (int(after[j].x == before[j].x) & int(after[j].y == before[j].y) & int(after[j].z == before[j].z)) continue;
                 for (std::uint32_t i = g.groups.start[block + j]; i < g.groups.start[block + j + 1]; ++i) at(net, g.groups.refs[i]) = after[j];
             }
         }
@@ -246,7 +278,7 @@ void push_each(Garment& g, PatchNetwork& net, bool with_margins) {
 // added in order: the bits of adding them one after another.
 double sum_of_areas(Garment& g, double start, std::span<const std::uint32_t> patches) {
     const detail::PackedAreaRule& rule = detail::packed_area_rule();
-    for_chunks(g, patches.size(), detail::kGarmentPatchGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
+    for_chunks(g, patches.size(), detail::kGarmentAreaGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
         detail::packed_patch_areas(g.network.patches.data(), patches.data() + lo, hi - lo, rule, g.patch_areas.data() + lo);
     });
     double area = start;
@@ -254,49 +286,104 @@ double sum_of_areas(Garment& g, double start, std::span<const std::uint32_t> pat
     return area;
 }
 
+// As push_each, on the trial region's groups and their copies in it, a
+// block at a time (push_out_points: push_out's bits).
+void push_region(Garment& g) {
+    constexpr std::size_t kBlock = 64, kMaxCapsules = 16;
+    const TrialRegion& r = g.region;
+    const std::size_t k = g.posed_body.size();
+    glm::vec3 before[kBlock], after[kBlock];
+    float margins[kBlock * kMaxCapsules];
+    const std::size_t per_block = k <= kMaxCapsules ? kBlock : 1;
+    for (std::size_t block = 0; block < r.groups.size(); block += per_block) {
+        const std::size_t n = std::min(per_block, r.groups.size() - block);
+        for (std::size_t j = 0; j < n; ++j) {
+            before[j] = after[j] = at(g.network, r.refs[r.ref_start[block + j]]);
+            if (k <= kMaxCapsules) std::copy_n(g.margins.data() + std::size_t(r.groups[block + j]) * k, k, margins + j * k);
+        }
+        const std::span<const float> held = k <= kMaxCapsules ? std::span<const float>(margins, n * k) : margins_of(g, r.groups[block]);
+        push_out_points(g.posed_body, g.body.clearance, held, std::span(after, n));
+        for (std::size_t j = 0; j < n; ++j) {
+            if (after[j] == before[j]) continue;
+            for (std::uint32_t c = r.ref_start[block + j]; c < r.ref_start[block + j + 1]; ++c) at(g.network, r.refs[c]) = after[j];
+        }
+    }
+}
+
 // 3. The body constraint after the fold (docs/fold.md#body-constraint):
 // each fold cluster (V, A, B) moves as one by the largest push any of its
 // points needs, the seam's edge points follow, then every group is pushed
 // on its own (a no-op for the clusters unless their normals differ).
+// With `positions` (a whole trial's group_position) each group's point is
+// read from there and kept up to date with its copies' moves.
 void push_out_of_body(Garment& g, bool whole = true) {
     if (g.posed_body.empty()) return;
     const BodyConstraintPlan& plan = g.constraint;
+    glm::vec3* positions = whole && !g.patch_groups.empty() ? g.group_position.data() : nullptr;
+    auto move = [&](std::uint32_t m, const glm::vec3& step) {
+        move_group(g, g.network, m, step);
+        if (positions != nullptr) positions[m] += step; // as its first copy moved
+    };
     for (std::size_t c = 0; c < plan.clusters.size(); ++c) {
         glm::vec3 largest(0.0f);
         for (std::uint32_t m : plan.clusters[c].groups) {
-            const glm::vec3 p = at(g.network, g.groups.refs[g.groups.start[m]]);
+            const glm::vec3 p = positions != nullptr ? positions[m] : at(g.network, g.groups.refs[g.groups.start[m]]);
             const glm::vec3 step = push_out(g.posed_body, p, g.body.clearance, margins_of(g, m)) - p;
             if (glm::dot(step, step) > glm::dot(largest, largest)) largest = step;
         }
         g.cluster_move[c] = largest;
         if (largest == glm::vec3(0.0f)) continue;
-        for (std::uint32_t m : plan.clusters[c].groups) move_group(g, g.network, m, largest);
+        for (std::uint32_t m : plan.clusters[c].groups) move(m, largest);
     }
     for (const BodyConstraintPlan::Follower& f : plan.followers) {
         const glm::vec3 step = (1.0f - f.t) * g.cluster_move[f.from] + f.t * g.cluster_move[f.to];
-        if (step != glm::vec3(0.0f)) move_group(g, g.network, f.group, step);
+        if (step != glm::vec3(0.0f)) move(f.group, step);
     }
     if (whole) {
-        push_each(g, g.network, true);
+        push_each(g, g.network, true, positions);
         return;
     }
-    const TrialRegion& r = g.region;
-    for (std::size_t i = 0; i < r.groups.size(); ++i) { // as push_each, on the region's copies
-        const glm::vec3 p = at(g.network, r.refs[r.ref_start[i]]);
-        const glm::vec3 q = push_out(g.posed_body, p, g.body.clearance, margins_of(g, r.groups[i]));
-        if (q == p) continue;
-        for (std::uint32_t k = r.ref_start[i]; k < r.ref_start[i + 1]; ++k) at(g.network, r.refs[k]) = q;
-    }
+    push_region(g);
+}
+
+// A whole trial's copy of the folded cage and its slide in one pass over
+// the patches, each patch's copy then its slid slots (the slide's step and
+// sum, so the bits of copying and then sliding each copy), and each group's
+// point read while its first copy's patch is at hand (group_position), so
+// the body's pushes need not gather it from the network again.
+void copy_and_slide(Garment& g, double lambda) {
+    const float l = float(lambda);
+    for_chunks(g, g.folded.patches.size(), detail::kGarmentPatchGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
+        const Patch* __restrict folded = g.folded.patches.data();
+        Patch* __restrict network = g.network.patches.data();
+        const std::uint32_t* __restrict slot_slide = g.slot_slide.data();
+        const glm::vec3* __restrict direction = g.slide_direction.data();
+        for (std::size_t p = lo; p < hi; ++p) {
+            Patch& out = network[p];
+            out = folded[p];
+            const std::uint32_t* slide = slot_slide + p * 16;
+            for (std::size_t s = 0; lambda != 0.0 && s < 16; ++s) {
+                if (slide[s] != PointGroups::kNoGroup) out.points[s] += l * direction[slide[s]];
+            }
+        }
+        read_group_positions(g, g.network, lo, hi);
+    });
 }
 
 // One trial of the area step at slide lambda, from the folded cage: slide,
 // body, connect; returns (held area - rest) / rest (docs/fold.md#area-hold).
-Result<double> trial(Garment& g, double lambda) {
-    for_chunks(g, g.folded.patches.size(), detail::kGarmentPatchGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
-        std::copy(g.folded.patches.begin() + std::ptrdiff_t(lo), g.folded.patches.begin() + std::ptrdiff_t(hi),
-                  g.network.patches.begin() + std::ptrdiff_t(lo));
-    });
-    if (lambda != 0.0) {
+// Without `measure` the held area is left as it is (the last region trial's
+// at this lambda: the same bits) and 0 returned.
+Result<double> trial(Garment& g, double lambda, bool measure = true) {
+    if (!g.patch_groups.empty()) {
+        copy_and_slide(g, lambda);
+    } else {
+        for_chunks(g, g.folded.patches.size(), detail::kGarmentPatchGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
+            std::copy(g.folded.patches.begin() + std::ptrdiff_t(lo), g.folded.patches.begin() + std::ptrdiff_t(hi),
+                      g.network.patches.begin() + std::ptrdiff_t(lo));
+        });
+    }
+    if (lambda != 0.0 && g.patch_groups.empty()) {
         for_chunks(g, g.area.slide_groups.size(), detail::kGarmentGroupGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
             for (std::size_t i = lo; i < hi; ++i) {
                 const std::uint32_t group = g.area.slide_groups[i];
@@ -307,6 +394,7 @@ Result<double> trial(Garment& g, double lambda) {
     }
     push_out_of_body(g);
     if (Result<ConnectReport> r = connect_all(g.network, g.plan); !r) return bad(r.error().code, r.error().message);
+    if (!measure) return 0.0;
     g.held_area = sum_of_areas(g, 0.0, g.area.held_patches);
     return g.area.held_patches.empty() ? 0.0 : (g.held_area - g.area.rest_area) / g.area.rest_area;
 }
@@ -376,7 +464,7 @@ Result<AreaSolve> hold_area(Garment& g, double start) {
     bool whole = false;
     auto finish = [&](const AreaSolve& solved) -> Result<AreaSolve> {
         if (whole) return solved;
-        Result<double> e = trial(g, solved.slide);
+        Result<double> e = trial(g, solved.slide, false); // the last region trial's lambda and held area
         if (!e) return e.error();
         return solved;
     };
@@ -509,8 +597,23 @@ struct BoundLanes {
     float x[kPatchPoints][kBoundLanes], y[kPatchPoints][kBoundLanes], z[kPatchPoints][kBoundLanes]; // point j of lane l
 };
 
-// kBoundLanes patches' points, lane by lane.
+// kBoundLanes patches' points, lane by lane: 4 x 4 blocks (4 patches' 4
+// floats) turned with SSE where there is SSE, else one float at a time.
 void transpose_lanes(const float* points, BoundLanes& out) {
+#if defined(__SSE2__)
+    static_assert(kPatchPoints % 4 == 0 && kBoundLanes % 4 == 0);
+    float* const axis[3] = {&out.x[0][0], &out.y[0][0], &out.z[0][0]};
+    for (std::size_t l = 0; l < kBoundLanes; l += 4) {
+        for (std::size_t j = 0; j < std::size_t(kPatchPoints); j += 4) { // 4 points: 12 floats, 3 blocks of 4
+            __m128 r[12];
+            for (std::size_t b = 0; b < 3; ++b) {
+                for (std::size_t i = 0; i < 4; ++i) r[b * 4 + i] = _mm_loadu_ps(points + (l + i) * kPatchFloats + j * 3 + b * 4);
+                _MM_TRANSPOSE4_PS(r[b * 4], r[b * 4 + 1], r[b * 4 + 2], r[b * 4 + 3]); // float j * 3 + b * 4 + i of patches l .. l + 3
+            }
+            for (std::size_t f = 0; f < 12; ++f) _mm_storeu_ps(axis[f % 3] + (j + f / 3) * kBoundLanes + l, r[f]);
+        }
+    }
+#else
     for (std::size_t j = 0; j < std::size_t(kPatchPoints); ++j) {
         for (std::size_t l = 0; l < kBoundLanes; ++l) {
             out.x[j][l] = points[l * kPatchFloats + j * 3];
@@ -518,6 +621,7 @@ void transpose_lanes(const float* points, BoundLanes& out) {
             out.z[j][l] = points[l * kPatchFloats + j * 3 + 2];
         }
     }
+#endif
 }
 
 // The surface check's bounds of kBoundLanes patches against capsule c
@@ -536,7 +640,7 @@ void transpose_lanes(const float* points, BoundLanes& out) {
 // the centre, the sphere's bound.
 GREGFOLD_ISA_CLONES
 void bound_lanes(const BoundLanes& lanes, const PosedCapsule& c, float aim, float* centre_x, float* centre_y, float* centre_z,
-                 float* reach, float* scale, bool spheres_done, double* bounds, std::size_t stride) {
+                 float* reach, float* scale, bool spheres_done, double* bounds, std::size_t stride, double* point_low) {
     const auto& x = lanes.x;
     const auto& y = lanes.y;
     const auto& z = lanes.z;
@@ -600,7 +704,11 @@ void bound_lanes(const BoundLanes& lanes, const PosedCapsule& c, float aim, floa
     int looked_at = 0;
     for (std::size_t l = 0; l < kBoundLanes; ++l) looked_at |= double(distance[l] - reach[l]) > double(aim) ? 0 : 1;
     if (looked_at == 0) { // every lane clear of the capsule (a far sphere, most often): no bound to take
-        for (std::size_t l = 0; l < kBoundLanes; ++l) bounds[l * stride] = std::numeric_limits<double>::infinity();
+        for (std::size_t l = 0; l < kBoundLanes; ++l) {
+            bounds[l * stride] = std::numeric_limits<double>::infinity();
+            const double ball = double(distance[l] - reach[l]) - double(kSurfaceBoundSlack * std::max(size, scale[l]));
+            point_low[l] = std::min(point_low[l], ball);
+        }
         return;
     }
     for (int j = 0; j < kPatchPoints; ++j) {
@@ -610,19 +718,22 @@ void bound_lanes(const BoundLanes& lanes, const PosedCapsule& c, float aim, floa
     }
     for (std::size_t l = 0; l < kBoundLanes; ++l) {
         const float hull = tangent[l] ? std::max(low[l], -reach[l]) : -reach[l];
-        const double bound = double(distance[l] + hull) - double(kSurfaceBoundSlack * std::max(size, scale[l]));
-        bounds[l * stride] = double(distance[l] - reach[l]) > double(aim) ? std::numeric_limits<double>::infinity() : bound;
+        const double slack = double(kSurfaceBoundSlack * std::max(size, scale[l]));
+        const double bound = double(distance[l] + hull) - slack;
+        const bool clear = double(distance[l] - reach[l]) > double(aim);
+        bounds[l * stride] = clear ? std::numeric_limits<double>::infinity() : bound;
+        point_low[l] = std::min(point_low[l], clear ? double(distance[l] - reach[l]) - slack : bound);
     }
 }
 
 } // namespace
 
 std::size_t detail::surface_bounds(const Patch* patches, std::size_t count, std::span<const PosedCapsule> body, float clearance,
-                                   double* bounds) {
+                                   double* bounds, double* point_bounds) {
     const std::size_t capsules = body.size();
     float cx[kBoundLanes], cy[kBoundLanes], cz[kBoundLanes], reach[kBoundLanes], scale[kBoundLanes];
     Patch short_block[kBoundLanes]; // the last patches, then the last one again
-    double spare[kBoundLanes];
+    double spare[kBoundLanes], point_low[kBoundLanes];
     BoundLanes transposed;
     for (std::size_t block = 0; block < count; block += kBoundLanes) {
         const std::size_t n = std::min(kBoundLanes, count - block);
@@ -633,15 +744,17 @@ std::size_t detail::surface_bounds(const Patch* patches, std::size_t count, std:
         }
         static_assert(sizeof(Patch) == kPatchFloats * sizeof(float));
         transpose_lanes(&lanes[0].points[0].x, transposed);
+        std::fill(std::begin(point_low), std::end(point_low), std::numeric_limits<double>::infinity());
         for (std::size_t k = 0; k < capsules; ++k) {
             double* out = bounds + block * capsules + k;
             if (n == kBoundLanes) {
-                bound_lanes(transposed, body[k], clearance, cx, cy, cz, reach, scale, k > 0, out, capsules);
+                bound_lanes(transposed, body[k], clearance, cx, cy, cz, reach, scale, k > 0, out, capsules, point_low);
                 continue;
             }
-            bound_lanes(transposed, body[k], clearance, cx, cy, cz, reach, scale, k > 0, spare, 1);
+            bound_lanes(transposed, body[k], clearance, cx, cy, cz, reach, scale, k > 0, spare, 1, point_low);
             for (std::size_t l = 0; l < n; ++l) out[l * capsules] = spare[l];
         }
+        for (std::size_t l = 0; point_bounds != nullptr && l < n; ++l) point_bounds[block + l] = point_low[l];
         for (std::size_t l = 0; l < n; ++l) { // a non-finite point leaves the centre non-finite
             if (!std::isfinite(cx[l] + cy[l] + cz[l]) && !finite_patch(patches[block + l])) return block + l;
         }
@@ -656,8 +769,8 @@ namespace {
 // chunk, as evaluate_grid would have.
 void bound_surface_chunk(Garment& g, std::size_t first, std::size_t last, SurfaceChunk& out) {
     const std::size_t capsules = g.posed_body.size();
-    const std::size_t bad_patch = detail::surface_bounds(g.network.patches.data() + first, last - first, g.posed_body,
-                                                         g.body.clearance, g.surface_bounds.data() + first * capsules);
+    const std::size_t bad_patch = detail::surface_bounds(g.network.patches.data() + first, last - first, g.posed_body, g.body.clearance,
+                                                         g.surface_bounds.data() + first * capsules, g.point_bounds.data() + first);
     if (bad_patch < last - first) out.failed = std::uint32_t(first + bad_patch);
 }
 
@@ -759,16 +872,24 @@ Result<double> check_surface(Garment& g, bool raise) {
 }
 
 // The smallest signed distance of any control point to the body.
+// The last surface check's bounds (point_bounds, of this network) are
+// below each patch's control points' distances: a patch whose bound is
+// above the nearest point so far cannot hold a nearer one, so the chunk
+// starts at its lowest bound and skips those (the same minimum).
 double point_clearance(Garment& g) {
     double chunks[detail::kGarmentMaxChunks];
     for_chunks(g, g.network.patches.size(), detail::kGarmentPatchGrain, [&](std::size_t c, std::size_t lo, std::size_t hi) {
         double nearest = std::numeric_limits<double>::infinity();
         float best[kPatchPoints], d[kPatchPoints];
-        for (std::size_t p = lo; p < hi; ++p) {
+        const std::size_t first = std::size_t(std::min_element(g.point_bounds.begin() + std::ptrdiff_t(lo), g.point_bounds.begin() + std::ptrdiff_t(hi)) -
+                                              g.point_bounds.begin());
+        for (std::size_t i = lo; i <= hi; ++i) {
+            const std::size_t p = i == lo ? first : i - 1; // the lowest bound's patch first, then the others in order
+            if (i > lo && (p == first || g.point_bounds[p] > nearest)) continue;
             std::fill(std::begin(best), std::end(best), std::numeric_limits<float>::infinity());
             for (const PosedCapsule& capsule : g.posed_body) { // as signed_distance(body, q): the first smallest
                 signed_distances(capsule, g.network.patches[p].points, d);
-                for (int i = 0; i < kPatchPoints; ++i) best[i] = d[i] < best[i] ? d[i] : best[i];
+                for (int j = 0; j < kPatchPoints; ++j) best[j] = d[j] < best[j] ? d[j] : best[j];
             }
             for (float b : best) nearest = std::min(nearest, double(b));
         }
@@ -790,6 +911,9 @@ constexpr std::size_t kG1Lanes = 8;
 // points and the four next to them, in double, and what edge_normal needs.
 struct G1Side {
     double bx[4][kG1Lanes], by[4][kG1Lanes], bz[4][kG1Lanes], ix[4][kG1Lanes], iy[4][kG1Lanes], iz[4][kG1Lanes];
+    // edge_normal's differences, the same at every sample (prepare_side):
+    // p = b_i - b_0 and q = (inner_i - b_0) - p.
+    double px[4][kG1Lanes], py[4][kG1Lanes], pz[4][kG1Lanes], qx[4][kG1Lanes], qy[4][kG1Lanes], qz[4][kG1Lanes];
     double u_edge[kG1Lanes];   // 1 on a u0 or u1 edge, else 0 (which derivative is along the edge)
     double flip[kG1Lanes];     // -1 on a u1 or v1 edge (the across derivative negated), else 1
     bool reversed[kG1Lanes];   // t runs 1 - t on this side
@@ -810,6 +934,19 @@ void gather_side(const Patch& patch, Edge edge, const EdgeIndices* indices, std:
     s.flip[l] = edge == Edge::u1 || edge == Edge::v1 ? -1.0 : 1.0;
 }
 
+// The side's differences, once for all its samples (side_normals used to
+// take them at each: the same operations on the same values).
+GREGFOLD_ISA_CLONES
+void prepare_side(G1Side& s) {
+    for (int i = 0; i < 4; ++i) {
+        for (std::size_t l = 0; l < kG1Lanes; ++l) {
+            const double ox = s.bx[0][l], oy = s.by[0][l], oz = s.bz[0][l];
+            s.px[i][l] = s.bx[i][l] - ox, s.py[i][l] = s.by[i][l] - oy, s.pz[i][l] = s.bz[i][l] - oz;
+            s.qx[i][l] = (s.ix[i][l] - ox) - s.px[i][l], s.qy[i][l] = (s.iy[i][l] - oy) - s.py[i][l], s.qz[i][l] = (s.iz[i][l] - oz) - s.pz[i][l];
+        }
+    }
+}
+
 // edge_normal (connect.cpp) at t on every lane of a side, its operations in
 // its order: the same bits. ok[l] false where its tangent plane test fails
 // (edge_normal would then ask evaluate_precise: the edge goes the scalar way).
@@ -819,20 +956,15 @@ void side_normals(const G1Side& s, double* __restrict nx, double* __restrict ny,
         const double x = s.x[l], y = 1.0 - x;
         const double b0 = y * y * y, b1 = 3.0 * x * y * y, b2 = 3.0 * x * x * y, b3 = x * x * x;
         const double d0 = -3.0 * y * y, d1 = 3.0 * y * y - 6.0 * x * y, d2 = 6.0 * x * y - 3.0 * x * x, d3 = 3.0 * x * x;
-        const double ox = s.bx[0][l], oy = s.by[0][l], oz = s.bz[0][l];
         double alx = 0.0, aly = 0.0, alz = 0.0, acx = 0.0, acy = 0.0, acz = 0.0;
-        const double px0 = s.bx[0][l] - ox, py0 = s.by[0][l] - oy, pz0 = s.bz[0][l] - oz;
-        const double px1 = s.bx[1][l] - ox, py1 = s.by[1][l] - oy, pz1 = s.bz[1][l] - oz;
-        const double px2 = s.bx[2][l] - ox, py2 = s.by[2][l] - oy, pz2 = s.bz[2][l] - oz;
-        const double px3 = s.bx[3][l] - ox, py3 = s.by[3][l] - oy, pz3 = s.bz[3][l] - oz;
-        alx += d0 * px0, aly += d0 * py0, alz += d0 * pz0;
-        acx += (3.0 * b0) * ((s.ix[0][l] - ox) - px0), acy += (3.0 * b0) * ((s.iy[0][l] - oy) - py0), acz += (3.0 * b0) * ((s.iz[0][l] - oz) - pz0);
-        alx += d1 * px1, aly += d1 * py1, alz += d1 * pz1;
-        acx += (3.0 * b1) * ((s.ix[1][l] - ox) - px1), acy += (3.0 * b1) * ((s.iy[1][l] - oy) - py1), acz += (3.0 * b1) * ((s.iz[1][l] - oz) - pz1);
-        alx += d2 * px2, aly += d2 * py2, alz += d2 * pz2;
-        acx += (3.0 * b2) * ((s.ix[2][l] - ox) - px2), acy += (3.0 * b2) * ((s.iy[2][l] - oy) - py2), acz += (3.0 * b2) * ((s.iz[2][l] - oz) - pz2);
-        alx += d3 * px3, aly += d3 * py3, alz += d3 * pz3;
-        acx += (3.0 * b3) * ((s.ix[3][l] - ox) - px3), acy += (3.0 * b3) * ((s.iy[3][l] - oy) - py3), acz += (3.0 * b3) * ((s.iz[3][l] - oz) - pz3);
+        alx += d0 * s.px[0][l], aly += d0 * s.py[0][l], alz += d0 * s.pz[0][l];
+        acx += (3.0 * b0) * s.qx[0][l], acy += (3.0 * b0) * s.qy[0][l], acz += (3.0 * b0) * s.qz[0][l];
+        alx += d1 * s.px[1][l], aly += d1 * s.py[1][l], alz += d1 * s.pz[1][l];
+        acx += (3.0 * b1) * s.qx[1][l], acy += (3.0 * b1) * s.qy[1][l], acz += (3.0 * b1) * s.qz[1][l];
+        alx += d2 * s.px[2][l], aly += d2 * s.py[2][l], alz += d2 * s.pz[2][l];
+        acx += (3.0 * b2) * s.qx[2][l], acy += (3.0 * b2) * s.qy[2][l], acz += (3.0 * b2) * s.qz[2][l];
+        alx += d3 * s.px[3][l], aly += d3 * s.py[3][l], alz += d3 * s.pz[3][l];
+        acx += (3.0 * b3) * s.qx[3][l], acy += (3.0 * b3) * s.qy[3][l], acz += (3.0 * b3) * s.qz[3][l];
         const double flip = s.flip[l];
         const bool u_edge = s.u_edge[l] != 0.0;
         const double cx = flip * acx, cy = flip * acy, cz = flip * acz; // -across as a product by -1 (exact)
@@ -898,6 +1030,8 @@ void g1_chunk(const Garment& g, int samples, std::size_t lo, std::size_t hi, dou
             a.reversed[l] = false, a.sign[l] = 1.0;
             b.reversed[l] = e.reversed, b.sign[l] = consistent_orientation(e.ea, e.eb, e.reversed) ? 1.0 : -1.0;
         }
+        prepare_side(a);
+        prepare_side(b);
         g1_lanes(a, b, samples, worst, tan_worst, lane_worst, scalar);
         for (std::size_t l = 0; l < n; ++l) {
             double v = lane_worst[l];
@@ -969,7 +1103,7 @@ Result<GarmentFrame> update_garment(Garment& g, std::span<const glm::mat4> joint
     if (Status s = fold_seams(g, joints, o); !s) return s.error();
     std::fill(g.margins.begin(), g.margins.end(), 0.0f);
     GarmentFrame f;
-    double slide = 0.0;
+    double slide = 0.0, deficit_before = std::numeric_limits<double>::infinity();
     for (int it = 0;; ++it) {
         Result<AreaSolve> solved = hold_area(g, slide);
         if (!solved) return solved.error();
@@ -980,10 +1114,21 @@ Result<GarmentFrame> update_garment(Garment& g, std::span<const glm::mat4> joint
         f.region_trials += solved.value().region_trials;
         if (g.posed_body.empty()) break;
         const bool last = it >= g.body.surface_iterations;
+        if (!last && it > 0) std::copy(g.margins.begin(), g.margins.end(), g.margins_before.begin());
         Result<double> nearest = check_surface(g, !last);
         if (!nearest) return nearest.error();
         f.min_surface_clearance = nearest.value();
         if (last || f.min_surface_clearance >= 0.5 * double(g.body.clearance)) break;
+        const double deficit = double(g.body.clearance) - f.min_surface_clearance;
+        // A re-run that did not shrink the deficit ends the frame, this raise
+        // undone: where the cloth cannot be pushed off the body (a capsule
+        // through a closed cap) each raise would add 2.5 deficits to the
+        // margins, re-run after re-run (docs/fold.md#body-constraint).
+        if (!(deficit < deficit_before)) {
+            std::copy(g.margins_before.begin(), g.margins_before.end(), g.margins.begin());
+            break;
+        }
+        deficit_before = deficit;
         f.surface_iterations = it + 1;
     }
     if (Status s = report(g, o, f); !s) return s.error();

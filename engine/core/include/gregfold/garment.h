@@ -163,9 +163,17 @@ struct Garment {
     std::vector<DualQuaternion> joint_motions; // this frame's; their signs follow the last frame's (docs/fold.md#skinning-the-cage)
     std::vector<PosedCapsule> posed_body;
     std::vector<float> margins;               // group * capsules + capsule: held this much further out than the clearance
+    std::vector<float> margins_before;        // before a re-run's raise: put back when the re-run did not help
     std::vector<PackedVec3> cluster_move;      // per cluster, this trial
     double held_area = 0.0;                   // of area.held_patches, this trial
     std::vector<PackedVec3> slide_direction;   // per slide group, this frame
+    // A whole trial copies, slides and reads each group's point in one pass
+    // over the patches (docs/fold.md#garment-runtime): slot_slide[patch * 16 +
+    // grid slot] indexes area.slide_groups (kNoGroup: not slid); the groups
+    // first copied in patch p are [patch_groups[p], patch_groups[p + 1]);
+    // group_position is each group's point after the slide (this trial).
+    std::vector<std::uint32_t> slot_slide, patch_groups;
+    std::vector<PackedVec3> group_position;
     // The skin's distinct entries (bitwise), each blended once a frame for
     // dual-quaternion skinning: point_class[patch * 20 + point] and
     // slide_class[slide group] index them.
@@ -178,6 +186,7 @@ struct Garment {
     // (chunks run at once on the host's threads).
     std::vector<PackedVec3> chunk_positions, chunk_normals;
     std::vector<double> surface_bounds;       // patch * capsules + capsule: the surface check's bound (+infinity: done or not looked at)
+    std::vector<double> point_bounds;         // per patch, the last check's: below each of its control points' distances to the body
     std::vector<double> patch_areas;          // per entry of area.held_patches or area.free_patches, this trial
     std::vector<double> drives, fold_amounts; // per seam, this frame
 };
