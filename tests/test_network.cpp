@@ -510,3 +510,72 @@ TEST(Network, EveryInstructionSetsKernelsGiveTheSameBits) {
         std::printf("  %zu patches: %zu instruction sets compared\n", net.patches.size(), results.size());
     }
 }
+
+namespace {
+
+// How many of the network's edges have an end whose least-squares residual
+// the edge kernel's squares cannot place on either side of connect_g1's
+// tolerance (the window of connect_kernels.inl's fit_plane), measured on
+// the connected network (the edge pass moves none of the vectors involved).
+int edges_near_the_threshold(const PatchNetwork& net) {
+    int near = 0;
+    for (const SharedEdge& e : net.edges) {
+        EdgeIndices ia = edge_indices(e.ea), ib = edge_indices(e.eb);
+        if (e.reversed) {
+            std::reverse(ib.boundary.begin(), ib.boundary.end());
+            std::reverse(ib.inner.begin(), ib.inner.end());
+        }
+        const Patch &a = net.patches[e.a], &b = net.patches[e.b];
+        bool undecided = false;
+        for (int end : {0, 3}) {
+            const int next = end == 0 ? 1 : 2;
+            const glm::dvec3 v(a.points[std::size_t(ia.boundary[std::size_t(end)])]);
+            const glm::dvec3 av = glm::dvec3(a.points[std::size_t(ia.inner[std::size_t(end)])]) - v;
+            const glm::dvec3 bv = glm::dvec3(b.points[std::size_t(ib.inner[std::size_t(end)])]) - v;
+            const glm::dvec3 cv = glm::dvec3(a.points[std::size_t(ia.boundary[std::size_t(next)])]) - v;
+            const double aa = glm::dot(av, av), ac = glm::dot(av, cv), cc = glm::dot(cv, cv), bb = glm::dot(bv, bv);
+            const double det = aa * cc - ac * ac;
+            const double k = (glm::dot(av, bv) * cc - ac * glm::dot(cv, bv)) / det;
+            const double h = (aa * glm::dot(cv, bv) - ac * glm::dot(av, bv)) / det;
+            const glm::dvec3 r = bv - (k * av + h * cv);
+            const double rr = glm::dot(r, r);
+            const bool below = rr <= 0.9999e-10 * std::max({bb, aa, cc}), above = rr > 3.0003e-10 * (aa + bb + cc);
+            undecided = undecided || (!below && !above);
+        }
+        near += undecided ? 1 : 0;
+    }
+    return near;
+}
+
+} // namespace
+
+TEST(Network, EdgesNearTheLeastSquaresThresholdAreCountedAsConnectG1CountsThem) {
+    // A sleeve far from the origin: float rounding leaves the ends' residuals
+    // near 1e-5 of the vectors, where the kernel repeats connect_g1's test.
+    std::mt19937 rng(67);
+    PatchNetwork net = jittered_network(cylinder(24, 12, 1.0f, 6.0f), rng, 0.02f);
+    for (Patch& p : net.patches) {
+        for (glm::vec3& q : p.points) q += glm::vec3(80.0f, -60.0f, 40.0f);
+    }
+    const ConnectPlan plan = make_connect_plan(net).value();
+    PatchNetwork reference = net;
+    const ConnectReport want = reference_connect_all(reference, plan);
+    const int near = edges_near_the_threshold(reference);
+    EXPECT_GT(near, 0) << "no edge near the threshold: the test does not reach the kernel's exact test";
+    EXPECT_GT(want.least_squares_edges, 0);
+    EXPECT_LT(want.least_squares_edges, int(net.edges.size()));
+    std::vector<PatchNetwork> results;
+    for (int isa : {1, 3, 4}) {
+        const int used = detail::set_kernel_isa(isa);
+        PatchNetwork copy = net;
+        Result<ConnectReport> got = connect_all(copy, plan);
+        ASSERT_TRUE(got) << got.error().message;
+        if (used != isa) continue;
+        EXPECT_EQ(got.value().least_squares_edges, want.least_squares_edges) << "instruction set " << isa;
+        results.push_back(std::move(copy));
+    }
+    detail::set_kernel_isa(4);
+    for (const PatchNetwork& r : results) EXPECT_EQ(difference(r, results.front()).floats, 0u);
+    std::printf("  %zu edges, %d near the threshold, %d least squares, %zu instruction sets\n", net.edges.size(), near,
+                want.least_squares_edges, results.size());
+}

@@ -46,6 +46,11 @@ target_link_libraries(gregfold_bench_sleeve PRIVATE gregfold::core gregfold_warn
 add_executable(gregfold_bench_frame bench_frame.cpp)
 target_link_libraries(gregfold_bench_frame PRIVATE gregfold::core gregfold_gpu_headers gregfold_warnings benchmark::benchmark)
 
+# The frame's kernels one at a time (connect_all's, the body push, the areas,
+# the skinning), through the core's internal headers.
+add_executable(gregfold_bench_kernels bench_kernels.cpp)
+target_link_libraries(gregfold_bench_kernels PRIVATE gregfold::core gregfold_warnings benchmark::benchmark)
+
 if(TARGET gregfold_gltf)
   add_executable(gregfold_bench_import bench_import.cpp)
   target_link_libraries(gregfold_bench_import PRIVATE gregfold::gltf gregfold_warnings benchmark::benchmark)

@@ -143,9 +143,14 @@ constexpr std::size_t kPushBlock = 64;
 // inside moves none of them, so its move is skipped; and a sweep that moves
 // nothing leaves the next one nothing to move, so it ends the block as it
 // ends push_out.
+// The points' coordinates are split into x, y, z here and joined again at
+// the end, in this cloned function (outside it they would be copied a float
+// at a time, for baseline x86-64: a third of the push).
 GREGFOLD_ISA_CLONES
 void push_block(const PosedCapsule* body, std::size_t capsules, const glm::vec3* normals, float clearance, const float* margins,
-                float* x, float* y, float* z, std::size_t n) {
+                glm::vec3* points, std::size_t n) {
+    float x[kPushBlock], y[kPushBlock], z[kPushBlock];
+    for (std::size_t j = 0; j < n; ++j) x[j] = points[j].x, y[j] = points[j].y, z[j] = points[j].z;
     float holds[16][kPushBlock]; // per capsule: radius + clearance + margin, as push_out adds them
     for (std::size_t i = 0; i < capsules; ++i) {
         const float base = body[i].radius + clearance;
@@ -192,6 +197,7 @@ void push_block(const PosedCapsule* body, std::size_t capsules, const glm::vec3*
         }
         if (!moved) break;
     }
+    for (std::size_t j = 0; j < n; ++j) points[j] = glm::vec3(x[j], y[j], z[j]);
 }
 
 } // namespace
@@ -208,16 +214,10 @@ void push_out_points(std::span<const PosedCapsule> body, float clearance, std::s
         return;
     }
     for (std::size_t i = 0; i < capsules; ++i) normals[i] = any_normal(body[i]);
-    float x[kPushBlock], y[kPushBlock], z[kPushBlock];
     for (std::size_t first = 0; first < points.size(); first += kPushBlock) {
         const std::size_t n = std::min(kPushBlock, points.size() - first);
-        for (std::size_t j = 0; j < n; ++j) {
-            x[j] = points[first + j].x;
-            y[j] = points[first + j].y;
-            z[j] = points[first + j].z;
-        }
-        push_block(body.data(), capsules, normals, clearance, margins.empty() ? nullptr : margins.data() + first * capsules, x, y, z, n);
-        for (std::size_t j = 0; j < n; ++j) points[first + j] = glm::vec3(x[j], y[j], z[j]);
+        push_block(body.data(), capsules, normals, clearance, margins.empty() ? nullptr : margins.data() + first * capsules,
+                   points.data() + first, n);
     }
 }
 

@@ -26,11 +26,11 @@
 
 #if (defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)) && !defined(GREGFOLD_LANES_AS_ARRAYS)
 #define GREGFOLD_VECTOR_LANES 1 // lanes.inl's vector types; GREGFOLD_LANES_AS_ARRAYS tests the other path
+#pragma GCC diagnostic ignored "-Wpsabi" // vectors pass between inlined helpers only: no ABI involved (Clang warns too)
 #endif
 #if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12 && defined(__x86_64__) && \
     defined(GREGFOLD_VECTOR_LANES)
 #define GREGFOLD_X86_LEVELS 1
-#pragma GCC diagnostic ignored "-Wpsabi" // vectors pass between inlined helpers only: no ABI involved
 #include <immintrin.h> // its intrinsics carry their own targets; the v3 and v4 copies use AVX2's gathers
 #endif
 #if defined(__GNUC__)

@@ -44,9 +44,11 @@ struct EdgeRunResult {
 // order[0, count), indices into edges, one after another: the result is
 // what connect_g1 on each in turn gives. Eight at a time where it can be:
 // an edge whose boundary points are not bitwise shared (connect_g1 would
-// check and copy them), that is degenerate, or whose end residual is too
-// close to its tolerance to decide without square roots goes through
-// connect_g1 itself, and the edges after it are loaded again.
+// check and copy them) or that is degenerate goes through connect_g1
+// itself, and the edges after it are loaded again. An edge whose end
+// residual is too close to its tolerance for the squares to decide is
+// decided by connect_g1's own test, in lanes (it only counts the edge as
+// least squares).
 EdgeRunResult connect_edges(Patch* patches, std::size_t patch_count, const SharedEdge* edges, const std::uint32_t* order,
                             std::size_t count);
 

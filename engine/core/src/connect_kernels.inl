@@ -62,13 +62,14 @@ GREGFOLD_KERNEL_INLINE const unsigned char* point_bytes(const Patch& p, int inde
 GREGFOLD_KERNEL_INLINE __mmask8 first_lanes(int count) { return __mmask8((1u << count) - 1u); }
 GREGFOLD_KERNEL_INLINE __mmask8 mask_bits(Mask m) { return _mm512_movepi64_mask(__m512i(m)); }
 // The lanes of v rounded to float (as to_floats) and stored at base + at[l]
-// for the lanes in `lanes`: three scatters instead of a store per lane and
-// component. The targets of one call are distinct points.
+// for the lanes in `lanes`: two scatters (x and y together as one 64-bit
+// element a lane, then z) instead of a store per lane and component. The
+// targets of one call are distinct points.
 GREGFOLD_KERNEL_INLINE void scatter_points(unsigned char* base, __mmask8 lanes, Offsets at, const V3& v) {
-    float* f = reinterpret_cast<float*>(base);
-    _mm256_mask_i32scatter_ps(f, lanes, __m256i(at), __m256(__builtin_convertvector(v.x, LaneF)), 1);
-    _mm256_mask_i32scatter_ps(f + 1, lanes, __m256i(at), __m256(__builtin_convertvector(v.y, LaneF)), 1);
-    _mm256_mask_i32scatter_ps(f + 2, lanes, __m256i(at), __m256(__builtin_convertvector(v.z, LaneF)), 1);
+    const LaneF x = to_lane_f(v.x), y = to_lane_f(v.y);
+    const PairsF xy = __builtin_shufflevector(x, y, 0, 8, 1, 9, 2, 10, 3, 11, 4, 12, 5, 13, 6, 14, 7, 15);
+    _mm512_mask_i32scatter_epi64(base, lanes, __m256i(at), __m512i(xy), 1);
+    _mm256_mask_i32scatter_ps(reinterpret_cast<float*>(base) + 2, lanes, __m256i(at), __m256(to_lane_f(v.z)), 1);
 }
 #endif
 
@@ -131,7 +132,11 @@ GREGFOLD_KERNEL_INLINE CornerRefs corner_refs(const VertexBlock& b, const Connec
     r.c = patch + lookup8(kCornerTables.at[0], k);
     r.e[0] = patch + lookup8(kCornerTables.at[1], k);
     r.e[1] = patch + lookup8(kCornerTables.at[2], k);
+#if GREGFOLD_KERNEL_ISA >= 4
+    r.sign = Lane(_mm512_maskz_cvtepi32_pd(__mmask8(0xff), __m256i(orientation * (1 - 2 * (k & 1))))); // as to_lane: one instruction
+#else
     r.sign = __builtin_convertvector(orientation * (1 - 2 * (k & 1)), Lane);
+#endif
     return r;
 }
 GREGFOLD_KERNEL_INLINE V3 load_corner_point(const Patch* patches, const CornerRefs& r) {
@@ -240,10 +245,14 @@ GREGFOLD_KERNEL_INLINE double move_edge_points(const VertexBlock& b, Patch* patc
     const __mmask8 lanes = mask_bits(write) & first_lanes(b.count);
     if (lanes == 0) return 0.0;
     scatter_points(reinterpret_cast<unsigned char*>(patches), lanes, r.e[which], p.e - p.off * b.normal);
-    const Lane moved = select(write, lane_abs(p.off), splat(0.0));
-    double worst = 0.0;
-    for (int l = 0; l < b.count; ++l) worst = std::max(worst, moved[l]);
-    return worst;
+    // The largest move of the written lanes (each > 0, the others +0): a
+    // maximum does not depend on its order, so the vector reduction gives
+    // the bits of the lane-by-lane std::max.
+    Lane m = Lane(_mm512_maskz_mov_pd(lanes, __m512d(lane_abs(p.off))));
+    m = lane_max(m, __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3));
+    m = lane_max(m, __builtin_shufflevector(m, m, 2, 3, 0, 1, 6, 7, 4, 5));
+    m = lane_max(m, __builtin_shufflevector(m, m, 1, 0, 3, 2, 5, 4, 7, 6));
+    return m[0];
 #else
     float x[kLanes], y[kLanes], z[kLanes];
     to_floats(p.e - p.off * b.normal, x, y, z);
@@ -270,7 +279,11 @@ GREGFOLD_KERNEL_INLINE void plane_blocks(VertexBlock* b, Patch* patches, const C
     }
     for (int n = 0; n < N; ++n) normalise(b[n]);
     for (int n = 0; n < N; ++n) {
+#if GREGFOLD_KERNEL_ISA >= 4
+        out.degenerate += __builtin_popcount(unsigned(first_lanes(b[n].count) & ~mask_bits(b[n].planar)));
+#else
         for (int l = 0; l < b[n].count; ++l) out.degenerate += b[n].planar[l] ? 0 : 1;
+#endif
 #if GREGFOLD_KERNEL_ISA < 4
         // First only whether any edge point of the block moves, with one test
         // (with AVX-512 each corner's scatter costs less than testing twice).
@@ -444,6 +457,23 @@ GREGFOLD_KERNEL_INLINE LaneFit fit_plane(const V3& b, const V3& a, const V3& c) 
     return {k, h, ok, below, above};
 }
 
+// connect_g1's own test of an end, residual > 1e-5 (|b| + |a| + |c|), for
+// the lanes whose squares leave it open: its k and h (divided, as it
+// divides), its residual and lengths (square roots of glm::dot's sums), in
+// its order, so the same answer to the bit. The twins do not depend on it
+// (connect_all does not move the end points): it only counts the edge as
+// least squares, so such an edge need not go through connect_g1.
+GREGFOLD_KERNEL_INLINE Mask residual_above(const V3& b, const V3& a, const V3& c, Mask ok) {
+    const Lane aa = dot(a, a), ac = dot(a, c), cc = dot(c, c);
+    const Lane det = select(ok, aa * cc - ac * ac, splat(1.0));
+    const Lane ab = dot(a, b), cb = dot(c, b);
+    const Lane k = (ab * cc - ac * cb) / det;
+    const Lane h = (aa * cb - ac * ab) / det;
+    const V3 r = b - (k * a + h * c);
+    const Lane tolerance = 1e-5 * ((lane_sqrt(dot(b, b)) + lane_sqrt(aa)) + lane_sqrt(cc));
+    return lane_sqrt(dot(r, r)) > tolerance;
+}
+
 struct EdgeSolution {
     V3 twin_a1, twin_a2, twin_b1, twin_b2;
     Mask fast;          // solved here; otherwise connect_g1 decides
@@ -468,9 +498,15 @@ GREGFOLD_KERNEL_INLINE EdgeSolution solve_edges(const EdgeBlock& k) {
     const V3 b2 = third * ((3.0 * k1) * a2 - (k1 - k0) * a3 + h0 * c2 + (2.0 * h1) * c1);
     // `above` excludes `below` (it needs rr > 0, `below` then rr below a
     // smaller bound), so an edge is least squares when either end is above.
-    const Mask decided = (f0.below | f0.above) & (f3.below | f3.above);
-    return {k.v[1] + a1, k.v[2] + a2, k.v[1] + b1, k.v[2] + b2, k.shared & f0.ok & f3.ok & decided,
-            f0.above | f3.above};
+    // Where the squares do not decide an end (a residual near 1e-5 of the
+    // vectors, common on a garment far from the origin), connect_g1's test.
+    const Mask fast = k.shared & f0.ok & f3.ok;
+    Mask least_squares = f0.above | f3.above;
+    const Mask undecided = fast & ~((f0.below | f0.above) & (f3.below | f3.above));
+    if (!none(undecided)) {
+        least_squares = residual_above(b0, a0, c0, f0.ok) | residual_above(b3, a3, c2, f3.ok);
+    }
+    return {k.v[1] + a1, k.v[2] + a2, k.v[1] + b1, k.v[2] + b2, fast, least_squares};
 }
 
 #if GREGFOLD_KERNEL_ISA >= 3
@@ -536,18 +572,28 @@ std::size_t first_non_finite(const Patch* patches, std::size_t first, std::size_
 
 VertexChunkResult plane_vertices(Patch* patches, const ConnectPlan& plan, std::size_t first, std::size_t last) {
     VertexChunkResult out;
-    VertexBlock b[2];
+    VertexBlock b[4];
     std::size_t v = first;
     while (v < last) {
         form_block(b[0], plan, v, last);
         v += std::size_t(b[0].count);
-        if (b[0].valence == 4 && b[0].count == kLanes && v < last) { // a quad mesh's inside: two at a time
-            form_block(b[1], plan, v, last);
-            if (b[1].valence == 4) {
-                v += std::size_t(b[1].count);
-                plane_blocks<4, 2>(b, patches, plan, out);
-                continue;
-            }
+        // A quad mesh's inside: four blocks at a time where there are four
+        // full ones (their vertices write disjoint points), else two.
+        int quads = 1;
+        while (quads < 4 && b[quads - 1].valence == 4 && b[quads - 1].count == kLanes && v < last) {
+            form_block(b[quads], plan, v, last);
+            if (b[quads].valence != 4) break;
+            v += std::size_t(b[quads].count);
+            ++quads;
+        }
+        if (quads == 4) {
+            plane_blocks<4, 4>(b, patches, plan, out);
+            continue;
+        }
+        if (quads >= 2) {
+            plane_blocks<4, 2>(b, patches, plan, out);
+            if (quads == 3) plane_blocks<4, 1>(b + 2, patches, plan, out);
+            continue;
         }
         switch (b[0].valence) {
         case 2: plane_blocks<2, 1>(b, patches, plan, out); break; // open boundaries

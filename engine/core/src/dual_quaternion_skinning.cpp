@@ -181,22 +181,23 @@ void move_points_by_class(const float* __restrict rest, const std::uint32_t* __r
         const float* r = rest + 3 * block;
         float* o = out + 3 * block;
         const std::uint32_t c0 = point_class[block];
-        bool one_class = true; // most blocks: a ring's runs of points are hundreds long
-        for (std::size_t l = 1; l < n; ++l) one_class = one_class && point_class[block + l] == c0;
-        if (one_class) { // the same operations with the class's values held, no gather
+        // Most blocks are of one class (a ring's runs of points are hundreds
+        // long). An or of differences, not a chain of &&: it vectorises.
+        std::uint32_t differ = 0;
+        for (std::size_t l = 1; l < n; ++l) differ |= point_class[block + l] ^ c0;
+        if (differ == 0) { // the same operations with the class's values held, no gather
             const float sx = motion[c0].real.x, sy = motion[c0].real.y, sz = motion[c0].real.z, sw = motion[c0].real.w;
             const float ax = translation[c0].x, ay = translation[c0].y, az = translation[c0].z;
-            for (std::size_t l = 0; l < n; ++l) px[l] = r[3 * l], py[l] = r[3 * l + 1], pz[l] = r[3 * l + 2];
-            for (std::size_t l = n; l < kMoveBlock; ++l) px[l] = py[l] = pz[l] = 0.0f;
-            for (std::size_t l = 0; l < kMoveBlock; ++l) {
-                const float vx = px[l], vy = py[l], vz = pz[l];
+            // Read and written in place: the vectoriser splits the points'
+            // coordinates with permutes in registers, no staging arrays.
+            for (std::size_t l = 0; l < n; ++l) {
+                const float vx = r[3 * l], vy = r[3 * l + 1], vz = r[3 * l + 2];
                 const float ux = sy * vz - vy * sz, uy = sz * vx - vz * sx, uz = sx * vy - vx * sy;
                 const float wx = sy * uz - uy * sz, wy = sz * ux - uz * sx, wz = sx * uy - ux * sy;
-                px[l] = (vx + (ux * sw + wx) * 2.0f) + ax;
-                py[l] = (vy + (uy * sw + wy) * 2.0f) + ay;
-                pz[l] = (vz + (uz * sw + wz) * 2.0f) + az;
+                o[3 * l] = (vx + (ux * sw + wx) * 2.0f) + ax;
+                o[3 * l + 1] = (vy + (uy * sw + wy) * 2.0f) + ay;
+                o[3 * l + 2] = (vz + (uz * sw + wz) * 2.0f) + az;
             }
-            for (std::size_t l = 0; l < n; ++l) o[3 * l] = px[l], o[3 * l + 1] = py[l], o[3 * l + 2] = pz[l];
             continue;
         }
         for (std::size_t l = 0; l < n; ++l) {

@@ -45,6 +45,25 @@ GREGFOLD_KERNEL_INLINE V3 gather(const unsigned char* const* p) {
             __builtin_shufflevector(z03, z47, 0, 1, 2, 3, 8, 9, 10, 11)};
 }
 
+// Exact conversions between float and double lanes. GCC 12 splits
+// __builtin_convertvector's widening into two 256-bit halves and an insert
+// even where AVX-512 has one instruction for it (a fifth of the edge
+// kernel's profile), so AVX-512 names the instruction.
+GREGFOLD_KERNEL_INLINE Lane to_lane(LaneF f) {
+#if GREGFOLD_KERNEL_ISA >= 4
+    return Lane(_mm512_maskz_cvtps_pd(__mmask8(0xff), __m256(f))); // masked: GCC 12 warns of the unmasked form's undefined source
+#else
+    return __builtin_convertvector(f, Lane);
+#endif
+}
+GREGFOLD_KERNEL_INLINE LaneF to_lane_f(Lane d) { // rounds as float(double) does
+#if GREGFOLD_KERNEL_ISA >= 4
+    return LaneF(_mm512_maskz_cvtpd_ps(__mmask8(0xff), __m512d(d)));
+#else
+    return __builtin_convertvector(d, LaneF);
+#endif
+}
+
 #if GREGFOLD_KERNEL_ISA >= 3
 // AVX2's hardware gathers: eight lanes' 32-bit values at byte offsets from a
 // base (so at most 2 GiB apart), and a lookup in an eight-entry table.
@@ -57,20 +76,32 @@ GREGFOLD_KERNEL_INLINE Offsets lookup8(const std::int32_t* table, Offsets index)
     std::memcpy(&t, table, sizeof(t));
     return Offsets(_mm256_permutevar8x32_epi32(__m256i(t), __m256i(index)));
 }
-// The points at base + at[l], one per lane, in double.
+// The points at base + at[l], one per lane, in double: x and y as one
+// 64-bit element a lane, then split (16 elements gathered a point set, not 24).
+using PairsF = float __attribute__((vector_size(8 * kLanes))); // (x, y) of each lane, in lane order
+GREGFOLD_KERNEL_INLINE PairsF gather_xy(const unsigned char* base, Offsets at) {
+#if GREGFOLD_KERNEL_ISA >= 4
+    return PairsF(_mm512_mask_i32gather_epi64(_mm512_setzero_si512(), __mmask8(0xff), __m256i(at), base, 1)); // GCC 12's unmasked form warns
+#else
+    const __m128i lo = __m128i(__builtin_shufflevector(at, at, 0, 1, 2, 3));
+    const __m128i hi = __m128i(__builtin_shufflevector(at, at, 4, 5, 6, 7));
+    const long long* q = reinterpret_cast<const long long*>(base);
+    const LaneF first = LaneF(_mm256_i32gather_epi64(q, lo, 1)), second = LaneF(_mm256_i32gather_epi64(q, hi, 1));
+    return __builtin_shufflevector(first, second, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+#endif
+}
 GREGFOLD_KERNEL_INLINE V3 gather_at(const unsigned char* base, Offsets at) {
-    const float* f = reinterpret_cast<const float*>(base);
-    const LaneF x = LaneF(_mm256_i32gather_ps(f, __m256i(at), 1));
-    const LaneF y = LaneF(_mm256_i32gather_ps(f + 1, __m256i(at), 1));
-    const LaneF z = LaneF(_mm256_i32gather_ps(f + 2, __m256i(at), 1));
-    return {__builtin_convertvector(x, Lane), __builtin_convertvector(y, Lane), __builtin_convertvector(z, Lane)};
+    const PairsF xy = gather_xy(base, at);
+    const LaneF x = __builtin_shufflevector(xy, xy, 0, 2, 4, 6, 8, 10, 12, 14);
+    const LaneF y = __builtin_shufflevector(xy, xy, 1, 3, 5, 7, 9, 11, 13, 15);
+    const LaneF z = LaneF(_mm256_i32gather_ps(reinterpret_cast<const float*>(base) + 2, __m256i(at), 1));
+    return {to_lane(x), to_lane(y), to_lane(z)};
 }
 #endif
 
 // The lanes rounded to float (as glm::vec3(dvec3) rounds), for storing.
 GREGFOLD_KERNEL_INLINE void to_floats(const V3& v, float* x, float* y, float* z) {
-    const LaneF fx = __builtin_convertvector(v.x, LaneF), fy = __builtin_convertvector(v.y, LaneF),
-                fz = __builtin_convertvector(v.z, LaneF);
+    const LaneF fx = to_lane_f(v.x), fy = to_lane_f(v.y), fz = to_lane_f(v.z);
     std::memcpy(x, &fx, sizeof(fx));
     std::memcpy(y, &fy, sizeof(fy));
     std::memcpy(z, &fz, sizeof(fz));
