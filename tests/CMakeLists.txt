@@ -360,6 +360,12 @@ if(TARGET gregfold_gltf)
   target_link_libraries(gregfold_limit_surface_tests PRIVATE gregfold::gltf gregfold_warnings GTest::gtest_main)
   target_include_directories(gregfold_limit_surface_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(gregfold_limit_surface_tests DISCOVERY_TIMEOUT 60)
+  # The fixtures of tests/data by both builds, at rest and posed along their clips (issue 11's surface checks).
+  add_executable(gregfold_imported_surface_tests gltf/test_imported_surfaces.cpp)
+  target_link_libraries(gregfold_imported_surface_tests PRIVATE gregfold::gltf gregfold_warnings GTest::gtest_main)
+  target_include_directories(gregfold_imported_surface_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(gregfold_imported_surface_tests PRIVATE GREGFOLD_GLTF_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(gregfold_imported_surface_tests DISCOVERY_TIMEOUT 60)
   # Posing a skin allocates nothing with a reused scratch (every operator new counted).
   add_executable(gregfold_gltf_allocation_tests gltf/test_gltf_animation_allocations.cpp)
   target_link_libraries(gregfold_gltf_allocation_tests PRIVATE gregfold::gltf gregfold_warnings GTest::gtest_main)
