@@ -75,7 +75,75 @@ TriangleMesh fan_closed_tube(int ring) {
     return m;
 }
 
+// A tube of radius 0.045 about (0.2, 0.85) along z, 16 x 6 quads, closed at
+// z = 0 by a flat fan of 16 triangles whose NORMAL is the cap's (-z), so the
+// rim is a crease (split normals), as the wrist of tests/data/fold_sleeve.gltf.
+TriangleMesh wrist_capped_tube() {
+    constexpr int kAround = 16;
+    const glm::vec3 at(0.2f, 0.85f, 0.0f);
+    TriangleMesh m = quad_tube(kAround, 6, 0.5f);
+    for (PackedVec3& p : m.positions) {
+        m.normals.emplace_back(p.x, p.y, 0.0f);
+        p = at + glm::vec3(0.045f * p.x, 0.045f * p.y, p.z);
+    }
+    const std::uint32_t rim = std::uint32_t(m.positions.size());
+    for (int i = 0; i < kAround; ++i) {
+        m.positions.push_back(m.positions[std::size_t(i)]);
+        m.normals.emplace_back(0.0f, 0.0f, -1.0f);
+    }
+    const std::uint32_t centre = std::uint32_t(m.positions.size());
+    m.positions.push_back(at);
+    m.normals.emplace_back(0.0f, 0.0f, -1.0f);
+    for (std::uint32_t i = 0; i < kAround; ++i) m.indices.insert(m.indices.end(), {centre, rim + (i + 1) % kAround, rim + i});
+    return m;
+}
+
+// The patch's normal at its corner (i, j) (i, j in {0, 3}) and the normal of
+// the plane of its two boundary chords there, in degrees apart.
+double corner_normal_to_chords_deg(const Patch& p, int i, int j) {
+    const glm::dvec3 u = glm::dvec3(p.at(3, j)) - glm::dvec3(p.at(0, j)), v = glm::dvec3(p.at(i, 3)) - glm::dvec3(p.at(i, 0));
+    const glm::dvec3 chords = glm::normalize(glm::cross(u, v));
+    const glm::dvec3 n = evaluate_precise(p, i / 3.0, j / 3.0).normal;
+    return std::atan2(glm::length(glm::cross(chords, n)), glm::dot(chords, n)) * 57.29577951308232;
+}
+
 } // namespace
+
+TEST(GarmentBuilderFair, OpenGridCornersOfOneFaceAreNeitherDegenerateNorFolded) {
+    // A grid corner is one face's: its two boundary edges leave it along the
+    // edges, in the plane of its normal, so the corner patch's normal there is
+    // its two edges' (before, the open-boundary rule turned them 180 degrees
+    // apart: this grid had 4 cusps, its corner normals 19 to 169 degrees off).
+    constexpr int kSide = 8;
+    const TriangleMesh mesh = folded_grid(kSide, 0.025f);
+    Result<GarmentBuild> b = build_garment(mesh);
+    ASSERT_TRUE(b) << b.error().message;
+    const PatchNetwork& net = b.value().network;
+    EXPECT_EQ(cusps(net), 0u);
+    int corners = 0;
+    for (std::uint32_t v : {0u, std::uint32_t(kSide), std::uint32_t(kSide * (kSide + 1)), std::uint32_t((kSide + 1) * (kSide + 1) - 1)}) {
+        for (const Patch& p : net.patches) {
+            for (const auto& [i, j] : {std::pair(0, 0), std::pair(3, 0), std::pair(0, 3), std::pair(3, 3)}) {
+                if (p.at(i, j) != mesh.positions[v]) continue;
+                EXPECT_LT(corner_normal_to_chords_deg(p, i, j), 1.0) << "the grid's corner vertex " << v;
+                ++corners;
+            }
+        }
+    }
+    EXPECT_EQ(corners, 4) << "each grid corner is one patch's corner";
+}
+
+TEST(GarmentBuilderFair, CreaseCurvesAreBitwiseOneCurveOnBothSides) {
+    // connect_all's vertex planes move each side's copy of a crease point by
+    // its own rounding; the build makes the two copies one again (before, 12
+    // of this tube's 32 crease edges were not bitwise shared).
+    Result<GarmentBuild> b = build_garment(wrist_capped_tube());
+    ASSERT_TRUE(b) << b.error().message;
+    const GarmentBuild& g = b.value();
+    EXPECT_EQ(g.report.crease_edges, 2u * 16u) << "the rim's 16 edges, each split in 2 by the strips from the fan";
+    EXPECT_EQ(find_shared_edges(g.network.patches).edges.size(), g.network.edges.size() + g.report.crease_edges);
+    EXPECT_LT(g.report.max_g1_error_degrees, 0.01);
+}
 
 TEST(GarmentBuilderFair, TubeStaysOnItsCylinderInPositionAndNormal) {
     // Before: 0.17% of the radius and 2.5 degrees (the normals of the

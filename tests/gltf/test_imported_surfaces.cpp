@@ -380,24 +380,6 @@ bool pose_at_clip_end(const Imported& im, Posed& out) {
     return true;
 }
 
-// Defects these checks found in the builds (reported, not hidden): such a
-// case is skipped, with the measured figures, only while its check fails.
-const char* known_defect(const Case& c, const char* check) {
-    const std::string name = c.fixture.name, what = check;
-    if (c.build != Build::interpolating) return nullptr;
-    if (name == "fold_sleeve" && what == "watertight") {
-        return "build_garment: 4 of the 32 crease edges on the wrist rim (y = 0.85), split by the strips from the cap's fan, "
-               "have their two sides' control points 1 float ulp apart (3.7e-9 m), not bitwise equal";
-    }
-    if (name == "folded_grid" && what == "cusps") {
-        return "build_garment: at the drape's four corners (open-boundary vertices of one face) the open-boundary rule gives "
-               "the corner's two edges opposite tangents (180 degrees apart), so the corner patches are degenerate there, and two "
-               "fold over: patches 0 and 1560, at (0, 1.5, 0) and (0, 0.3, 0), whose normals turn 166 and 82 degrees between "
-               "neighbouring samples (their corner normals 158 and 78 degrees from the file's NORMAL)";
-    }
-    return nullptr;
-}
-
 // ---------------------------------------------------------------------------
 
 class ImportedSurface : public testing::TestWithParam<Case> {
@@ -439,9 +421,6 @@ TEST_P(ImportedSurface, IsWatertight) {
     EXPECT_EQ(surface.euler, input.euler);
     EXPECT_EQ(surface.boundary_loops, input.boundary_loops);
     EXPECT_EQ(surface.non_manifold_edges, 0u);
-    if (shared != expected && known_defect(GetParam(), "watertight")) {
-        GTEST_SKIP() << shared << " of the " << expected << " joined and crease edges are bitwise shared: " << known_defect(GetParam(), "watertight");
-    }
     EXPECT_EQ(shared, expected) << "patch edges joined or creased whose two boundary curves are not bitwise the same";
 }
 
@@ -459,7 +438,6 @@ TEST_P(ImportedSurface, IsG1OnEveryJoinedEdge) {
 TEST_P(ImportedSurface, HasNoCusps) {
     ASSERT_TRUE(ok_);
     const std::size_t cusps = test::cusps(im_.build.network);
-    if (cusps != 0 && known_defect(GetParam(), "cusps")) GTEST_SKIP() << cusps << " cusps: " << known_defect(GetParam(), "cusps");
     EXPECT_EQ(cusps, 0u);
 }
 

@@ -414,14 +414,19 @@ void count_edges(const EdgeMap& edges, GarmentBuildReport& rep) {
 struct VertexFrames {
     std::vector<glm::vec3> normal; // the smooth normal: the mean of the vertex's corner normals
     std::vector<std::vector<std::uint32_t>> boundary_neighbours;
+    std::vector<std::uint32_t> corners; // how many face corners the vertex is
 };
 
 VertexFrames vertex_frames(const std::vector<Face>& faces, const EdgeMap& edges, std::size_t vertex_count) {
     VertexFrames out;
     out.normal.assign(vertex_count, glm::vec3(0.0f));
     out.boundary_neighbours.resize(vertex_count);
+    out.corners.assign(vertex_count, 0u);
     for (const Face& f : faces) {
-        for (std::size_t i = 0; i < f.v.size(); ++i) out.normal[f.v[i]] += f.n[i];
+        for (std::size_t i = 0; i < f.v.size(); ++i) {
+            out.normal[f.v[i]] += f.n[i];
+            ++out.corners[f.v[i]];
+        }
     }
     for (const auto& [key, e] : edges) {
         if (e.kind != Kind::boundary) continue;
@@ -495,9 +500,11 @@ glm::vec3 edge_point(const QuadMesh& m, const Face& f, std::size_t i, std::size_
     glm::vec3 t;
     if (e.kind == Kind::crease) {
         t = crease_tangent(m, f, e, a, n, d);
-    } else if (e.kind == Kind::boundary && m.frames.boundary_neighbours[a].size() == 2) {
+    } else if (e.kind == Kind::boundary && m.frames.boundary_neighbours[a].size() == 2 && m.frames.corners[a] > 1) {
         t = boundary_tangent(m, a, b, n, d);
     } else {
+        // Also a corner of one face (docs/gltf.md#open-boundaries): the boundary rule would turn its two edges'
+        // tangents 180 degrees apart, a degenerate corner that folded two of tests/data/folded_grid.gltf's corner patches over.
         t = d - glm::dot(d, n) * n;
         t = glm::length(t) > 0.0f ? glm::normalize(t) : glm::normalize(d);
     }
@@ -875,20 +882,40 @@ std::vector<PointSkin> control_point_skins(const std::vector<Face>& faces, const
 // Quad edge k runs v[k] -> v[k+1]; as a patch edge (and where its
 // parameter starts): 0 = v0 (from v0), 1 = u1 (from v1), 2 = v1 (from v3),
 // 3 = u0 (from v0).
+constexpr Edge kPatchEdge[4] = {Edge::v0, Edge::u1, Edge::v1, Edge::u0};
+std::uint32_t param_start(const Face& f, int k) { return k == 2 ? f.v[3] : (k == 3 ? f.v[0] : f.v[std::size_t(k)]); }
+
 std::vector<SharedEdge> joined_edges(const std::vector<Face>& faces, const EdgeMap& edges) {
-    const Edge patch_edge[4] = {Edge::v0, Edge::u1, Edge::v1, Edge::u0};
-    auto param_start = [&](const Face& f, int k) { return k == 2 ? f.v[3] : (k == 3 ? f.v[0] : f.v[std::size_t(k)]); };
     std::vector<SharedEdge> joined;
     for (const auto& [key, e] : edges) {
         if (e.kind != Kind::interior) continue;
         const EdgeUse &x = e.uses[0], &y = e.uses[1];
-        joined.push_back({x.face, patch_edge[x.local], y.face, patch_edge[y.local],
+        joined.push_back({x.face, kPatchEdge[x.local], y.face, kPatchEdge[y.local],
                           param_start(faces[x.face], x.local) != param_start(faces[y.face], y.local)});
     }
     std::sort(joined.begin(), joined.end(), [](const SharedEdge& l, const SharedEdge& r) {
         return std::pair(l.a, int(l.ea)) < std::pair(r.a, int(r.ea));
     });
     return joined;
+}
+
+// connect_all's vertex pass (docs/g1-connection.md#vertex-planes) moves an
+// edge point onto the plane of the corners its joined edges glue together,
+// and a crease's two sides are two such groups, so each side's copy of a
+// crease point can move by its own rounding: on the wrist rim of
+// tests/data/fold_sleeve.gltf 4 of the 32 crease curves came out 1 ulp apart
+// (3.7e-9 m). Each crease curve is made one again by taking the first
+// face's copy, which moves the other side's joined edges by that ulp only.
+void rejoin_creases(const std::vector<Face>& faces, const EdgeMap& edges, std::vector<Patch>& patches) {
+    for (const auto& [key, e] : edges) {
+        if (e.kind != Kind::crease) continue;
+        const EdgeUse &x = e.uses[0], &y = e.uses[1];
+        const EdgeIndices from = edge_indices(kPatchEdge[x.local]), to = edge_indices(kPatchEdge[y.local]);
+        const bool reversed = param_start(faces[x.face], x.local) != param_start(faces[y.face], y.local);
+        for (std::size_t k = 0; k < 4; ++k) {
+            patches[y.face].points[std::size_t(to.boundary[reversed ? 3 - k : k])] = patches[x.face].points[std::size_t(from.boundary[k])];
+        }
+    }
 }
 
 // The fold weight at a patch mesh position: its vertex's (a split's new
@@ -1095,6 +1122,7 @@ Result<GarmentBuild> build_garment(const TriangleMesh& mesh, const GarmentBuildO
     // 4. G1 across every joined edge.
     Result<ConnectReport> connected = connect_all(out.network);
     if (!connected) return Error{connected.error().code, "build_garment: " + connected.error().message};
+    rejoin_creases(faces, edges, out.network.patches);
     if (!mesh.fold.empty()) out.fold = fold_seam(verts, out.network);
     if (options.measure_g1) {
         Result<double> g1 = max_g1_error_degrees(out.network);

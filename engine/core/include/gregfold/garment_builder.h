@@ -20,10 +20,13 @@
 //    handle length of the circular arc the edge bends along, so neighbours
 //    share identical boundary points. Along an open boundary the two
 //    boundary edge points of a vertex are made opposite, so the boundary
-//    curve is smooth. Where the mesh has split normals (a deliberate hard
+//    curve is smooth, except at the corner of one face (a grid's corner),
+//    whose edges keep their own directions so the corner is not degenerate.
+//    Where the mesh has split normals (a deliberate hard
 //    edge) the edge is kept as a crease: its points lie on the line where
 //    the two sides' tangent planes meet and it is not joined G1.
-// 4. connect_all makes every interior edge G1.
+// 4. connect_all makes every interior edge G1; each crease curve is then
+//    copied from one side to the other, so both stay bitwise one curve.
 #pragma once
 
 #include "gregfold/core_export.h"
