@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include <gregfold/connect.h>
 #include <gregfold/evaluate.h>
@@ -22,6 +24,8 @@
 #include <gregfold/limit_surface.h>
 #include <gregfold/network.h>
 #include <gregfold/network_fold.h>
+#include <gregfold/garment.h>
+#include <gregfold/skinning.h>
 
 #include "geometry_util.h"
 #include <gregfold/quad_recovery.h>
@@ -514,6 +518,98 @@ TEST(LimitSurface, FoldSeamAndSkinSurviveTheRefinementAroundTriangles) {
     }
 }
 
+// The sphere skinned to two joints, the lower pole's (0) and the upper's (1),
+// blended by height (smoothstep), so each pole's patches move nearly rigidly.
+TriangleMesh skinned_sphere() {
+    TriangleMesh m = uv_sphere(32, 16);
+    m.joints.assign(m.positions.size(), glm::uvec4(0, 1, 0, 0));
+    for (const glm::vec3& p : m.positions) {
+        const float t = 0.5f * (p.z + 1.0f), w = t * t * (3.0f - 2.0f * t);
+        m.weights.emplace_back(1.0f - w, w, 0.0f, 0.0f);
+    }
+    return m;
+}
+
+// The largest angle between the normals of two networks of the same
+// patches, at 17 x 17 samples of the patches around the poles, over
+// those with a corner at a pole and those beside a valence-3 vertex.
+struct NormalFigures {
+    double pole = 0.0, valence3 = 0.0;
+};
+
+NormalFigures normal_errors(const PatchNetwork& n, const LimitCage& cage, const Reference* deep, const PatchNetwork* against) {
+    const std::vector<int> valence = valences(cage);
+    NormalFigures f;
+    for (std::size_t p = 0; p < n.patches.size(); ++p) {
+        const auto& q = cage.faces[p];
+        const bool at_pole = std::any_of(q.begin(), q.end(), [&](std::uint32_t v) { return valence[v] > 8; });
+        const bool beside3 = std::any_of(q.begin(), q.end(), [&](std::uint32_t v) { return valence[v] == 3; });
+        if (!at_pole && !beside3) continue;
+        for (int j = 0; j <= 16; ++j) {
+            for (int i = 0; i <= 16; ++i) {
+                if ((i == 0 || i == 16) && (j == 0 || j == 16)) continue; // a corner may be the pole
+                const double u = i / 16.0, v = j / 16.0;
+                const glm::dvec3 got = glm::normalize(evaluate_precise(n.patches[p], u, v).normal);
+                const glm::dvec3 want = deep ? deep->normal_at(int(p), u, v)
+                                             : glm::normalize(evaluate_precise(against->patches[p], u, v).normal);
+                const double deg = std::acos(std::clamp(glm::dot(got, want), -1.0, 1.0)) * 57.29577951308232;
+                double& slot = at_pole ? f.pole : f.valence3;
+                slot = std::max(slot, deg);
+            }
+        }
+    }
+    return f;
+}
+
+// The upper joint turned by `degrees` about x through the centre.
+std::array<glm::mat4, 2> sphere_pose(float degrees) {
+    return {glm::mat4(1.0f), glm::rotate(glm::mat4(1.0f), glm::radians(degrees), glm::vec3(1.0f, 0.0f, 0.0f))};
+}
+
+// Built as a garment, the sphere's runtime (skin, then connect_all on its
+// plan every frame) keeps the build's normals around the poles: at rest the
+// limit's error stays OpenSubdiv's own (connect_g1's twins made it 12.58
+// degrees at the poles and 2.26 beside the valence-3 vertices), and posed
+// the patches stay where the skin takes the build (12.63 and 2.32 degrees
+// off before), while every edge stays G1. The skin moves the poles nearly
+// rigidly but breaks G1 elsewhere by up to 4.3 degrees, which the runtime
+// mends (docs/gltf.md#limit-surface).
+TEST(LimitSurface, GarmentFromTheSphereKeepsItsPoleNormalsThroughTheRuntime) {
+    const TriangleMesh m = skinned_sphere();
+    Result<GarmentBuild> built = build_limit_surface(m, {false});
+    ASSERT_TRUE(built) << built.error().message;
+    const GarmentBuild& b = built.value();
+    const std::unique_ptr<Reference> deep = reference(m, 6);
+    const NormalFigures build_rest = normal_errors(b.network, deep->cage, deep.get(), nullptr);
+    Result<Garment> made = garment_from_build(b, GarmentFromBuildDesc{});
+    ASSERT_TRUE(made) << made.error().message;
+    Garment& g = made.value();
+    for (float degrees : {0.0f, 40.0f, 60.0f}) {
+        const std::array<glm::mat4, 2> joints = sphere_pose(degrees);
+        Result<GarmentFrame> frame = update_garment(g, joints);
+        ASSERT_TRUE(frame) << frame.error().message;
+        PatchNetwork skinned = b.network;
+        ASSERT_TRUE(skin_points(b.network.patches, b.skin, joints, skinned.patches));
+        const NormalFigures to_limit = normal_errors(g.network, deep->cage, deep.get(), nullptr);
+        const NormalFigures to_build = normal_errors(g.network, deep->cage, nullptr, &skinned);
+        const double g1 = max_g1_error_degrees(g.network).value(), skinned_g1 = max_g1_error_degrees(skinned).value();
+        std::printf("sphere garment, upper joint at %.0f deg: G1 %.2e deg (the frame's %.2e; the skinned build's %.2e); normals "
+                    "%.3f deg at the poles and %.3f beside valence 3 from the skinned build, %.3f and %.3f from the rest limit "
+                    "(the build %.3f and %.3f)\n",
+                    degrees, g1, frame.value().max_g1_error_degrees, skinned_g1, to_build.pole, to_build.valence3, to_limit.pole,
+                    to_limit.valence3, build_rest.pole, build_rest.valence3);
+        EXPECT_LT(g1, 0.01);
+        EXPECT_LT(frame.value().max_g1_error_degrees, 0.01);
+        EXPECT_LT(to_build.pole, 0.05);
+        EXPECT_LT(to_build.valence3, 0.05);
+        if (degrees == 0.0f) {
+            EXPECT_LE(to_limit.pole, build_rest.pole + 0.01);
+            EXPECT_LE(to_limit.valence3, build_rest.valence3 + 0.01);
+        }
+    }
+}
+
 #endif
+
 
 } // namespace

@@ -373,6 +373,24 @@ Status size_buffers(Garment& g) {
     return {};
 }
 
+// The connected rest pose and everything found on it: seams, point groups,
+// the area, body and trial plans.
+Status plan_rest(Garment& g, const PatchNetwork& rest, std::span<const PointSkin> skin, const GarmentDesc& desc) {
+    g.rest = rest;
+    g.joint_count = 0;
+    if (Result<ConnectReport> r = connect_all(g.rest, g.plan); !r) return bad(r.error().code, "rest: " + r.error().message);
+    if (Status s = check_skin(skin, rest.patches.size(), g.joint_count); !s) return s.error();
+    if (Status s = check_body(desc.body, g.joint_count); !s) return s.error();
+    Result<std::vector<GarmentSeam>> seams = make_seams(g.rest, desc.seams, g.joint_count);
+    if (!seams) return seams.error();
+    g.seams = std::move(seams.value());
+    g.groups = find_point_groups(g.rest);
+    g.area = area_hold_plan(g.rest, g.groups, desc.seams, g.seams);
+    g.constraint = constraint_plan(g.rest, g.groups, desc.seams, g.seams);
+    g.region = trial_region(g.rest, g.plan, g.groups, g.area);
+    return {};
+}
+
 } // namespace
 
 Result<Garment> make_garment(const PatchNetwork& rest, std::span<const PointSkin> skin, const GarmentDesc& desc) {
@@ -383,21 +401,18 @@ Result<Garment> make_garment(const PatchNetwork& rest, std::span<const PointSkin
     Result<ConnectPlan> plan = make_connect_plan(rest);
     if (!plan) return bad(plan.error().code, plan.error().message);
     g.plan = std::move(plan.value());
-    g.rest = rest;
-    if (Result<ConnectReport> r = connect_all(g.rest, g.plan); !r) return bad(r.error().code, "rest: " + r.error().message);
-    if (Status s = check_skin(skin, rest.patches.size(), g.joint_count); !s) return s.error();
-    if (Status s = check_body(desc.body, g.joint_count); !s) return s.error();
-    Result<std::vector<GarmentSeam>> seams = make_seams(g.rest, desc.seams, g.joint_count);
-    if (!seams) return seams.error();
-    g.seams = std::move(seams.value());
+    if (Status s = plan_rest(g, rest, skin, desc); !s) return s.error();
+    // Kept edges (SharedEdge::keep_while_g1) where the fold moves points
+    // are joined as every other edge, as the fold and the area trials
+    // (which join their region's edges) expect (docs/gltf.md#limit-surface).
+    if (!g.plan.keep_while_g1.empty() && !g.region.edges.empty()) {
+        for (std::uint32_t e : g.region.edges) g.plan.keep_while_g1[e] = 0;
+        if (Status s = plan_rest(g, rest, skin, desc); !s) return s.error();
+    }
     g.skin.assign(skin.begin(), skin.end());
     g.skin_method = desc.skin_method;
     g.body = desc.body;
     g.hold_area = desc.hold_area;
-    g.groups = find_point_groups(g.rest);
-    g.area = area_hold_plan(g.rest, g.groups, desc.seams, g.seams);
-    g.constraint = constraint_plan(g.rest, g.groups, desc.seams, g.seams);
-    g.region = trial_region(g.rest, g.plan, g.groups, g.area);
     const detail::PackedAreaRule& rule = detail::packed_area_rule();
     for (const Patch& p : g.rest.patches) g.rest_total_area += detail::packed_patch_area(p, rule);
     if (Status s = size_buffers(g); !s) return bad(s.error().code, s.error().message);

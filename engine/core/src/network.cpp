@@ -147,6 +147,143 @@ void plane_all_vertices(PatchNetwork& network, const ConnectPlan& plan, ConnectR
     }
 }
 
+double bernstein3(int i, double t) {
+    const double s = 1.0 - t;
+    return i == 0 ? s * s * s : i == 1 ? 3.0 * t * s * s : i == 2 ? 3.0 * t * t * s : t * t * t;
+}
+
+// One side of an edge at t: its cross-boundary derivative d (a third of it)
+// and the boundary tangent e (a third), in double.
+struct EdgeSide {
+    dvec3 cross{0.0}, along{0.0};
+};
+
+EdgeSide edge_side(const Patch& p, const EdgeIndices& idx, double t) {
+    EdgeSide s;
+    for (int i = 0; i < 4; ++i) s.cross += bernstein3(i, t) * (dvec3(p.points[idx.inner[i]]) - dvec3(p.points[idx.boundary[i]]));
+    const double s0 = (1 - t) * (1 - t), s1 = 2 * t * (1 - t), s2 = t * t;
+    const double w[3] = {s0, s1, s2};
+    for (int i = 0; i < 3; ++i) s.along += w[i] * (dvec3(p.points[idx.boundary[i + 1]]) - dvec3(p.points[idx.boundary[i]]));
+    return s;
+}
+
+// Whether a kept edge (SharedEdge::keep_while_g1) is still G1 within the
+// plan's bound at its kKeptEdgeSamples points, so that its builder's twins
+// stay (docs/gltf.md#limit-surface). The angle between the tangent planes
+// from the edge data alone, as g1_error_degrees reads it on the patches
+// (the normal on an edge is its tangent crossed with the cross derivative)
+// at a few percent of its cost; a fold-back (both cross derivatives on one
+// side) or a degenerate side is not kept.
+bool still_g1(const PatchNetwork& network, const SharedEdge& e) {
+    const double bound = std::tan(ConnectPlan::kKeptEdgeDegrees * 0.017453292519943295);
+    const Patch &a = network.patches[e.a], &b = network.patches[e.b];
+    const EdgeIndices ia = edge_indices(e.ea), ib = edge_indices(e.eb);
+    constexpr int n = ConnectPlan::kKeptEdgeSamples;
+    for (int k = 0; k < n; ++k) {
+        const double t = double(k) / (n - 1);
+        const EdgeSide sa = edge_side(a, ia, t), sb = edge_side(b, ib, e.reversed ? 1.0 - t : t);
+        const dvec3 ma = glm::cross(sa.along, sa.cross), mb = glm::cross(sa.along, sb.cross);
+        const double opposite = -glm::dot(ma, mb), apart = glm::length(glm::cross(ma, mb));
+        if (!(opposite > 0.0) || !(apart <= bound * opposite)) return false;
+    }
+    return true;
+}
+
+// The least change to the four twins of a kept edge that its frame has
+// turned slightly off G1 (docs/gltf.md#limit-surface, (kept-edge-nudge)):
+// the tangent planes agree where det(d_a, d_b, e) = 0, a degree-8
+// polynomial in t that the vertex planes already make zero at both ends,
+// so zero at 7 interior points makes it zero everywhere. The condition is
+// linear in either side's twins, so Gauss-Newton steps of least norm over
+// the 12 twin coordinates, damped where J J^T is nearly singular (regular
+// patches: an undamped step turned normals 5.7 degrees to mend 0.03).
+// connect_g1 would set the twins afresh by its formula instead, turning the
+// normal beside an end cap by degrees for an error of hundredths.
+void nudge_twins(Patch& a, Edge ea, Patch& b, Edge eb, bool reversed) {
+    constexpr int kRows = 7;
+    const EdgeIndices ia = edge_indices(ea), ib = edge_indices(eb);
+    for (int step = 0; step < 3; ++step) {
+        double jac[kRows][12], f[kRows];
+        for (int k = 0; k < kRows; ++k) {
+            const double t = (k + 1) / 8.0, tb = reversed ? 1.0 - t : t;
+            const EdgeSide sa = edge_side(a, ia, t), sb = edge_side(b, ib, tb);
+            f[k] = glm::dot(sa.cross, glm::cross(sb.cross, sa.along));
+            const dvec3 ga = glm::cross(sb.cross, sa.along), gb = glm::cross(sa.along, sa.cross);
+            for (int j = 0; j < 2; ++j) {
+                for (int c = 0; c < 3; ++c) {
+                    jac[k][j * 3 + c] = bernstein3(j + 1, t) * ga[c];
+                    jac[k][6 + j * 3 + c] = bernstein3(j + 1, tb) * gb[c];
+                }
+            }
+        }
+        double m[kRows][kRows + 1], trace = 0.0;
+        for (int r = 0; r < kRows; ++r) {
+            for (int c = 0; c < kRows; ++c) {
+                double sum = 0.0;
+                for (int x = 0; x < 12; ++x) sum += jac[r][x] * jac[c][x];
+                m[r][c] = sum;
+            }
+            m[r][kRows] = -f[r];
+            trace += m[r][r];
+        }
+        if (!(trace > 0.0)) return;
+        for (int r = 0; r < kRows; ++r) m[r][r] += 1e-4 * trace;
+        for (int c = 0; c < kRows; ++c) { // Gaussian elimination, partial pivoting
+            int pivot = c;
+            for (int r = c + 1; r < kRows; ++r) if (std::abs(m[r][c]) > std::abs(m[pivot][c])) pivot = r;
+            for (int x = 0; x <= kRows; ++x) std::swap(m[c][x], m[pivot][x]);
+            for (int r = 0; r < kRows; ++r) {
+                if (r == c) continue;
+                const double q = m[r][c] / m[c][c];
+                for (int x = c; x <= kRows; ++x) m[r][x] -= q * m[c][x];
+            }
+        }
+        double delta[12] = {};
+        for (int r = 0; r < kRows; ++r) {
+            const double y = m[r][kRows] / m[r][r];
+            for (int x = 0; x < 12; ++x) delta[x] += jac[r][x] * y;
+        }
+        for (int j = 0; j < 2; ++j) {
+            a.points[std::size_t(ia.inner[std::size_t(j + 1)])] += glm::vec3(delta[j * 3], delta[j * 3 + 1], delta[j * 3 + 2]);
+            b.points[std::size_t(ib.inner[std::size_t(j + 1)])] += glm::vec3(delta[6 + j * 3], delta[7 + j * 3], delta[8 + j * 3]);
+        }
+    }
+}
+
+// Whether a kept edge stays as it is: still G1, or nudged back (nudge_twins).
+bool keep_edge(PatchNetwork& network, const SharedEdge& e) {
+    if (still_g1(network, e)) return true;
+    Patch &a = network.patches[e.a], &b = network.patches[e.b];
+    const Patch a0 = a, b0 = b;
+    nudge_twins(a, e.ea, b, e.eb, e.reversed);
+    if (still_g1(network, e)) return true;
+    a = a0; // connect_g1 then sets the twins afresh
+    b = b0;
+    return false;
+}
+
+// connect_edges on one segment's edges, leaving the kept edges that are
+// still G1 or nudged back: the runs of edges between them are joined as they are ordered.
+detail::EdgeRunResult connect_segment_keeping(PatchNetwork& network, const ConnectPlan& plan, std::uint32_t lo, std::uint32_t hi) {
+    detail::EdgeRunResult out;
+    std::uint32_t run = lo;
+    for (std::uint32_t i = lo; i <= hi; ++i) {
+        const bool skip = i < hi && plan.keep_while_g1[plan.edge_order[i]] && keep_edge(network, network.edges[plan.edge_order[i]]);
+        if (i < hi && !skip) continue;
+        if (i > run) {
+            const detail::EdgeRunResult r = detail::connect_edges(network.patches.data(), network.patches.size(), network.edges.data(),
+                                                                  plan.edge_order.data() + run, i - run);
+            out.least_squares += r.least_squares;
+            if (r.failed != detail::kNoEdge) {
+                out.failed = r.failed;
+                return out;
+            }
+        }
+        run = i + 1;
+    }
+    return out;
+}
+
 // docs/g1-connection.md#edges for one colour's segments, which touch disjoint patches.
 Status connect_colour(PatchNetwork& network, const ConnectPlan& plan, std::size_t colour, ConnectReport& report) {
     const std::size_t first = plan.colour_start[colour], segments = plan.colour_start[colour + 1] - first;
@@ -159,8 +296,10 @@ Status connect_colour(PatchNetwork& network, const ConnectPlan& plan, std::size_
         for (std::size_t s = first + detail::chunk_begin(segments, chunks, c); s < hi; ++s) {
             const std::uint32_t lo = plan.segment_start[s];
             const detail::EdgeRunResult r =
-                detail::connect_edges(network.patches.data(), network.patches.size(), network.edges.data(),
-                                      plan.edge_order.data() + lo, plan.segment_start[s + 1] - lo);
+                plan.keep_while_g1.empty()
+                    ? detail::connect_edges(network.patches.data(), network.patches.size(), network.edges.data(),
+                                            plan.edge_order.data() + lo, plan.segment_start[s + 1] - lo)
+                    : connect_segment_keeping(network, plan, lo, plan.segment_start[s + 1]);
             out.least_squares += r.least_squares;
             if (out.failed == detail::kNoEdge) out.failed = r.failed; // the chunk's first failing segment
         }
@@ -338,6 +477,9 @@ Result<ConnectPlan> make_connect_plan(const PatchNetwork& network) {
         plan.vertex_start.push_back(std::uint32_t(plan.corners.size()));
     }
     order_edges(network, plan);
+    if (std::any_of(network.edges.begin(), network.edges.end(), [](const SharedEdge& e) { return e.keep_while_g1; })) {
+        for (const SharedEdge& e : network.edges) plan.keep_while_g1.push_back(e.keep_while_g1 ? 1 : 0);
+    }
     return plan;
 }
 
@@ -354,6 +496,10 @@ Result<ConnectReport> connect_all(PatchNetwork& network, const ConnectPlan& plan
         (!plan.colour_start.empty() && plan.colour_start.back() + 1 != plan.segment_start.size())) {
         return Error{ErrorCode::invalid_argument, "connect_all: the plan has no edge order for its " +
                                                       std::to_string(plan.edge_count) + " edges (make it with make_connect_plan)"};
+    }
+    if (!plan.keep_while_g1.empty() && plan.keep_while_g1.size() != plan.edge_count) {
+        return Error{ErrorCode::invalid_argument, "connect_all: the plan's keep_while_g1 has " + std::to_string(plan.keep_while_g1.size()) +
+                                                      " entries for its " + std::to_string(plan.edge_count) + " edges"};
     }
     // Once per frame, before anything moves, instead of both patches at every edge.
     if (Status s = check_all_finite(network, plan.parallel_for); !s) return s.error();

@@ -587,6 +587,11 @@ Result<GarmentBuild> build_limit_surface(const TriangleMesh& mesh, const LimitSu
     GarmentBuild out;
     out.network.patches = std::move(p.patches);
     out.network.edges = std::move(joined.all);
+    // An end cap's edges are G1 as built, with twins that follow the
+    // limit: a garment's connect_all leaves them while they stay G1
+    // (docs/gltf.md#limit-surface). Between two exact bicubics its twins
+    // turn the normal by 0.04 degrees at most (the sphere) and cost less.
+    for (SharedEdge& e : out.network.edges) e.keep_while_g1 = p.gregory[e.a] || p.gregory[e.b];
     out.skin = std::move(p.skin);
     out.fold = fold_seam(r, out.network);
 

@@ -22,6 +22,13 @@ struct SharedEdge {
     std::uint32_t b = 0;
     Edge eb = Edge::u0;
     bool reversed = false;
+    // Set by a builder whose own boundary and twins already make the edge
+    // G1 and should stay (build_limit_surface: OpenSubdiv's end caps, whose
+    // normals connect_g1's twins would turn away from the limit's). A plan
+    // made from the network (make_connect_plan) joins such an edge only
+    // where it is no longer G1, as after a deformation
+    // (docs/gltf.md#limit-surface). False: joined always, as before.
+    bool keep_while_g1 = false;
 };
 
 struct PatchNetwork {
@@ -59,8 +66,10 @@ struct ConnectReport {
 // move a shared point. Then
 // connect_g1 runs on every shared edge, never moving a boundary point (the
 // network stays watertight); each edge is governed by its own
-// twins, so the order does not matter. On error the network may be partly
-// connected; call validate() first to rule out bad input.
+// twins, so the order does not matter. An edge with keep_while_g1 is left
+// as it is while G1, or nudged back (see ConnectPlan::keep_while_g1). On
+// error the network may be partly connected; call validate() first to rule
+// out bad input.
 GREGFOLD_CORE_API Result<ConnectReport> connect_all(PatchNetwork& network);
 
 // The host's job system, optionally lent to connect_all through its plan.
@@ -95,6 +104,13 @@ struct ConnectPlan {
     std::vector<std::uint32_t> colour_start;
     std::size_t patch_count = 0;
     std::size_t edge_count = 0;
+    // Per edge, 1 where the edge's keep_while_g1 was set: connect_all leaves
+    // it as it is while its G1 error (kKeptEdgeSamples points, after the
+    // vertex planes) is within kKeptEdgeDegrees, and joins it otherwise.
+    // Empty when no edge is kept (every edge joined, as before).
+    std::vector<std::uint8_t> keep_while_g1;
+    static constexpr double kKeptEdgeDegrees = 0.005; // half the runtime's G1 bound (0.01)
+    static constexpr int kKeptEdgeSamples = 9;
     // Optional: set it after make_connect_plan to spread connect_all's work
     // over the host's threads (a sleeve's update_sleeve uses its plan's).
     ParallelFor parallel_for;

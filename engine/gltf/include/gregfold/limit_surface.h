@@ -18,6 +18,9 @@
 //    points around each end-cap vertex are put on one plane), and
 //    connect_all's twins would turn the normal away from the limit's (2.3
 //    degrees beside a valence-3 vertex, 12.6 beside a valence-32 pole).
+//    An end cap's edges have SharedEdge::keep_while_g1 set, so a garment's
+//    connect_all leaves it while it stays G1 and nudges its twins back
+//    where a frame's skin broke that, rather than joining it afresh.
 //    Split normals become infinitely sharp creases, left unjoined.
 // Skin and _FOLD weights reach the control points as positions do (the
 // same refinement and stencils for the skin; the fold weights interpolated
