@@ -15,7 +15,7 @@
 # driver" line) and show it: at the highest raise (180 degrees) a layered
 # share above 0 (docs/fold.md#layered-share). fold_sleeve.gltf only with the
 # limit surface (LIMIT_BUILD on): through its vertices its patches
-# are twice as long, and the fold's reach (0.196 placed) is shorter than a
+# are twice as long, and the fold's reach (0.245 placed) is shorter than a
 # seam vertex's distance to its crossing point, so nothing within it moves
 # (docs/fold.md#fold-reach).
 # Inputs: SHOULDER (the executable), DATA_DIR (tests/data), OUT (a folder),

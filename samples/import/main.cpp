@@ -143,7 +143,7 @@ int run_clip(const Args& args, const GltfMesh& m, const GarmentBuild& b) {
     std::printf("  clip %u '%s', %.3f to %.3f s, %d frames; fold: %s\n", a.index, a.name.c_str(), double(a.start), double(a.end), args.frames,
                 g.seams.empty() ? "none (no _FOLD seam)"
                 : m.fold_driver.given ? ("joint '" + m.fold_driver.joint_name + "' against '" + m.fold_driver.reference_name + "', max_fold " +
-                                         std::to_string(m.fold_driver.max_fold) + " (" + m.fold_driver.source + " extras)").c_str()
+                                         std::to_string(m.fold_driver.max_fold) + ", reach " + std::to_string(m.fold_driver.reach) + " (" + m.fold_driver.source + " extras)").c_str()
                                       : "the API's default driver (joint 1 against joint 0)");
     std::vector<glm::mat4> joints(m.skin.joint_names.size());
     GltfPoseScratch scratch;

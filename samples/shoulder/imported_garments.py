@@ -2,7 +2,11 @@
 """Writes docs/images/imported_garments.png: each glTF fixture of tests/data/
 (docs/gltf.md#fixtures) worn by the shoulder sample, a row a fixture at 0, 90
 and 180 degrees of the arm's raise (each row is `shoulder --garment FILE
---strip ROW.png`; this script runs the sample and stacks the rows).
+--strip ROW.png`; this script runs the sample and stacks the rows). Under
+each painted sleeve's row (the fold is a few pixels at the figure's
+framing), a row of its shoulder close up at 90, 135 and 180 degrees: three
+tiles of the same run's closeup_sheet.png, under the labels of its strip
+(the 135 degree tile's band left blank).
 
   python3 samples/shoulder/imported_garments.py build/samples/shoulder/shoulder
   python3 samples/shoulder/imported_garments.py SHOULDER --out FILE.png --size 320x200
@@ -23,6 +27,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 FIXTURES = ["tube", "skinned_sleeve", "folded_grid", "uv_sphere", "fold_sleeve", "fold_sleeve_quads"]
+PAINTED = {"fold_sleeve", "fold_sleeve_quads"}  # a close-up row under theirs
+PAD = 6  # the sample's contact sheets' border (contact_sheet in samples/shoulder/main.cpp)
 
 
 def read_png(path):
@@ -89,6 +95,33 @@ def write_png(path, width, rows):
     Path(path).write_bytes(png)
 
 
+def closeup_row(strip_width, strip_rows, closeup):
+    """A strip-like row (same width and layout) of the close-up sheet's
+    90, 135 and 180 degree tiles (its tiles 1, 2 and 3 of 2 x 2), each under
+    the band of the strip's tile of that raise (90: tile 1, 180: tile 2;
+    135 blank)."""
+    cw, ch, rows = closeup
+    tw, th = (cw - 3 * PAD) // 2, (ch - 3 * PAD) // 2
+    tile_h = len(strip_rows) - 2 * PAD
+    band = tile_h - th
+    if band < 0 or strip_width != 3 * (tw + PAD) + PAD:
+        sys.exit(f"close-up tiles {tw} x {th} do not fit the strip's {strip_width} x {len(strip_rows)}")
+    blank = bytes(strip_rows[PAD + band // 2][PAD * 4:(PAD + 1) * 4]) * tw  # the band's background
+    out = [bytes(strip_rows[0])] * PAD
+    for y in range(tile_h):
+        line = bytearray(strip_rows[0][:PAD * 4])
+        for column, (tile, band_of) in enumerate(((1, 1), (2, None), (3, 2))):
+            x0 = PAD + column * (tw + PAD)
+            if y < band:
+                line += blank if band_of is None else strip_rows[PAD + y][(PAD + band_of * (tw + PAD)) * 4:(PAD + band_of * (tw + PAD) + tw) * 4]
+            else:
+                cx, cy = PAD + (tile % 2) * (tw + PAD), PAD + (tile // 2) * (th + PAD) + y - band
+                line += rows[cy][cx * 4:(cx + tw) * 4]
+            line += strip_rows[0][:PAD * 4]
+        out.append(bytes(line))
+    return out + [bytes(strip_rows[0])] * PAD
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("shoulder", help="the shoulder sample's executable")
@@ -108,8 +141,11 @@ def main():
             if width and w != width:
                 sys.exit(f"{strip}: {w} pixels wide, the others {width}")
             width = w
-            rows += strip_rows[:-6] if name != FIXTURES[-1] else strip_rows  # one border between rows, not two
+            rows += strip_rows[:-PAD]  # one border between rows, not two
+            if name in PAINTED:
+                rows += closeup_row(w, strip_rows, read_png(Path(tmp) / name / "closeup_sheet.png"))[:-PAD]
             print(f"{name}: {len(strip_rows)} rows", flush=True)
+    rows += rows[:PAD]  # the last row's lower border
     write_png(args.out, width, rows)
     print(f"wrote {args.out}: {width} x {len(rows)}, {Path(args.out).stat().st_size} bytes")
 

@@ -354,11 +354,61 @@ struct LipStrokeView {
     float ink_pixels = 3.0f;      // the lip line's widest
 };
 
+// One patch row of a fold's band on one side of a seam edge: the patch,
+// its edge nearer the seam, and whether `t` along the seam edge runs the
+// other way along it.
+struct BandRow {
+    const Patch* patch;
+    Edge edge;
+    bool flip;
+};
+
 struct SeamEdge {
     const Patch* lip;
     const Patch* tuck;
     Edge lip_edge, tuck_edge;
+    // From the seam outwards, the lip's and the tuck's rows first: one row
+    // each without a reach, the band's rows with one (docs/fold.md#fold-reach),
+    // where the lip and the tucked cloth lie further from the seam.
+    std::vector<BandRow> lip_rows, tuck_rows;
 };
+
+inline Edge opposite(Edge e) {
+    switch (e) {
+    case Edge::u0: return Edge::u1;
+    case Edge::u1: return Edge::u0;
+    case Edge::v0: return Edge::v1;
+    default: return Edge::v0;
+    }
+}
+
+// `rows` patch rows from patch p's edge `from` outwards, across the edges
+// opposite (fewer at an open edge).
+inline std::vector<BandRow> band_rows(const PatchNetwork& net, std::uint32_t p, Edge from, std::uint32_t rows) {
+    std::vector<BandRow> out{{&net.patches[p], from, false}};
+    while (out.size() < rows) {
+        const Edge far = opposite(from);
+        const SharedEdge* next = nullptr;
+        for (const SharedEdge& e : net.edges) {
+            if ((e.a == p && e.ea == far) || (e.b == p && e.eb == far)) next = &e;
+        }
+        if (!next) break;
+        const bool from_a = next->a == p;
+        p = from_a ? next->b : next->a;
+        from = from_a ? next->eb : next->ea;
+        out.push_back({&net.patches[p], from, out.back().flip != next->reversed});
+    }
+    return out;
+}
+
+// The band's surface at `t` along the seam edge and `s` rows out from it
+// (s in [0, rows]).
+inline SurfacePoint band_point(std::span<const BandRow> rows, float t, float s) {
+    const std::size_t k = std::min(std::size_t(std::max(s, 0.0f)), rows.size() - 1);
+    const BandRow& r = rows[k];
+    const glm::vec2 uv = edge_uv(r.edge, r.flip ? 1.0f - t : t, s - float(k));
+    return evaluate(*r.patch, uv.x, uv.y);
+}
 
 // The seam's edges: those a lifting-row patch shares with a tucking-row one.
 inline std::vector<SeamEdge> seam_edges(const NetworkFold& fold, const PatchNetwork& net) {
@@ -367,10 +417,18 @@ inline std::vector<SeamEdge> seam_edges(const NetworkFold& fold, const PatchNetw
         for (const PointRef& r : v.a) lifts[r.patch] = true;
         for (const PointRef& r : v.b) tucks[r.patch] = true;
     }
+    // 3 control-point steps a row. Each side's rows run in its own patch's
+    // `t` (the tuck's is not turned to the lip's: the shadow finds the lip's
+    // nearest point, wherever it is).
+    const std::uint32_t rows = std::max<std::uint32_t>(1, fold.band_steps / 3);
     std::vector<SeamEdge> edges;
     for (const SharedEdge& e : net.edges) {
-        if (lifts[e.a] && tucks[e.b]) edges.push_back({&net.patches[e.a], &net.patches[e.b], e.ea, e.eb});
-        if (lifts[e.b] && tucks[e.a]) edges.push_back({&net.patches[e.b], &net.patches[e.a], e.eb, e.ea});
+        if (lifts[e.a] && tucks[e.b]) {
+            edges.push_back({&net.patches[e.a], &net.patches[e.b], e.ea, e.eb, band_rows(net, e.a, e.ea, rows), band_rows(net, e.b, e.eb, rows)});
+        }
+        if (lifts[e.b] && tucks[e.a]) {
+            edges.push_back({&net.patches[e.b], &net.patches[e.a], e.eb, e.ea, band_rows(net, e.b, e.eb, rows), band_rows(net, e.a, e.ea, rows)});
+        }
     }
     return edges;
 }
@@ -384,21 +442,23 @@ constexpr int kLipSteps = 16; // samples along each seam edge
 // every 2.5% and refined by the parabola through the best three.
 inline glm::vec3 lip_edge_point(const SeamEdge& e, float t, const glm::vec3& down) {
     constexpr int kSamples = 24;
-    constexpr float kReach = 0.6f;
-    float reach[kSamples + 1];
+    // One row: its 60% next to the seam. A band (docs/fold.md#fold-reach):
+    // all its rows, the same 24 samples each, for the lip can lie rows out.
+    const std::size_t rows = e.lip_rows.size();
+    const float span = rows > 1 ? float(rows) : 0.6f;
+    const int samples = kSamples * int(rows);
+    std::vector<float> reach(std::size_t(samples) + 1);
     int best = 0;
-    for (int i = 0; i <= kSamples; ++i) {
-        const glm::vec2 uv = edge_uv(e.lip_edge, t, kReach * float(i) / kSamples);
-        reach[i] = glm::dot(evaluate(*e.lip, uv.x, uv.y).position, down);
-        if (reach[i] > reach[best]) best = i;
+    for (int i = 0; i <= samples; ++i) {
+        reach[std::size_t(i)] = glm::dot(band_point(e.lip_rows, t, span * float(i) / float(samples)).position, down);
+        if (reach[std::size_t(i)] > reach[std::size_t(best)]) best = i;
     }
     float at = float(best);
-    if (best > 0 && best < kSamples) {
-        const float a = reach[best - 1], b = reach[best], c = reach[best + 1], curve = a - 2.0f * b + c;
+    if (best > 0 && best < samples) {
+        const float a = reach[std::size_t(best - 1)], b = reach[std::size_t(best)], c = reach[std::size_t(best + 1)], curve = a - 2.0f * b + c;
         if (curve < 0.0f) at += std::clamp(0.5f * (a - c) / curve, -0.5f, 0.5f);
     }
-    const glm::vec2 uv = edge_uv(e.lip_edge, t, kReach * at / kSamples);
-    return evaluate(*e.lip, uv.x, uv.y).position;
+    return band_point(e.lip_rows, t, span * at / float(samples)).position;
 }
 
 // One sample of the lip along the seam, this frame.
@@ -447,12 +507,13 @@ inline void append_lip_ink(std::span<const LipSample> edge, const LipStrokeView&
 // does not.
 inline void append_lip_shadow(const SeamEdge& e, std::span<const LipSample> edge, const glm::vec3& down,
                               const LipStrokeView& view, std::vector<headless::StrokeVertex>& out) {
-    constexpr int kBands = 12;
-    constexpr float kDepth = 0.6f;
+    // 0.6 of the tucking row; with a band, 0.6 of each of its rows (the
+    // tucked cloth comes out from under the lip further from the seam).
+    const int kBands = 12 * int(e.tuck_rows.size());
+    const float kDepth = 0.6f * float(e.tuck_rows.size());
     const glm::vec3 shade = kCloth * glm::vec3(0.36f, 0.30f, 0.46f);
     const auto vertex = [&](float t, float in) -> headless::StrokeVertex {
-        const glm::vec2 uv = edge_uv(e.tuck_edge, t, in);
-        const SurfacePoint sp = evaluate(*e.tuck, uv.x, uv.y);
+        const SurfacePoint sp = band_point(e.tuck_rows, t, in);
         const glm::vec3 p = sp.position;
         // The nearest point of the lip's edge (a polyline), so the wedge's
         // edge follows it without steps.
@@ -478,7 +539,7 @@ inline void append_lip_shadow(const SeamEdge& e, std::span<const LipSample> edge
         const float cut = q_reach > 1e-4f && edge_on > 1e-3f ? (below >= 0.0f ? below : -0.5f * below) / (q_reach * edge_on) : 2.0f;
         return {p + glm::normalize(view.eye - p) * 0.015f, glm::vec4(shade, 0.75f), cut};
     };
-    std::array<headless::StrokeVertex, (kLipSteps + 1) * (kBands + 1)> grid;
+    std::vector<headless::StrokeVertex> grid(std::size_t((kLipSteps + 1) * (kBands + 1)));
     for (int i = 0; i <= kLipSteps; ++i) {
         for (int j = 0; j <= kBands; ++j) grid[std::size_t(i * (kBands + 1) + j)] = vertex(float(i) / kLipSteps, kDepth * float(j) / kBands);
     }

@@ -70,20 +70,17 @@ const char* curve_name(DriveCurve c) {
 // driver's joint follows the sample's arm and its reference does not; else
 // (no matched skin, or joints the arm does not separate) the sample's arm
 // against its torso reads the file's angles and curve. Returns how.
-// kReachPerFold: the sample's sleeve folds its lifting row (0.9 long) by
-// 4.2 of its 0.3 crossing edges, 1.26: a reach of 0.9 / 1.26 of the amount
-// (docs/fold.md#the-samples-fold).
-constexpr float kReachPerFold = 0.9f / 1.26f;
 std::string use_file_driver(const GltfFoldDriver& file, const glm::mat4& to_body, std::span<const std::uint8_t> follows,
                             std::uint32_t file_joints, GarmentSeamDesc& seam) {
     const glm::mat3 turn(to_body);
     const float scale = glm::length(turn[0]);
     use_fold_driver(file, seam.fold);
+    // The amount and the reach are lengths: they scale with the placement.
+    // Without a reach in the file the fold bends the cloth as far from the
+    // seam as the sample's own sleeve does for its amount, whatever the
+    // file's patch size (kReachPerFold, docs/gltf.md#placing-a-garment-on-the-sample).
     seam.fold.max_fold *= scale;
-    // The fold bends the cloth as far from the seam as the sample's own
-    // sleeve does for its amount, whatever the file's patch size
-    // (docs/gltf.md#placing-a-garment-on-the-sample).
-    seam.fold.reach = seam.fold.max_fold * kReachPerFold;
+    seam.fold.reach *= scale;
     seam.fold.lift_side = glm::normalize(turn * file.lift_side);
     const JointAngleDriver d = file.driver;
     seam.driver.angle_from = d.angle_from;

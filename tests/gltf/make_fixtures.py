@@ -22,7 +22,7 @@
                        the fold driver in the mesh's extras (gregfold_fold,
                        docs/gltf.md#extras)
   fold_sleeve_quads.gltf  the same without the fan, all quads, its max_fold
-                       2.5 cm instead of 8 mm
+                       8 cm instead of 1.6 cm
 
 All carry TEXCOORD_0 and NORMAL; buffers are embedded (base64), so each
 fixture is one file. The output is deterministic: float32 values packed
@@ -229,7 +229,7 @@ def skinned_sleeve():
 
 
 FOLD_RING = 3
-MAX_FOLD_CAPPED, MAX_FOLD_QUADS = 0.016, 0.05  # the painted sleeves' max_fold (fold_sleeve's docstring)
+MAX_FOLD_CAPPED, MAX_FOLD_QUADS = 0.016, 0.08  # the painted sleeves' max_fold (fold_sleeve's docstring)
 
 
 def fold_extras(max_fold):
@@ -239,14 +239,15 @@ def fold_extras(max_fold):
 
 def fold_sleeve(cap=True):
     """The sleeve painted and driven; with the cap it has triangles. Its
-    max_fold: 1.6 cm with the cap, 5 cm without. The shoulder sample folds
-    them over a reach of 0.71 of that (docs/gltf.md#placing-a-garment-on-the-sample),
-    and the garment runtime's area step slides the cloth past that band by
-    about one control point's spacing at most before the net folds over
-    itself: 2 cm on the capped sleeve (built as the limit surface, its
-    patches half as long, placed 17% larger) reaches G1 180 degrees at a
-    full raise (1.8 cm: 0.0065 degrees), and 5.5 cm without the cap drifts
-    0.92% in area, the issue's bound 1% (measured
+    max_fold: 1.6 cm with the cap, 8 cm without. No `reach` is written: the
+    importer's default, 0.71 of the amount (docs/gltf.md#extras), applies.
+    The area step's slide fades in over the band and holds the whole garment
+    (docs/fold.md#area-hold), so without the cap 8 cm folds with G1 0.0011
+    degrees and 0.04% drift in the shoulder sample (9 cm: G1 0.012 degrees,
+    10 cm: 1.8% drift); the capped sleeve (built as the limit surface, its
+    patches half as long, placed 17% larger) folds 1.6 cm with G1 0.004
+    degrees, and at 2 cm a reconnection fails (the shoulder sample's
+    close-up at 135 degrees), at 2.5 cm G1 180 degrees (measured
     2026-12-15, docs/gltf.md#fixtures)."""
     g = Gltf()
     heights, positions, normals, uvs, triangles = sleeve_geometry()

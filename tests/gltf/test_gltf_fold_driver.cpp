@@ -13,6 +13,9 @@
 #include <glm/glm.hpp>
 
 #include <gregfold/evaluate.h>
+#include <gregfold/fold_measure.h>
+#include <gregfold/garment.h>
+#include <gregfold/measure.h>
 #include <gregfold/garment_builder.h>
 #include <gregfold/gltf.h>
 #include <gregfold/network.h>
@@ -73,6 +76,20 @@ TEST(GltfFoldDriver, TheBoneRunsFromTheJointToItsChildJointAtRest) {
     EXPECT_NEAR(glm::length(m.value().fold_driver.lift_side - glm::vec3(0.0f, 1.0f, 0.0f)), 0.0f, 1e-6f) << "default: up the bone";
 }
 
+// docs/gltf.md#extras: `reach` is a length in the file's units; without it
+// the fold bends cloth kReachPerFold of its amount from the seam.
+TEST(GltfFoldDriver, TheReachIsTheFilesOrElseTheDefaultShareOfTheAmount) {
+    Result<GltfMesh> given = load_gltf(write_rig("fd_reach", arm_rig(R"({"joint":"upper_arm","max_fold":0.1,"reach":0.25})")));
+    ASSERT_TRUE(given) << given.error().message;
+    EXPECT_FLOAT_EQ(given.value().fold_driver.reach, 0.25f);
+    Result<GltfMesh> absent = load_gltf(write_rig("fd_no_reach", arm_rig(R"({"joint":"upper_arm","max_fold":0.1})")));
+    ASSERT_TRUE(absent) << absent.error().message;
+    EXPECT_FLOAT_EQ(absent.value().fold_driver.reach, kReachPerFold * 0.1f);
+    NetworkFoldDesc seam;
+    use_fold_driver(given.value().fold_driver, seam);
+    EXPECT_FLOAT_EQ(seam.reach, 0.25f);
+}
+
 TEST(GltfFoldDriver, WithoutRelativeToTheParentJointIsTheReference) {
     Result<GltfMesh> m = load_gltf(write_rig("fd_parent", arm_rig(R"({"joint":"forearm","max_fold":0.1})")));
     ASSERT_TRUE(m) << m.error().message;
@@ -116,6 +133,7 @@ TEST(GltfFoldDriver, HostileValuesAreErrorsNamingTheFileTheNodeAndTheKey) {
         {R"({"joint":"upper_arm","lift_side":[0,null,1],"max_fold":0.1})", "lift_side is [0,null,1], not a direction"},
         {R"({"joint":"upper_arm","bone":[1,2],"max_fold":0.1})", "bone is [1,2], not a direction"},
         {R"({"joint":"upper_arm","lift_ratio":-0.5,"max_fold":0.1})", "lift_ratio is -0.5, not a ratio from 0 to 10"},
+        {R"({"joint":"upper_arm","reach":-0.2,"max_fold":0.1})", "node 0 extras.gregfold_fold reach is -0.2, not a length from 0 to 1e8"},
         {R"([1,2,3])", "node 0 extras.gregfold_fold is [1,2,3], not a JSON object"},
     };
     int k = 0;
@@ -294,4 +312,132 @@ TEST(NetworkFoldReach, ANegativeOrNonFiniteReachIsAnErrorNamingIt) {
         ASSERT_FALSE(fold) << reach;
         EXPECT_NE(fold.error().message.find("reach"), std::string::npos) << fold.error().message;
     }
+}
+
+namespace {
+
+// The fine tube (rows 0.25 long) folded at drive 1 by 0.5 over a reach of
+// 0.6, reconnected, and the fold on it.
+struct BandFold {
+    PatchNetwork rest, folded;
+    NetworkFold fold;
+};
+
+BandFold band_fold() {
+    Result<GarmentBuild> b = build_garment(painted_tube(24, 12));
+    EXPECT_TRUE(b) << b.error().message;
+    NetworkFoldDesc desc = b.value().fold;
+    desc.unit = FoldUnit::length;
+    desc.max_fold = 0.5f;
+    desc.reach = 0.6f;
+    Result<NetworkFold> fold = make_network_fold(b.value().network, desc);
+    EXPECT_TRUE(fold) << fold.error().message;
+    BandFold out{b.value().network, b.value().network, fold.value()};
+    EXPECT_TRUE(apply_fold(out.folded, out.fold, 1.0));
+    EXPECT_TRUE(connect_all(out.folded));
+    return out;
+}
+
+// Seam vertex 0's overhang by `plan` on the n x n grid of every patch.
+double vertex_overhang(const PatchNetwork& net, OverhangPlan& plan, int n) {
+    std::vector<glm::vec3> grid(net.patches.size() * std::size_t(n * n));
+    for (std::size_t p = 0; p < net.patches.size(); ++p) {
+        for (int j = 0; j < n; ++j) {
+            for (int i = 0; i < n; ++i) {
+                grid[p * std::size_t(n * n) + std::size_t(j * n + i)] = evaluate(net.patches[p], float(i) / float(n - 1), float(j) / float(n - 1)).position;
+            }
+        }
+    }
+    measure_overhang(plan, grid, n);
+    return plan.overhang[0];
+}
+
+} // namespace
+
+// docs/fold.md#overhang: with a reach the lip lies rows out from the seam,
+// where a cross-section of the seam patches alone does not find it. Over
+// the band the overhang is the dense cross-section's at that vertex: every
+// surface sample within 2 degrees of its plane around the tube, the lifting
+// side's furthest along d (from the lifting side to the tucking one) less
+// the tucking side's nearest.
+TEST(FoldMeasure, WithAReachTheOverhangFindsTheLipAndTheTuckOverTheBand) {
+    const BandFold f = band_fold();
+    ASSERT_GT(f.fold.band_steps, 3u);
+    constexpr int n = 17;
+    Result<OverhangPlan> band = make_overhang_plan(f.rest, f.fold, n);
+    ASSERT_TRUE(band) << band.error().message;
+    NetworkFold first_rows = f.fold;
+    first_rows.band_steps = 0; // the seam patches' lines only
+    Result<OverhangPlan> first = make_overhang_plan(f.rest, first_rows, n);
+    ASSERT_TRUE(first) << first.error().message;
+    const double over_band = vertex_overhang(f.folded, band.value(), n);
+    const double over_first = vertex_overhang(f.folded, first.value(), n);
+
+    const NetworkFold::Vertex& v = f.fold.vertices[0];
+    const glm::vec3 at_rest = f.rest.patches[v.v.patch].points[v.v.point];
+    const glm::vec3 at_v = f.folded.patches[v.v.patch].points[v.v.point];
+    const bool lifts_up = f.rest.patches[v.a.front().patch].points[v.a.front().point].y > at_rest.y;
+    const glm::vec3 d(0.0f, lifts_up ? -1.0f : 1.0f, 0.0f);
+    const float angle = std::atan2(at_rest.z, at_rest.x);
+    double furthest = 0.0, nearest = 0.0;
+    for (std::size_t p = 0; p < f.rest.patches.size(); ++p) {
+        for (int j = 0; j <= 64; ++j) {
+            for (int i = 0; i <= 64; ++i) {
+                const glm::vec3 r = evaluate(f.rest.patches[p], float(i) / 64.0f, float(j) / 64.0f).position;
+                const float off = std::remainder(std::atan2(r.z, r.x) - angle, 2.0f * std::numbers::pi_v<float>);
+                if (std::abs(off) > glm::radians(2.0f)) continue;
+                const double along = glm::dot(evaluate(f.folded.patches[p], float(i) / 64.0f, float(j) / 64.0f).position - at_v, d);
+                const bool lifting = glm::dot(r - at_rest, d) < 0.0f;
+                if (lifting) furthest = std::max(furthest, along);
+                else nearest = std::min(nearest, along);
+            }
+        }
+    }
+    const double dense = furthest - nearest;
+    RecordProperty("overhangs", std::to_string(over_band) + " " + std::to_string(over_first) + " " + std::to_string(dense));
+    EXPECT_GT(dense, 0.1);
+    EXPECT_NEAR(over_band, dense, 0.05 * dense) << "first rows only: " << over_first;
+    EXPECT_LT(over_first, 0.9 * dense) << "the seam patches alone miss part of the lip or the tuck";
+}
+
+// docs/fold.md#area-hold: with a reach the slide fades in over the band
+// (slide-ramp) and every patch is held. The fine tube folded by 0.5 over a
+// reach of 0.6 at drive 1 keeps its whole area (patch_area, the measure
+// apart from the step's rule) within 0.1% of rest, G1 below 0.01 degrees.
+TEST(NetworkFoldReach, WithAReachTheAreaStepHoldsTheWholeGarmentAndFadesItsSlideIn) {
+    Result<GarmentBuild> b = build_garment(painted_tube(24, 12));
+    ASSERT_TRUE(b) << b.error().message;
+    GarmentSeamDesc seam{b.value().fold, JointAngleDriver{}};
+    seam.fold.unit = FoldUnit::length;
+    seam.fold.max_fold = 0.5f;
+    seam.fold.reach = 0.6f;
+    seam.driver.joint = 1;
+    seam.driver.reference_joint = 0;
+    GarmentDesc desc;
+    desc.seams.push_back(seam);
+    PointSkin still;
+    still.weights = {1.0f, 0.0f, 0.0f, 0.0f};
+    const std::vector<PointSkin> skin(b.value().network.patches.size() * kPatchPoints, still);
+    Result<Garment> g = make_garment(b.value().network, skin, desc);
+    ASSERT_TRUE(g) << g.error().message;
+    EXPECT_TRUE(g.value().area.free_patches.empty());
+    ASSERT_EQ(g.value().area.slide_weight.size(), g.value().area.slide_groups.size());
+    const auto [lightest, heaviest] = std::minmax_element(g.value().area.slide_weight.begin(), g.value().area.slide_weight.end());
+    EXPECT_GT(*lightest, 0.0f);
+    EXPECT_LT(*lightest, 0.5f) << "the slide starts small";
+    EXPECT_EQ(*heaviest, 1.0f);
+    const std::vector<glm::mat4> joints(2, glm::mat4(1.0f));
+    const double drive = 1.0;
+    GarmentUpdateOptions o;
+    o.drive_override = std::span(&drive, 1);
+    Result<GarmentFrame> f = update_garment(g.value(), joints, o);
+    ASSERT_TRUE(f) << f.error().message;
+    double rest = 0.0, now = 0.0;
+    for (const Patch& p : b.value().network.patches) rest += patch_area(p);
+    for (const Patch& p : g.value().network.patches) now += patch_area(p);
+    RecordProperty("drift_percent", std::to_string(100.0 * (now - rest) / rest));
+    RecordProperty("slide", std::to_string(f.value().slide));
+    EXPECT_GT(f.value().slide, 0.0);
+    EXPECT_LT(std::abs(now - rest) / rest, 1e-3);
+    EXPECT_LT(f.value().max_g1_error_degrees, 0.01);
 }

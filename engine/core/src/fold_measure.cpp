@@ -173,6 +173,42 @@ bool line_through(std::uint32_t patch, int v, int a, int n, OverhangLine& line) 
     return false;
 }
 
+// The grid line of `patch` that starts at `t` (0 or 1) along `edge` and
+// runs into the patch, across it.
+OverhangLine line_from_edge(std::uint32_t patch, Edge edge, int t, int n) {
+    const int last = n - 1, along = t * last;
+    switch (edge) {
+    case Edge::u0: return {patch, std::uint32_t(along * n), 1};
+    case Edge::u1: return {patch, std::uint32_t(along * n + last), -1};
+    case Edge::v0: return {patch, std::uint32_t(along), n};
+    default: return {patch, std::uint32_t(last * n + along), -n};
+    }
+}
+
+// The line that goes on from `line`'s far end into the patch across the
+// edge there; false at an open edge.
+bool next_line(const PatchNetwork& net, const OverhangLine& line, int n, OverhangLine& next) {
+    const int last = n - 1, i = int(line.first) % n, j = int(line.first) / n;
+    const bool along_v = line.step == n || line.step == -n;
+    const Edge out = along_v ? (line.step > 0 ? Edge::v1 : Edge::v0) : (line.step > 0 ? Edge::u1 : Edge::u0);
+    const int t = (along_v ? i : j) == last ? 1 : 0;
+    for (const SharedEdge& e : net.edges) {
+        const bool from_a = e.a == line.patch && e.ea == out, from_b = e.b == line.patch && e.eb == out;
+        if (!from_a && !from_b) continue;
+        next = line_from_edge(from_a ? e.b : e.a, from_a ? e.eb : e.ea, e.reversed ? 1 - t : t, n);
+        return true;
+    }
+    return false;
+}
+
+// `first` and the lines after it, `rows` patch rows in all (fewer at an open edge).
+std::vector<OverhangLine> band_lines(const PatchNetwork& net, const OverhangLine& first, std::uint32_t rows, int n) {
+    std::vector<OverhangLine> lines{first};
+    OverhangLine next;
+    while (lines.size() < rows && next_line(net, lines.back(), n, next)) lines.push_back(next);
+    return lines;
+}
+
 } // namespace
 
 Result<LayerSampler> make_layer_sampler(const PatchNetwork& rest, int n) {
@@ -245,18 +281,20 @@ Result<OverhangPlan> make_overhang_plan(const PatchNetwork& rest, const NetworkF
     for (std::size_t i = 0; i < fold.vertices.size(); ++i) {
         const NetworkFold::Vertex& v = fold.vertices[i];
         const glm::vec3 position = rest.patches[v.v.patch].points[v.v.point];
-        OverhangPlan::Vertex out;
+        OverhangLine lifted_line, tucked_line;
         bool lifted = false, tucked = false;
         for (const PointRef& a : v.a) {
-            if (!lifted && a.patch == v.v.patch) lifted = line_through(a.patch, v.v.point, a.point, n, out.lifted);
+            if (!lifted && a.patch == v.v.patch) lifted = line_through(a.patch, v.v.point, a.point, n, lifted_line);
         }
         for (const PointRef& b : v.b) {
             const int corner = tucked ? -1 : corner_at(rest.patches[b.patch], position);
-            if (corner >= 0) tucked = line_through(b.patch, corner, b.point, n, out.tucked);
+            if (corner >= 0) tucked = line_through(b.patch, corner, b.point, n, tucked_line);
         }
         if (!lifted) return fail(i, "no copy of A beside V in the lifting patch");
         if (!tucked) return fail(i, "no tucking patch with V as a corner beside B");
-        plan.vertices.push_back(out);
+        // The band's rows: band_steps control-point steps, 3 a patch row.
+        const std::uint32_t rows = std::max<std::uint32_t>(1, fold.band_steps / 3);
+        plan.vertices.push_back({band_lines(rest, lifted_line, rows, n), band_lines(rest, tucked_line, rows, n)});
     }
     plan.overhang.assign(plan.vertices.size(), 0.0);
     return plan;
@@ -269,8 +307,8 @@ void measure_overhang(OverhangPlan& plan, std::span<const glm::vec3> grid, int n
     };
     for (std::size_t i = 0; i < plan.vertices.size(); ++i) {
         const OverhangPlan::Vertex& v = plan.vertices[i];
-        const glm::vec3 at_v = sample(v.lifted, 0);
-        const glm::vec3 across = sample(v.tucked, n - 1) - sample(v.lifted, n - 1);
+        const glm::vec3 at_v = sample(v.lifted.front(), 0);
+        const glm::vec3 across = sample(v.tucked.back(), n - 1) - sample(v.lifted.back(), n - 1);
         const float length = glm::length(across);
         if (!(length > 0.0f)) {
             plan.overhang[i] = 0.0;
@@ -278,9 +316,11 @@ void measure_overhang(OverhangPlan& plan, std::span<const glm::vec3> grid, int n
         }
         const glm::vec3 d = across / length;
         double furthest = 0.0, nearest = 0.0; // V itself is on both lines
-        for (int k = 1; k < n; ++k) {
-            furthest = std::max(furthest, double(glm::dot(sample(v.lifted, k) - at_v, d)));
-            nearest = std::min(nearest, double(glm::dot(sample(v.tucked, k) - at_v, d)));
+        for (const OverhangLine& l : v.lifted) {
+            for (int k = 1; k < n; ++k) furthest = std::max(furthest, double(glm::dot(sample(l, k) - at_v, d)));
+        }
+        for (const OverhangLine& l : v.tucked) {
+            for (int k = 1; k < n; ++k) nearest = std::min(nearest, double(glm::dot(sample(l, k) - at_v, d)));
         }
         plan.overhang[i] = furthest - nearest;
     }

@@ -150,8 +150,13 @@ AreaHoldPlan area_hold_plan(const PatchNetwork& net, const PointGroups& g, std::
     // grow with it.
     std::uint32_t slide_steps = kSlideSteps;
     for (const GarmentSeam& s : folds) slide_steps = std::max(slide_steps, s.fold.band_steps);
+    // With a reach the slide fades in over the band past the seam patches'
+    // first row (docs/fold.md#area-hold, (slide-ramp)): a rigid slide past
+    // the control-point spacing at its start would fold the net over itself.
+    // Without one it starts at full weight, bit for bit as before.
+    const std::uint32_t ramp_from = slide_steps > kSlideSteps ? kSlideSteps : slide_steps;
     for (std::uint32_t group = 0; group < g.size(); ++group) {
-        if (steps[group] == kFar || steps[group] < slide_steps) continue;
+        if (steps[group] == kFar || (steps[group] <= ramp_from && steps[group] < slide_steps)) continue;
         glm::vec3 towards(0.0f);
         for (std::uint32_t m : graph.next[group]) {
             const glm::vec3 d = graph.position[m] - graph.position[group];
@@ -160,12 +165,20 @@ AreaHoldPlan area_hold_plan(const PatchNetwork& net, const PointGroups& g, std::
         if (!(glm::length(towards) > 0.0f)) continue;
         plan.slide_groups.push_back(group);
         plan.slide_rest.push_back(glm::normalize(towards));
+        if (ramp_from < slide_steps) {
+            const float w = std::min(1.0f, float(steps[group] - ramp_from) / float(slide_steps - ramp_from));
+            plan.slide_weight.push_back(w);
+        }
     }
     const detail::PackedAreaRule& rule = detail::packed_area_rule();
+    // With a reach every patch is held (docs/fold.md#area-hold): the band
+    // and the ramp turn the cloth over several rows, and what the skin and
+    // the body's push do past them is held too.
+    plan.hold_all = ramp_from < slide_steps;
     for (std::uint32_t p = 0; p < net.patches.size(); ++p) {
         std::uint32_t nearest = kFar;
         for (int slot = 0; slot < 16; ++slot) nearest = std::min(nearest, steps[node_of(g, p, slot)]);
-        if (nearest > slide_steps) {
+        if (nearest > slide_steps && !plan.hold_all) {
             plan.free_patches.push_back(p);
             continue;
         }

@@ -210,12 +210,15 @@ void rotate_slide_directions(const std::uint32_t* __restrict slide_class, const 
 void slide_directions(Garment& g, std::span<const glm::mat4> joints, std::size_t first, std::size_t end) {
     if (g.skin_method == SkinMethod::dual_quaternion) {
         rotate_slide_directions(g.slide_class.data(), g.class_motion.data(), g.area.slide_rest.data(), g.slide_direction.data(), first, end);
-        return;
+    } else {
+        for (std::size_t i = first; i < end; ++i) {
+            const PointRef& r = g.groups.refs[g.groups.start[g.area.slide_groups[i]]];
+            g.slide_direction[i] = skinned_direction(g, g.skin[std::size_t(r.patch) * kPatchPoints + r.point], joints, g.area.slide_rest[i]);
+        }
     }
-    for (std::size_t i = first; i < end; ++i) {
-        const PointRef& r = g.groups.refs[g.groups.start[g.area.slide_groups[i]]];
-        g.slide_direction[i] = skinned_direction(g, g.skin[std::size_t(r.patch) * kPatchPoints + r.point], joints, g.area.slide_rest[i]);
-    }
+    // (slide-ramp): the fade-in of docs/fold.md#area-hold, only with a reach.
+    if (g.area.slide_weight.empty()) return;
+    for (std::size_t i = first; i < end; ++i) g.slide_direction[i] *= g.area.slide_weight[i];
 }
 
 // 2. Each seam folded at its drive (docs/fold.md#fold-drivers).
@@ -423,6 +426,14 @@ bool region_exact(const Garment& g) {
 Result<double> region_trial(Garment& g, double lambda, bool& whole) {
     const TrialRegion& region = g.region;
     whole = false;
+    // Every patch held (a reach, docs/fold.md#area-hold): the region is the
+    // garment, and a region trial's partial reconnection read the area of a
+    // network the frame's last, whole trial did not make (1.9% apart on
+    // fold_sleeve_quads.gltf at 5 cm).
+    if (g.area.hold_all) {
+        whole = true;
+        return trial(g, lambda);
+    }
     for (std::uint32_t p : region.patches) g.network.patches[p] = g.folded.patches[p];
     for (std::size_t i = 0; lambda != 0.0 && i < region.slides.size(); ++i) {
         const std::uint32_t slide = region.slides[i], in = region.slide_of[i];

@@ -420,6 +420,7 @@ Result<GltfFoldDriver> resolve_fold(const Import& im, const FoldExtras& f) {
     d.curve = f.curve == "smoothstep" ? DriveCurve::smoothstep : f.curve == "ease_out" ? DriveCurve::ease_out : DriveCurve::linear;
     out.max_fold = float(f.max_fold);
     out.lift_ratio = float(f.lift_ratio);
+    out.reach = f.reach >= 0.0 ? float(f.reach) : kReachPerFold * out.max_fold;
     out.lift_side = f.has_lift_side ? glm::vec3(glm::normalize(f.lift_side)) : -bone.value();
     if (Status s = validate_driver(d); !s) return fail(im.path, f.where + ": " + s.error().message);
     return out;
@@ -498,6 +499,7 @@ void use_fold_driver(const GltfFoldDriver& file_driver, NetworkFoldDesc& seam) {
     seam.unit = FoldUnit::length;
     seam.lift_ratio = file_driver.lift_ratio;
     seam.lift_side = file_driver.lift_side;
+    seam.reach = file_driver.reach;
 }
 
 Result<GltfMesh> load_gltf(const fs::path& path, const GltfOptions& options) {

@@ -333,6 +333,7 @@ Result<FoldExtras> read_fold(const fs::path& file, const json& o, const std::str
     if (f.from_degrees == f.to_degrees) return fail(file, where + " from_degrees equals to_degrees (" + number(f.to_degrees) + "): the curve has no span");
     if (Status s = fold_number(file, o, "max_fold", f, true, 0.0, kMaxLength, "a length from 0 to 1e8", f.max_fold); !s) return s.error();
     if (Status s = fold_number(file, o, "lift_ratio", f, false, 0.0, 10.0, "a ratio from 0 to 10", f.lift_ratio); !s) return s.error();
+    if (Status s = fold_number(file, o, "reach", f, false, 0.0, kMaxLength, "a length from 0 to 1e8", f.reach); !s) return s.error();
     if (const json* c = member(o, "curve")) {
         if (!c->is_string() || (*c != "linear" && *c != "smoothstep" && *c != "ease_out")) {
             return fail(file, where + " curve is " + shown(*c) + ", not \"linear\", \"smoothstep\" or \"ease_out\"");
@@ -342,7 +343,7 @@ Result<FoldExtras> read_fold(const fs::path& file, const json& o, const std::str
     if (Status s = fold_direction(file, o, "lift_side", f, f.has_lift_side, f.lift_side); !s) return s.error();
     if (Status s = fold_direction(file, o, "bone", f, f.has_bone, f.bone); !s) return s.error();
     for (auto it = o.begin(); it != o.end(); ++it) {
-        static const char* const known[] = {"joint", "relative_to", "from_degrees", "to_degrees", "max_fold", "lift_ratio", "curve", "lift_side", "bone"};
+        static const char* const known[] = {"joint", "relative_to", "from_degrees", "to_degrees", "max_fold", "lift_ratio", "reach", "curve", "lift_side", "bone"};
         if (std::find(std::begin(known), std::end(known), it.key()) == std::end(known)) {
             f.warnings.push_back(file.string() + ": " + where + ": unknown key '" + it.key() + "' ignored");
         }

@@ -29,6 +29,7 @@ struct FoldExtras {
     std::string curve = "linear";
     double max_fold = 0.0;    // the scene's units
     double lift_ratio = 0.2;
+    double reach = -1.0;      // the scene's units; -1: not given
     bool has_lift_side = false, has_bone = false;
     glm::dvec3 lift_side{0.0}, bone{0.0};
     std::vector<std::string> warnings; // unknown keys, ignored

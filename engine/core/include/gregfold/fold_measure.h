@@ -69,7 +69,8 @@ GREGFOLD_CORE_API Result<LayeredShare> measure_layered_share(LayerSampler& sampl
 
 // One seam vertex's two crossing lines on the tessellation: the lifting
 // patch's boundary through V and A, and the tucking patch's through V and B,
-// each as grid samples from V outwards.
+// each as grid samples from V outwards; with a reach, each goes on across
+// the band's patch rows (docs/fold.md#overhang), one OverhangLine a patch.
 struct OverhangLine {
     std::uint32_t patch = 0;
     std::uint32_t first = 0; // grid sample at V
@@ -78,7 +79,7 @@ struct OverhangLine {
 
 struct OverhangPlan {
     struct Vertex {
-        OverhangLine lifted, tucked;
+        std::vector<OverhangLine> lifted, tucked; // from V outwards, a patch row each
     };
     std::vector<Vertex> vertices; // as NetworkFold::vertices
     std::vector<double> overhang; // this measurement's, per vertex (scene units)

@@ -94,13 +94,17 @@ struct PointGroups {
 
 // The area step's plan (docs/fold.md#area-hold), made once.
 struct AreaHoldPlan {
-    std::vector<std::uint32_t> slide_groups; // groups three or more control-point steps from a seam
+    // The slide starts S control-point steps from the seams: S = 3 (the seam
+    // patches' far boundaries), or a reach's band_steps (docs/fold.md#fold-reach).
+    std::vector<std::uint32_t> slide_groups; // groups S or more steps from a seam (with a reach: more than 3)
     std::vector<PackedVec3> slide_rest;       // per slide group: unit direction towards the seam, at rest
-    std::vector<std::uint32_t> held_patches; // patches with a point within three steps of a seam: their area is held
+    std::vector<float> slide_weight;         // per slide group: its share of the slide, fading in from 3 steps to S (slide-ramp); empty: all 1
+    std::vector<std::uint32_t> held_patches; // patches with a point within S steps of a seam (with a reach: all): their area is held
     std::vector<std::uint32_t> free_patches; // the others
     double rest_area = 0.0;                  // of held_patches, the 4 x 4 on 2 x 2 rule
     double seam_length = 0.0;                // all seams, rest
-    double max_slide = 0.0;                  // half a patch across the seam
+    double max_slide = 0.0;                  // half the band across the seam (S / 3 patches)
+    bool hold_all = false;                   // with a reach: every patch held, every trial on the whole garment
 };
 
 // How the body constraint moves the points around each fold seam, made once

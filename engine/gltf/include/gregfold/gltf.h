@@ -108,11 +108,18 @@ struct GltfFoldDriver {
     float max_fold = 0.0f;
     float lift_ratio = 0.2f;
     PackedVec3 lift_side{0.0f, 1.0f, 0.0f};
+    float reach = 0.0f;            // the file's `reach`, else kReachPerFold * max_fold (docs/gltf.md#extras)
 };
 
-// The file's fold amount and lifting side on a seam (the seam and its
-// weights are the builder's, from _FOLD): max_fold as a length, lift_ratio,
-// lift_side. A driver that is not given leaves the seam as it is.
+// The default reach per unit of fold amount: the shoulder sample's own
+// sleeve bends its lifting row (0.9 long) by 4.2 of its 0.3 crossing edges,
+// 1.26, so a file's fold bends cloth 0.9 / 1.26 of its amount from the seam
+// (docs/fold.md#the-samples-fold).
+inline constexpr float kReachPerFold = 0.9f / 1.26f;
+
+// The file's fold amount, reach and lifting side on a seam (the seam and its
+// weights are the builder's, from _FOLD): max_fold as a length, reach,
+// lift_ratio, lift_side. A driver that is not given leaves the seam as it is.
 GREGFOLD_GLTF_API void use_fold_driver(const GltfFoldDriver& file_driver, NetworkFoldDesc& seam);
 
 struct GltfMesh {
