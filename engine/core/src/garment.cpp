@@ -339,6 +339,14 @@ Status size_buffers(Garment& g) {
     g.margins.assign(g.groups.size() * g.body.capsules.size(), 0.0f);
     g.margins_before.assign(g.margins.size(), 0.0f);
     g.cluster_move.resize(g.constraint.clusters.size());
+    std::vector<std::uint32_t> cluster_of(g.groups.size(), PointGroups::kNoGroup);
+    g.clusters_apart = true;
+    for (std::size_t c = 0; c < g.constraint.clusters.size(); ++c) {
+        for (std::uint32_t m : g.constraint.clusters[c].groups) {
+            if (cluster_of[m] != PointGroups::kNoGroup && cluster_of[m] != c) g.clusters_apart = false;
+            cluster_of[m] = std::uint32_t(c);
+        }
+    }
     g.slide_direction.resize(g.area.slide_groups.size());
     g.slot_slide.assign(g.rest.patches.size() * 16, PointGroups::kNoGroup);
     for (std::size_t i = 0; i < g.area.slide_groups.size(); ++i) {

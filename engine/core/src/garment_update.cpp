@@ -182,6 +182,26 @@ void rotate_slide_directions(const std::uint32_t* __restrict slide_class, const 
     float dx[kDirectionBlock], dy[kDirectionBlock], dz[kDirectionBlock];
     for (std::size_t block = first; block < last; block += kDirectionBlock) {
         const std::size_t n = std::min(kDirectionBlock, last - block);
+        // Most blocks are of one class (as in skin_patches_by_class): its
+        // rotation held, no gather (an or of differences: it vectorises).
+        const std::uint32_t c0 = slide_class[block];
+        std::uint32_t differ = 0;
+        for (std::size_t l = 1; l < n; ++l) differ |= slide_class[block + l] ^ c0;
+        if (differ == 0) {
+            const glm::quat& q = motion[c0].real;
+            const float sx = q.x, sy = q.y, sz = q.z, sw = q.w;
+            for (std::size_t l = 0; l < n; ++l) {
+                const float vx = rest[block + l].x, vy = rest[block + l].y, vz = rest[block + l].z;
+                const float ux = sy * vz - vy * sz, uy = sz * vx - vz * sx, uz = sx * vy - vx * sy;
+                const float wx = sy * uz - uy * sz, wy = sz * ux - uz * sx, wz = sx * uy - ux * sy;
+                const float rx = vx + (ux * sw + wx) * 2.0f, ry = vy + (uy * sw + wy) * 2.0f, rz = vz + (uz * sw + wz) * 2.0f;
+                const float length = std::sqrt((rx * rx + ry * ry) + rz * rz);
+                const bool some = length > 0.0f;
+                const float safe = some ? length : 1.0f;
+                out[block + l] = glm::vec3(some ? rx / safe : vx, some ? ry / safe : vy, some ? rz / safe : vz);
+            }
+            continue;
+        }
         for (std::size_t l = 0; l < n; ++l) {
             const glm::quat& q = motion[slide_class[block + l]].real;
             qx[l] = q.x, qy[l] = q.y, qz[l] = q.z, qw[l] = q.w;
@@ -250,26 +270,100 @@ void move_group(Garment& g, PatchNetwork& net, std::uint32_t group, const glm::v
     for (std::uint32_t k = g.groups.start[group]; k < g.groups.start[group + 1]; ++k) at(net, g.groups.refs[k]) += step;
 }
 
+constexpr std::size_t kEachBlock = 256, kEachCapsules = 16;
+
+// Whether push_out would move each of n points (flags[j] 1 where it
+// would), and whether any: a point at least its hold from every capsule's
+// axis where it starts is left there by push_out's first sweep, which then
+// ends it. push_block's distance and hold (radius + clearance, then the
+// margin), the same operations in its order: the same answer for every
+// point. holds: scratch. Cloned and without helpers, so that it
+// vectorises over the packed points (only about 60 of 50,300 groups move).
+GREGFOLD_ISA_CLONES
+bool points_to_move(const PosedCapsule* body, std::size_t capsules, float clearance, const float* __restrict margins,
+                    const glm::vec3* __restrict points, std::size_t n, float* __restrict holds, std::int32_t* __restrict flags) {
+    for (std::size_t j = 0; j < n; ++j) flags[j] = 0;
+    for (std::size_t i = 0; i < capsules; ++i) {
+        const PosedCapsule& c = body[i];
+        const float base = c.radius + clearance;
+        if (margins != nullptr) {
+            for (std::size_t j = 0; j < n; ++j) holds[j] = base + margins[j * capsules + i];
+        } else {
+            for (std::size_t j = 0; j < n; ++j) holds[j] = base + 0.0f; // push_out's sum with no margin
+        }
+        const float ax = c.a.x, ay = c.a.y, az = c.a.z;
+        const float abx = c.b.x - ax, aby = c.b.y - ay, abz = c.b.z - az;
+        const float len2 = abx * abx + aby * aby + abz * abz;
+        const bool segment = len2 > 0.0f;
+        for (std::size_t j = 0; j < n; ++j) {
+            const float px = points[j].x, py = points[j].y, pz = points[j].z;
+            const float dx = px - ax, dy = py - ay, dz = pz - az;
+            float t = (dx * abx + dy * aby + dz * abz) / len2;
+            t = t < 0.0f ? 0.0f : (1.0f < t ? 1.0f : t);
+            const float cx = segment ? ax + t * abx : ax, cy = segment ? ay + t * aby : ay, cz = segment ? az + t * abz : az;
+            const float ox = px - cx, oy = py - cy, oz = pz - cz;
+            const float d = std::sqrt(ox * ox + oy * oy + oz * oz);
+            flags[j] |= !(d >= holds[j]) ? 1 : 0;
+        }
+    }
+    std::int32_t any = 0;
+    for (std::size_t j = 0; j < n; ++j) any |= flags[j];
+    return any != 0;
+}
+
+// Groups [block, block + n) of push_each, their points at `before`: those
+// points_to_move finds are gathered with their margins, pushed
+// (push_out_points: each point's push is its own, so the same bits as
+// pushing the whole block) and written to every copy where they moved.
+void push_each_block(Garment& g, PatchNetwork& net, bool with_margins, const glm::vec3* before, std::size_t block, std::size_t n) {
+    const std::size_t k = g.posed_body.size();
+    float holds[kEachBlock], held[kEachBlock * kEachCapsules];
+    std::int32_t flags[kEachBlock];
+    std::uint32_t moving[kEachBlock];
+    glm::vec3 after[kEachBlock];
+    const float* margins = with_margins ? g.margins.data() + block * k : nullptr;
+    if (!points_to_move(g.posed_body.data(), k, g.body.clearance, margins, before, n, holds, flags)) return;
+    std::size_t count = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+        if (flags[j] == 0) continue;
+        moving[count] = std::uint32_t(j);
+        after[count] = before[j];
+        if (margins != nullptr) std::copy_n(margins + j * k, k, held + count * k);
+        ++count;
+    }
+    push_out_points(g.posed_body, g.body.clearance, margins != nullptr ? std::span<const float>(held, count * k) : std::span<const float>(),
+                    std::span(after, count));
+    for (std::size_t m = 0; m < count; ++m) {
+        const std::size_t j = moving[m];
+        // after == before, its three compares in one test (the same answer, one branch)
+        if (int(after[m].x == before[j].x) & int(after[m].y == before[j].y) & int(after[m].z == before[j].z)) continue;
+        const std::uint32_t group = std::uint32_t(block + j);
+        for (std::uint32_t i = g.groups.start[group]; i < g.groups.start[group + 1]; ++i) at(net, g.groups.refs[i]) = after[m];
+    }
+}
+
 // Each group on its own out of the body by the clearance (plus its margin),
 // every copy set alike.
 // positions: each group's point (its first copy), else read from net.
 void push_each(Garment& g, PatchNetwork& net, bool with_margins, const glm::vec3* positions) {
-    constexpr std::size_t kBlock = 256;
     const std::size_t k = g.posed_body.size();
     for_chunks(g, g.groups.size(), detail::kGarmentGroupGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
-        glm::vec3 gathered[kBlock], after[kBlock];
-        for (std::size_t block = lo; block < hi; block += kBlock) { // groups own disjoint points
-            const std::size_t n = std::min(kBlock, hi - block);
+        glm::vec3 gathered[kEachBlock], after[kEachBlock];
+        for (std::size_t block = lo; block < hi; block += kEachBlock) { // groups own disjoint points
+            const std::size_t n = std::min(kEachBlock, hi - block);
             const glm::vec3* before = positions != nullptr ? positions + block : gathered;
             if (positions == nullptr) {
                 for (std::size_t j = 0; j < n; ++j) gathered[j] = at(net, g.groups.refs[g.groups.start[block + j]]);
             }
-            std::copy_n(before, n, after);
+            if (k <= kEachCapsules) {
+                push_each_block(g, net, with_margins, before, block, n);
+                continue;
+            }
+            std::copy_n(before, n, after); // more capsules than the block's margins hold: the whole block pushed
             const std::span<const float> margins =
                 with_margins ? std::span<const float>(g.margins).subspan(block * k, n * k) : std::span<const float>();
             push_out_points(g.posed_body, g.body.clearance, margins, std::span(after, n));
             for (std::size_t j = 0; j < n; ++j) {
-                // after == before, its three compares in one test (the same answer, one branch)
                 if (int(after[j].x == before[j].x) & int(after[j].y == before[j].y) & int(after[j].z == before[j].z)) continue;
                 for (std::uint32_t i = g.groups.start[block + j]; i < g.groups.start[block + j + 1]; ++i) at(net, g.groups.refs[i]) = after[j];
             }
@@ -313,6 +407,34 @@ void push_region(Garment& g) {
     }
 }
 
+constexpr std::size_t kClusterBlock = 64;
+
+// Clusters [first, first + n)'s largest steps (n <= kClusterBlock) into
+// cluster_move: every group's point pushed at once (push_out_points:
+// push_out's bits with its margins), the steps compared in the cluster's
+// order as push_out_of_body compares them one at a time. Only where no
+// group is in two clusters (clusters_apart): no cluster's move then
+// changes another's points.
+void cluster_steps(Garment& g, const glm::vec3* positions, std::size_t first, std::size_t n) {
+    const std::size_t k = g.posed_body.size();
+    glm::vec3 before[3 * kClusterBlock], after[3 * kClusterBlock];
+    float held[3 * kClusterBlock * kEachCapsules];
+    for (std::size_t i = 0; i < 3 * n; ++i) {
+        const std::uint32_t m = g.constraint.clusters[first + i / 3].groups[i % 3];
+        before[i] = after[i] = positions != nullptr ? positions[m] : at(g.network, g.groups.refs[g.groups.start[m]]);
+        std::copy_n(g.margins.data() + std::size_t(m) * k, k, held + i * k);
+    }
+    push_out_points(g.posed_body, g.body.clearance, std::span<const float>(held, 3 * n * k), std::span(after, 3 * n));
+    for (std::size_t c = 0; c < n; ++c) {
+        glm::vec3 largest(0.0f);
+        for (std::size_t i = 3 * c; i < 3 * c + 3; ++i) {
+            const glm::vec3 step = after[i] - before[i];
+            if (glm::dot(step, step) > glm::dot(largest, largest)) largest = step;
+        }
+        g.cluster_move[first + c] = largest;
+    }
+}
+
 // 3. The body constraint after the fold (docs/fold.md#body-constraint):
 // each fold cluster (V, A, B) moves as one by the largest push any of its
 // points needs, the seam's edge points follow, then every group is pushed
@@ -327,9 +449,12 @@ void push_out_of_body(Garment& g, bool whole = true) {
         move_group(g, g.network, m, step);
         if (positions != nullptr) positions[m] += step; // as its first copy moved
     };
+    const bool at_once = g.clusters_apart && g.posed_body.size() <= kEachCapsules;
     for (std::size_t c = 0; c < plan.clusters.size(); ++c) {
-        glm::vec3 largest(0.0f);
-        for (std::uint32_t m : plan.clusters[c].groups) {
+        if (at_once && c % kClusterBlock == 0) cluster_steps(g, positions, c, std::min(kClusterBlock, plan.clusters.size() - c));
+        glm::vec3 largest = at_once ? glm::vec3(g.cluster_move[c]) : glm::vec3(0.0f);
+        for (std::size_t i = 0; !at_once && i < 3; ++i) {
+            const std::uint32_t m = plan.clusters[c].groups[i];
             const glm::vec3 p = positions != nullptr ? positions[m] : at(g.network, g.groups.refs[g.groups.start[m]]);
             const glm::vec3 step = push_out(g.posed_body, p, g.body.clearance, margins_of(g, m)) - p;
             if (glm::dot(step, step) > glm::dot(largest, largest)) largest = step;
@@ -604,6 +729,8 @@ bool finite_patch(const Patch& patch) {
 constexpr float kSurfaceBoundSlack = 1e-5f;
 constexpr std::size_t kBoundLanes = 16, kPatchFloats = kPatchPoints * 3;
 
+using BoundVector = float __attribute__((vector_size(kBoundLanes * sizeof(float)))); // GCC's vector extension: lane-wise
+
 struct BoundLanes {
     float x[kPatchPoints][kBoundLanes], y[kPatchPoints][kBoundLanes], z[kPatchPoints][kBoundLanes]; // point j of lane l
 };
@@ -650,20 +777,30 @@ void transpose_lanes(const float* points, BoundLanes& out) {
 // slack; where the axis comes within a quarter of the sphere's radius of
 // the centre, the sphere's bound.
 GREGFOLD_ISA_CLONES
-void bound_lanes(const BoundLanes& lanes, const PosedCapsule& c, float aim, float* centre_x, float* centre_y, float* centre_z,
-                 float* reach, float* scale, bool spheres_done, double* bounds, std::size_t stride, double* point_low) {
+void bound_lanes(const BoundLanes& lanes, const PosedCapsule& c, float aim, float* __restrict centre_x, float* __restrict centre_y,
+                 float* __restrict centre_z, float* __restrict reach, float* __restrict scale, bool spheres_done, double* __restrict bounds,
+                 std::size_t stride, double* __restrict point_low) {
     const auto& x = lanes.x;
     const auto& y = lanes.y;
     const auto& z = lanes.z;
     if (!spheres_done) {
-        float sx[kBoundLanes] = {}, sy[kBoundLanes] = {}, sz[kBoundLanes] = {}, big[kBoundLanes] = {}, wide[kBoundLanes] = {};
+        float sx[kBoundLanes], sy[kBoundLanes], sz[kBoundLanes], big[kBoundLanes] = {}, wide[kBoundLanes] = {};
+        // The sums as vectors of the 16 lanes, each lane's in the points'
+        // order from 0 (the same bits): as a loop over lanes GCC turned
+        // them into scalar chains, half this function's time.
+        BoundVector vx = {}, vy = {}, vz = {};
         for (int j = 0; j < kPatchPoints; ++j) {
-            for (std::size_t l = 0; l < kBoundLanes; ++l) {
-                sx[l] += x[j][l];
-                sy[l] += y[j][l];
-                sz[l] += z[j][l];
-            }
+            BoundVector px, py, pz;
+            std::memcpy(&px, x[j], sizeof(px));
+            std::memcpy(&py, y[j], sizeof(py));
+            std::memcpy(&pz, z[j], sizeof(pz));
+            vx += px;
+            vy += py;
+            vz += pz;
         }
+        std::memcpy(sx, &vx, sizeof(sx));
+        std::memcpy(sy, &vy, sizeof(sy));
+        std::memcpy(sz, &vz, sizeof(sz));
         for (int j = 0; j < kPatchPoints; ++j) {
             for (std::size_t l = 0; l < kBoundLanes; ++l) {
                 const float ax = std::abs(x[j][l]), ay = std::abs(y[j][l]), az = std::abs(z[j][l]);

@@ -169,6 +169,7 @@ struct Garment {
     std::vector<float> margins;               // group * capsules + capsule: held this much further out than the clearance
     std::vector<float> margins_before;        // before a re-run's raise: put back when the re-run did not help
     std::vector<PackedVec3> cluster_move;      // per cluster, this trial
+    bool clusters_apart = false;              // no group in two clusters: their pushes can be taken at once
     double held_area = 0.0;                   // of area.held_patches, this trial
     std::vector<PackedVec3> slide_direction;   // per slide group, this frame
     // A whole trial copies, slides and reads each group's point in one pass
