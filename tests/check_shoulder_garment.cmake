@@ -6,7 +6,11 @@
 # exit 0 with no upload or draw error, put the garment's box centre within
 # two arm radii of the upper arm's axis at rest and over the motion, and
 # give it an arm's size (its largest side 2 to 9 units: not a speck by the
-# neck, not a tent); the metre copy must land where the sleeve does.
+# neck, not a tent); the metre copy must land where the sleeve does. The
+# folded grid (no skin, thinner than the arm: laid on its front and bent
+# round it) must lie on the arm: no control point further than one arm
+# radius off its surface (laid flat, 3.43 wide, its corners stood 1.28 off
+# it, a card across the raised arm).
 # Inputs: SHOULDER (the executable), SOURCE_DIR (the repository), OUT (a folder).
 cmake_minimum_required(VERSION 3.19) # string(JSON)
 set(arm_reach 1.44) # two of the upper arm's radius (0.72)
@@ -48,11 +52,22 @@ function(run_garment name file result_box)
   if(CMAKE_MATCH_1 GREATER arm_reach)
     message(FATAL_ERROR "${name} leaves the arm during the motion: its centre ${CMAKE_MATCH_1} from the upper arm's axis")
   endif()
-  message(STATUS "${name}: box ${box}, largest side ${largest}, centre ${centre} from the arm's axis")
+  if(NOT out MATCHES "from its surface, farthest ${number} \\(radius ${number}\\)")
+    message(FATAL_ERROR "shoulder --garment ${file} printed no farthest control point:\n${out}")
+  endif()
+  message(STATUS "${name}: box ${box}, largest side ${largest}, centre ${centre} from the arm's axis, farthest control "
+                 "point ${CMAKE_MATCH_1} off its surface")
   set(${result_box} "${box}" PARENT_SCOPE)
+  set(${name}_farthest ${CMAKE_MATCH_1} PARENT_SCOPE)
+  set(${name}_radius ${CMAKE_MATCH_2} PARENT_SCOPE)
 endfunction()
 
 run_garment(curved_grid "${SOURCE_DIR}/tests/data/curved_grid.gltf" grid_box)
+run_garment(folded_grid "${SOURCE_DIR}/tests/data/folded_grid.gltf" folded_grid_box)
+if(folded_grid_farthest GREATER folded_grid_radius)
+  message(FATAL_ERROR "the folded grid stands off the arm: a control point ${folded_grid_farthest} off its surface "
+                      "(at most one arm radius, ${folded_grid_radius})")
+endif()
 run_garment(sleeve "${SOURCE_DIR}/samples/shoulder/sleeve.gltf" sleeve_box)
 run_garment(sleeve_in_metres "${OUT}/sleeve_in_metres.gltf" metres_box)
 if(NOT metres_box STREQUAL sleeve_box)

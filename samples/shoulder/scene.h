@@ -504,13 +504,15 @@ inline void append_lip_ink(std::span<const LipSample> edge, const LipStrokeView&
 // The shadow under the lip: a dark tone on the tucked row, from under the
 // lip (which hides the part it overhangs) to a hard edge `reach` past the
 // lip's edge: a wedge, widest where the lip overhangs most, nothing where it
-// does not.
+// does not. `bands_per_row` grid steps across each tucked row.
 inline void append_lip_shadow(const SeamEdge& e, std::span<const LipSample> edge, const glm::vec3& down,
-                              const LipStrokeView& view, std::vector<headless::StrokeVertex>& out) {
-    // 0.6 of the tucking row; with a band, 0.6 of each of its rows (the
-    // tucked cloth comes out from under the lip further from the seam).
-    const int kBands = 12 * int(e.tuck_rows.size());
-    const float kDepth = 0.6f * float(e.tuck_rows.size());
+                              const LipStrokeView& view, int bands_per_row, std::vector<headless::StrokeVertex>& out) {
+    // 0.6 of the tucking row; with a band, all of its rows: the tucked
+    // cloth comes out from under the lip rows from the seam (a band's lip
+    // edge lies past the first rows), and the shadow reaches up to 0.6 past it.
+    const std::size_t rows = e.tuck_rows.size();
+    const int kBands = bands_per_row * int(rows);
+    const float kDepth = rows > 1 ? float(rows) : 0.6f;
     const glm::vec3 shade = kCloth * glm::vec3(0.36f, 0.30f, 0.46f);
     const auto vertex = [&](float t, float in) -> headless::StrokeVertex {
         const SurfacePoint sp = band_point(e.tuck_rows, t, in);
@@ -674,19 +676,36 @@ inline void append_lip_strokes(const Garment& g, const PatchNetwork& net, const 
     const float drive_fade = smooth_step(0.2f, 0.6f, float(g.drives[0]));
     if (drive_fade <= 0.0f) return;
     const std::vector<SeamEdge> edges = seam_edges(fold, net);
+    // Down the arm, lifting side to tucking side, from the band's far rows
+    // ((fold-overhang) of docs/fold.md#overhang; the reach leaves them be): a
+    // deep fold with a reach carries the first lifting row past the first
+    // tucking one (fold_sleeve_quads.gltf: 1.17 against rows 0.4 long), and
+    // from the first rows this turned round, the ink and the shadow on the
+    // lip's far side, under it. Without a band the far rows are the first.
     glm::vec3 lips(0.0f), tucks(0.0f);
     for (const SeamEdge& e : edges) {
-        for (const glm::vec3& q : e.lip->points) lips += q;
-        for (const glm::vec3& q : e.tuck->points) tucks += q;
+        for (const glm::vec3& q : e.lip_rows.back().patch->points) lips += q;
+        for (const glm::vec3& q : e.tuck_rows.back().patch->points) tucks += q;
     }
     const glm::vec3 down = glm::normalize(tucks - lips);
     const std::vector<LipSample> samples = sample_lip(edges, net, fold, down, drive_fade, view.eye);
     const auto edge_of = [&](std::size_t k) { return std::span(samples).subspan(k * (kLipSteps + 1), kLipSteps + 1); };
-    for (std::size_t k = 0; k < edges.size(); ++k) { // the edges where the lip overhangs (about half the ring)
-        const std::span<const LipSample> e = edge_of(k);
-        if (std::any_of(e.begin(), e.end(), [](const LipSample& q) { return q.reach > 1e-4f; })) {
-            append_lip_shadow(edges[k], e, down, view, out);
+    // The sample's stroke buffer holds 18,000 vertices and the ink lines
+    // (the lip's, then the rims') come after the shadow: a band of 5 tucked
+    // rows on a 16-edge ring (fold_sleeve_quads.gltf) made up to 38,000
+    // shadow vertices at 12 steps a row, and the ink was cut off. The grid
+    // is coarsened (12, 6, 3 steps a row) until the shadow fits kShadowBudget.
+    constexpr std::size_t kShadowBudget = 12000;
+    const std::size_t start = out.size();
+    for (int per_row = 12;; per_row /= 2) {
+        out.resize(start);
+        for (std::size_t k = 0; k < edges.size(); ++k) { // the edges where the lip overhangs (about half the ring)
+            const std::span<const LipSample> e = edge_of(k);
+            if (std::any_of(e.begin(), e.end(), [](const LipSample& q) { return q.reach > 1e-4f; })) {
+                append_lip_shadow(edges[k], e, down, view, per_row, out);
+            }
         }
+        if (out.size() - start <= kShadowBudget || per_row <= 3) break;
     }
     for (std::size_t k = 0; k < edges.size(); ++k) append_lip_ink(edge_of(k), view, out);
 }

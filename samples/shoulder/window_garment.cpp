@@ -329,7 +329,8 @@ float torso_reach_x(float z) {
 // A garment thinner than the arm (window_garment.h): its back against the
 // front of the arm and shoulder, its top centre at the sleeve's top, and no
 // wider than the room between the arm's axis and the torso or head allows.
-glm::mat4 thin_fit_transform(const Box& b, float s, std::string& how) {
+glm::mat4 thin_fit_transform(const Box& b, float s, std::string& how, bool& wrap) {
+    wrap = true;
     const float z = arm_front_z() + laid_gap();
     const float room = 2.0f * (kShoulderJoint.x - torso_reach_x(z) - laid_gap());
     const float fits = b.size().x > 0.0f ? room / b.size().x : s;
@@ -339,18 +340,39 @@ glm::mat4 thin_fit_transform(const Box& b, float s, std::string& how) {
     glm::vec3 offset = sleeve_desc().top_center - s * top;
     offset.z = z - s * b.lo.z;
     how = "fit transform: scale " + std::to_string(s) + ", offset " + vec_text(offset) + " (thinner than the arm: laid against its front" +
-          (narrowed ? ", " + std::to_string(room) + " wide to clear the torso and head)" : ")");
+          (narrowed ? ", " + std::to_string(room) + " wide to clear the torso and head" : "") + ", then wrapped round the upper arm)";
     return glm::translate(glm::mat4(1.0f), offset) * glm::scale(glm::mat4(1.0f), glm::vec3(s));
+}
+
+// A thin garment laid flat on the arm's front (thin_fit_transform) bent
+// round the upper arm's axis, each point's distance across the arm (x from
+// the axis) kept as arc length on the front plane's circle and its depth
+// off that plane added to the radius: a bend without stretch
+// (docs/gltf.md#placing-a-garment-on-the-sample). Laid flat, a panel wider
+// than the arm stood out beside it, a card across the arm once raised.
+// The bend is smooth and the patches small (0.086 of the folded grid's
+// across a 0.84 radius): its G1 over the raise stays 0.00098 degrees.
+void wrap_round_upper_arm(PatchNetwork& net) {
+    const BodyPart arm = upper_arm_part();
+    const float front = arm_front_z() + laid_gap();
+    const float radius = front - arm.a.z;
+    for (Patch& p : net.patches) {
+        for (glm::vec3& q : p.points) {
+            const float angle = (q.x - arm.a.x) / radius, r = radius + (q.z - front);
+            q.x = arm.a.x + r * std::sin(angle);
+            q.z = arm.a.z + r * std::cos(angle);
+        }
+    }
 }
 
 // p' = scale p + offset, the box's top centre onto the sleeve's, or against
 // the arm's front (+z) when the garment is thinner than the arm.
-Result<glm::mat4> fit_transform(const Box& b, bool closed, std::string& how) {
+Result<glm::mat4> fit_transform(const Box& b, bool closed, std::string& how, bool& wrap) {
     if (closed) return closed_fit_transform(b, how);
     Result<float> scaled = fit_scale(b);
     if (!scaled) return scaled.error();
     const float s = scaled.value();
-    if (s * b.size().z < 2.0f * upper_arm_part().radius) return thin_fit_transform(b, s, how);
+    if (s * b.size().z < 2.0f * upper_arm_part().radius) return thin_fit_transform(b, s, how, wrap);
     const glm::vec3 top{0.5f * (b.lo.x + b.hi.x), b.hi.y, 0.5f * (b.lo.z + b.hi.z)};
     const glm::vec3 offset = sleeve_desc().top_center - s * top;
     how = "fit transform: scale " + std::to_string(s) + ", offset " + vec_text(offset) + " (the box's top centre on the sleeve's)";
@@ -481,12 +503,12 @@ Result<std::optional<FileSkin>> match_file_skin(const GltfMesh& mesh, const Garm
 }
 
 Result<glm::mat4> placement(const GarmentBuild& build, const std::optional<FileSkin>& skin, const PlacementOptions& o,
-                            std::string& how) {
+                            std::string& how, bool& wrap) {
     if (o.fit) {
         how = "--fit: scale " + std::to_string(o.fit_scale) + ", offset " + vec_text(o.fit_offset);
         return glm::translate(glm::mat4(1.0f), o.fit_offset) * glm::scale(glm::mat4(1.0f), glm::vec3(o.fit_scale));
     }
-    if (!skin) return fit_transform(bounds(build.network.patches), build.report.boundary_edges == 0, how);
+    if (!skin) return fit_transform(bounds(build.network.patches), build.report.boundary_edges == 0, how, wrap);
     std::vector<Patch> shown(build.network.patches.size());
     HOST_TRY(skin_points(build.network.patches, build.skin, skin->rest, shown));
     return skeleton_transform(skin->world, skin->match, shown, bounds(shown), how);
@@ -549,12 +571,14 @@ Result<SampleGarment> import_garment_on_body(const std::filesystem::path& path, 
     if (!skin) return in_file(path, skin.error());
     SampleGarment g;
     std::string how;
-    Result<glm::mat4> placed = placement(build, skin.value(), options, how);
+    bool wrap = false;
+    Result<glm::mat4> placed = placement(build, skin.value(), options, how, wrap);
     if (!placed) return in_file(path, placed.error());
     const glm::mat4& to_body = placed.value();
     for (Patch& p : build.network.patches) {
         for (glm::vec3& q : p.points) q = glm::vec3(to_body * glm::vec4(q, 1.0f));
     }
+    if (wrap) wrap_round_upper_arm(build.network);
     const std::vector<std::string>& names = mesh.value().skin.joint_names;
     const bool file_skin = skin.value().has_value();
     if (file_skin) {
@@ -613,8 +637,13 @@ ArmPlacement measure_on_arm(const PatchNetwork& net, double raise_deg) {
     m.arm_radius = arm.radius;
     m.centre_to_axis = to_axis(0.5f * (box.lo + box.hi));
     m.nearest_to_surface = std::numeric_limits<double>::infinity();
+    m.farthest_to_surface = -std::numeric_limits<double>::infinity();
     for (const Patch& p : net.patches) {
-        for (const glm::vec3& q : p.points) m.nearest_to_surface = std::min(m.nearest_to_surface, to_axis(q) - arm.radius);
+        for (const glm::vec3& q : p.points) {
+            const double d = to_axis(q) - arm.radius;
+            m.nearest_to_surface = std::min(m.nearest_to_surface, d);
+            m.farthest_to_surface = std::max(m.farthest_to_surface, d);
+        }
     }
     return m;
 }
@@ -624,9 +653,9 @@ std::string describe(const ArmPlacement& p) {
     const glm::vec3 size = p.hi - p.lo;
     std::snprintf(line, sizeof(line),
                   "placed on the arm: bounding box (%.3f, %.3f, %.3f) to (%.3f, %.3f, %.3f), size %.3f x %.3f x %.3f; "
-                  "centre %.3f from the upper arm's axis, nearest control point %.3f from its surface (radius %.2f)",
+                  "centre %.3f from the upper arm's axis, nearest control point %.3f from its surface, farthest %.3f (radius %.2f)",
                   p.lo.x, p.lo.y, p.lo.z, p.hi.x, p.hi.y, p.hi.z, size.x, size.y, size.z, p.centre_to_axis,
-                  p.nearest_to_surface, p.arm_radius);
+                  p.nearest_to_surface, p.farthest_to_surface, p.arm_radius);
     return line;
 }
 

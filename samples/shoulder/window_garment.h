@@ -25,7 +25,9 @@
 //   box's top centre to the sleeve's (a garment thinner than the arm is laid
 //   against the front of the arm and shoulder instead of through it, and
 //   made no wider than the room between the arm's axis and the torso and
-//   head: the 4.2-wide drape met the chest at rest and the head raised);
+//   head: the 4.2-wide drape met the chest at rest and the head raised),
+//   then bent round the upper arm's axis without stretch (laid flat, the
+//   3.43-wide folded grid stood out beside the arm, a card across it raised);
 //   the cage follows the arm by the sleeve's own skin weights down the arm.
 //   A closed garment (no open edge: a ball, a pouch) cannot go round the
 //   arm: threaded on it, the body's push throws its cloth out on both sides
@@ -103,10 +105,11 @@ gregfold::Result<gregfold::GarmentFrame> update_sample_garment(SampleGarment& g,
 
 // Where `net` is against the sample's upper arm at `raise_deg`: its
 // bounding box, the box centre's distance from the upper arm's axis and the
-// nearest control point's from the arm's surface (negative: inside).
+// nearest and farthest control points' from the arm's surface (negative:
+// inside; the farthest says whether it lies on the arm or stands off it).
 struct ArmPlacement {
     glm::vec3 lo{0.0f}, hi{0.0f};
-    double centre_to_axis = 0.0, nearest_to_surface = 0.0, arm_radius = 0.0;
+    double centre_to_axis = 0.0, nearest_to_surface = 0.0, farthest_to_surface = 0.0, arm_radius = 0.0;
 };
 ArmPlacement measure_on_arm(const gregfold::PatchNetwork& net, double raise_deg);
 std::string describe(const ArmPlacement& p); // one line, "placed on the arm: ..."

@@ -230,11 +230,15 @@ def skinned_sleeve():
 
 FOLD_RING = 3
 MAX_FOLD_CAPPED, MAX_FOLD_QUADS = 0.016, 0.08  # the painted sleeves' max_fold (fold_sleeve's docstring)
+LIFT_QUADS = 0.3  # fold_sleeve_quads' lift_ratio (fold_sleeve's docstring); the capped sleeve's is the default 0.2
 
 
-def fold_extras(max_fold):
-    return {"gregfold_fold": {"joint": "upper_arm", "relative_to": "shoulder", "from_degrees": 20, "to_degrees": 120,
-                              "curve": "ease_out", "max_fold": max_fold, "lift_side": [0, 1, 0]}}
+def fold_extras(max_fold, lift_ratio=None):
+    fold = {"joint": "upper_arm", "relative_to": "shoulder", "from_degrees": 20, "to_degrees": 120,
+            "curve": "ease_out", "max_fold": max_fold, "lift_side": [0, 1, 0]}
+    if lift_ratio is not None:
+        fold["lift_ratio"] = lift_ratio
+    return {"gregfold_fold": fold}
 
 
 def fold_sleeve(cap=True):
@@ -248,7 +252,13 @@ def fold_sleeve(cap=True):
     patches half as long, placed 17% larger) folds 1.6 cm with G1 0.004
     degrees, and at 2 cm a reconnection fails (the shoulder sample's
     close-up at 135 degrees), at 2.5 cm G1 180 degrees (measured
-    2026-12-15, docs/gltf.md#fixtures)."""
+    2026-12-15, docs/gltf.md#fixtures). Without the cap the lift_ratio is
+    0.3 (the default 0.2 lifted the lip 2-3 px over the tucked cloth in the
+    sample's 320 x 200 close-ups, read as a seam; 0.3 steps the outline out
+    4-10 px; 0.4 a little more, with 3.4 times the posed limit surface's
+    self-crossing pairs; 0.6 fails to reconnect from 105 degrees); the
+    capped sleeve's 1.6 cm fails at 0.4 (G1 180 degrees), so it keeps the
+    default."""
     g = Gltf()
     heights, positions, normals, uvs, triangles = sleeve_geometry()
     vertex_heights = [heights[i // (SLEEVE_AROUND + 1)] for i in range(len(positions))]
@@ -256,7 +266,7 @@ def fold_sleeve(cap=True):
         close_wrist(positions, normals, uvs, triangles, vertex_heights)
     ring = FOLD_RING * (SLEEVE_AROUND + 1)
     fold = [[1.0 if ring <= i < ring + SLEEVE_AROUND + 1 else 0.0] for i in range(len(positions))]
-    mesh = g.mesh("sleeve", positions, normals, uvs, triangles, {"_FOLD": g.floats(fold, "SCALAR")}, fold_extras(MAX_FOLD_CAPPED if cap else MAX_FOLD_QUADS))
+    mesh = g.mesh("sleeve", positions, normals, uvs, triangles, {"_FOLD": g.floats(fold, "SCALAR")}, fold_extras(MAX_FOLD_CAPPED) if cap else fold_extras(MAX_FOLD_QUADS, LIFT_QUADS))
     add_rig(g, mesh, vertex_heights)
     return g.text()
 
