@@ -272,6 +272,12 @@ void move_group(Garment& g, PatchNetwork& net, std::uint32_t group, const glm::v
 
 constexpr std::size_t kEachBlock = 256, kEachCapsules = 16;
 
+// a == b (glm's exact comparison), its three compares in one test: the
+// same answer, one branch, in the push loops that skip unmoved points.
+inline bool unmoved(const glm::vec3& a, const glm::vec3& b) {
+    return (int(a.x == b.x) & int(a.y == b.y) & int(a.z == b.z)) != 0;
+}
+
 // Whether push_out would move each of n points (flags[j] 1 where it
 // would), and whether any: a point at least its hold from every capsule's
 // axis where it starts is left there by push_out's first sweep, which then
@@ -335,8 +341,7 @@ void push_each_block(Garment& g, PatchNetwork& net, bool with_margins, const glm
                     std::span(after, count));
     for (std::size_t m = 0; m < count; ++m) {
         const std::size_t j = moving[m];
-        // after == before, its three compares in one test (the same answer, one branch)
-        if (int(after[m].x == before[j].x) & int(after[m].y == before[j].y) & int(after[m].z == before[j].z)) continue;
+        if (unmoved(after[m], before[j])) continue;
         const std::uint32_t group = std::uint32_t(block + j);
         for (std::uint32_t i = g.groups.start[group]; i < g.groups.start[group + 1]; ++i) at(net, g.groups.refs[i]) = after[m];
     }
@@ -364,7 +369,7 @@ void push_each(Garment& g, PatchNetwork& net, bool with_margins, const glm::vec3
                 with_margins ? std::span<const float>(g.margins).subspan(block * k, n * k) : std::span<const float>();
             push_out_points(g.posed_body, g.body.clearance, margins, std::span(after, n));
             for (std::size_t j = 0; j < n; ++j) {
-                if (int(after[j].x == before[j].x) & int(after[j].y == before[j].y) & int(after[j].z == before[j].z)) continue;
+                if (unmoved(after[j], before[j])) continue;
                 for (std::uint32_t i = g.groups.start[block + j]; i < g.groups.start[block + j + 1]; ++i) at(net, g.groups.refs[i]) = after[j];
             }
         }
@@ -401,7 +406,7 @@ void push_region(Garment& g) {
         const std::span<const float> held = k <= kMaxCapsules ? std::span<const float>(margins, n * k) : margins_of(g, r.groups[block]);
         push_out_points(g.posed_body, g.body.clearance, held, std::span(after, n));
         for (std::size_t j = 0; j < n; ++j) {
-            if (after[j] == before[j]) continue;
+            if (unmoved(after[j], before[j])) continue;
             for (std::uint32_t c = r.ref_start[block + j]; c < r.ref_start[block + j + 1]; ++c) at(g.network, r.refs[c]) = after[j];
         }
     }
