@@ -7,7 +7,9 @@
 #include <map>
 #include <numbers>
 
+#include <gregfold/garment.h>
 #include <gregfold/network.h>
+#include <gregfold/sleeve.h>
 
 #include "test_pool.h"
 #include "test_util.h"
@@ -578,4 +580,68 @@ TEST(Network, EdgesNearTheLeastSquaresThresholdAreCountedAsConnectG1CountsThem) 
     for (const PatchNetwork& r : results) EXPECT_EQ(difference(r, results.front()).floats, 0u);
     std::printf("  %zu edges, %d near the threshold, %d least squares, %zu instruction sets\n", net.edges.size(), near,
                 want.least_squares_edges, results.size());
+}
+
+// connect_all without its pass over every point for a non-finite one
+// (engine/core/src/connect_kernels.h), as the garment runtime's whole
+// trials call it on a body.
+namespace gregfold::detail {
+Result<ConnectReport> connect_all_unchecked_points(PatchNetwork& network, const ConnectPlan& plan);
+}
+
+TEST(Network, ConnectAllWithoutItsFiniteCheckGivesConnectAllsBitsAndReport) {
+    std::mt19937 rng(68);
+    PatchNetwork net = jittered_network(cylinder(24, 12, 1.0f, 6.0f), rng, 0.05f);
+    const ConnectPlan plan = make_connect_plan(net).value();
+    PatchNetwork checked = net, unchecked = net;
+    Result<ConnectReport> want = connect_all(checked, plan);
+    Result<ConnectReport> got = detail::connect_all_unchecked_points(unchecked, plan);
+    ASSERT_TRUE(want) << want.error().message;
+    ASSERT_TRUE(got) << got.error().message;
+    EXPECT_GT(difference(unchecked, net).floats, 0u) << "the connection moved points";
+    EXPECT_EQ(difference(unchecked, checked).floats, 0u);
+    EXPECT_EQ(got.value().least_squares_edges, want.value().least_squares_edges);
+    EXPECT_EQ(got.value().degenerate_vertices, want.value().degenerate_vertices);
+    EXPECT_EQ(got.value().max_vertex_move, want.value().max_vertex_move);
+}
+
+TEST(Network, ConnectAllWithoutItsFiniteCheckRefusesAnEdgeThatReadsANonFinitePoint) {
+    std::mt19937 rng(69);
+    PatchNetwork net = jittered_network(cylinder(8, 4, 1.0f, 3.0f), rng, 0.1f);
+    const ConnectPlan plan = make_connect_plan(net).value();
+    const SharedEdge e = net.edges[9];
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    net.patches[e.a].points[edge_indices(e.ea).boundary[1]] = glm::vec3(nan); // both copies: still shared bitwise
+    net.patches[e.b].points[edge_indices(e.eb).boundary[e.reversed ? 2 : 1]] = glm::vec3(nan);
+    Result<ConnectReport> r = detail::connect_all_unchecked_points(net, plan);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().code, ErrorCode::non_finite) << r.error().message;
+    EXPECT_NE(r.error().message.find("connect_g1"), std::string::npos) << r.error().message;
+}
+
+TEST(Network, GarmentFrameOnABodyRefusesANonFinitePointNoEdgeReads) {
+    // A twin of an open edge (the sleeve's ends), which no kernel reads: the
+    // whole trials on a body leave out connect_all's pass over every point,
+    // and the frame is still refused as non-finite (by connect_g1 on an edge
+    // of a patch the NaN reaches, or by the surface check ending each area step).
+    BodyConstraintDesc body;
+    body.capsules.push_back({1, {0.0f, 0.0f, 0.0f}, {0.0f, -4.4f, 0.0f}, 0.72f});
+    body.capsules.push_back({0, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, 0.8f});
+    Garment g = garment_from_sleeve(make_sleeve(SleeveDesc{}).value(), body).value();
+    std::vector<int> shared(g.rest.patches.size() * 4, 0);
+    for (const SharedEdge& e : g.network.edges) {
+        shared[std::size_t(e.a) * 4 + std::size_t(e.ea)] = 1;
+        shared[std::size_t(e.b) * 4 + std::size_t(e.eb)] = 1;
+    }
+    const auto open = std::find(shared.begin(), shared.end(), 0);
+    ASSERT_NE(open, shared.end()) << "the sleeve has open ends";
+    const std::size_t slot = std::size_t(open - shared.begin());
+    const int twin = edge_indices(Edge(slot % 4)).inner[1];
+    g.rest.patches[slot / 4].points[std::size_t(twin)].y = std::numeric_limits<float>::quiet_NaN();
+    ArmPose pose;
+    pose.angle = 0.7f;
+    Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(pose));
+    ASSERT_FALSE(f);
+    EXPECT_EQ(f.error().code, ErrorCode::non_finite) << f.error().message;
+    std::printf("  %s\n", f.error().message.c_str());
 }

@@ -59,6 +59,14 @@ EdgeRunResult connect_edges(Patch* patches, std::size_t patch_count, const Share
 Result<double> g1_worst_radians(const Patch& a, Edge edge_a, const Patch& b, Edge edge_b, bool reversed, int samples,
                                 double floor, double tan_floor);
 
+// connect_all without its pass over every point for a non-finite one (the
+// plan's checks and every step as connect_all): for a caller that finds a
+// non-finite point anyway after the connection. On such a point the
+// kernels compute NaNs, and an edge that cannot take them goes through
+// connect_g1, which refuses it (an error naming the edge); the network is
+// then partly connected.
+Result<ConnectReport> connect_all_unchecked_points(PatchNetwork& network, const ConnectPlan& plan);
+
 // For tests: run the copies for instruction sets up to `highest` (1
 // baseline, 3 x86-64-v3, 4 x86-64-v4, as far as the CPU has them; 4 is the
 // default), and return the one now in use. Every copy gives the same bits.

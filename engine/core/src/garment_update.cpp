@@ -292,7 +292,9 @@ bool points_to_move(const PosedCapsule* body, std::size_t capsules, float cleara
     for (std::size_t i = 0; i < capsules; ++i) {
         const PosedCapsule& c = body[i];
         const float base = c.radius + clearance;
-        if (margins != nullptr) {
+        if (margins != nullptr && capsules == 2) { // an arm and a shoulder: a fixed stride, which vectorises
+            for (std::size_t j = 0; j < n; ++j) holds[j] = base + margins[j * 2 + i];
+        } else if (margins != nullptr) {
             for (std::size_t j = 0; j < n; ++j) holds[j] = base + margins[j * capsules + i];
         } else {
             for (std::size_t j = 0; j < n; ++j) holds[j] = base + 0.0f; // push_out's sum with no margin
@@ -479,6 +481,17 @@ void push_out_of_body(Garment& g, bool whole = true) {
     push_region(g);
 }
 
+// connect_all for a whole trial. With a body, the surface check that ends
+// every area step refuses a patch with a non-finite point (surface_bounds
+// reads all 20), and connect_g1 an edge the kernels cannot take, so
+// connect_all's own pass over the 2.4 MB of points of the 10,000-patch
+// sleeve for one (about 0.07 ms a trial) is left out; a point
+// that the connection overwrites is then no error (docs/fold.md#garment-runtime).
+Result<ConnectReport> connect_trial(Garment& g) {
+    if (g.posed_body.empty()) return connect_all(g.network, g.plan);
+    return detail::connect_all_unchecked_points(g.network, g.plan);
+}
+
 // A whole trial's copy of the folded cage and its slide in one pass over
 // the patches, each patch's copy then its slid slots (the slide's step and
 // sum, so the bits of copying and then sliding each copy), and each group's
@@ -526,7 +539,7 @@ Result<double> trial(Garment& g, double lambda, bool measure = true) {
         });
     }
     push_out_of_body(g);
-    if (Result<ConnectReport> r = connect_all(g.network, g.plan); !r) return bad(r.error().code, r.error().message);
+    if (Result<ConnectReport> r = connect_trial(g); !r) return bad(r.error().code, r.error().message);
     if (!measure) return 0.0;
     g.held_area = sum_of_areas(g, 0.0, g.area.held_patches);
     return g.area.held_patches.empty() ? 0.0 : (g.held_area - g.area.rest_area) / g.area.rest_area;
@@ -968,7 +981,13 @@ void sample_surface_chunk(Garment& g, bool raise, std::size_t c, std::size_t fir
     const std::size_t capsules = g.posed_body.size();
     out.least = std::numeric_limits<double>::infinity();
     for (std::size_t p = first; p < last; ++p) {
-        if (!sample_patch(g, raise, c, p, to_nearest ? std::min(limit, out.nearest) : limit, out.nearest)) {
+        // sample_patch only where a pair is below the limit: it does nothing
+        // on the others, and calling it for each of the 10,000 patches (it
+        // samples 48 to 143) cost 0.1 ms a frame, more than this test.
+        const double below = to_nearest ? std::min(limit, out.nearest) : limit;
+        bool any = false;
+        for (std::size_t k = 0; k < capsules; ++k) any = any || g.surface_bounds[p * capsules + k] < below;
+        if (any && !sample_patch(g, raise, c, p, below, out.nearest)) {
             out.failed = std::uint32_t(p);
             return;
         }

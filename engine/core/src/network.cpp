@@ -483,7 +483,10 @@ Result<ConnectPlan> make_connect_plan(const PatchNetwork& network) {
     return plan;
 }
 
-Result<ConnectReport> connect_all(PatchNetwork& network, const ConnectPlan& plan) {
+namespace {
+
+// connect_all's checks of the plan against the network.
+Status check_plan(const PatchNetwork& network, const ConnectPlan& plan) {
     if (plan.patch_count != network.patches.size() || plan.edge_count != network.edges.size()) {
         return Error{ErrorCode::invalid_argument, "connect_all: the plan was made for " +
                                                       std::to_string(plan.patch_count) + " patches and " +
@@ -501,14 +504,31 @@ Result<ConnectReport> connect_all(PatchNetwork& network, const ConnectPlan& plan
         return Error{ErrorCode::invalid_argument, "connect_all: the plan's keep_while_g1 has " + std::to_string(plan.keep_while_g1.size()) +
                                                       " entries for its " + std::to_string(plan.edge_count) + " edges"};
     }
-    // Once per frame, before anything moves, instead of both patches at every edge.
-    if (Status s = check_all_finite(network, plan.parallel_for); !s) return s.error();
+    return {};
+}
+
+// The vertex planes, then the edges colour by colour.
+Result<ConnectReport> connect_planned(PatchNetwork& network, const ConnectPlan& plan) {
     ConnectReport report;
     plane_all_vertices(network, plan, report);
     for (std::size_t colour = 0; colour + 1 < plan.colour_start.size(); ++colour) {
         if (Status s = connect_colour(network, plan, colour, report); !s) return s.error();
     }
     return report;
+}
+
+} // namespace
+
+Result<ConnectReport> connect_all(PatchNetwork& network, const ConnectPlan& plan) {
+    if (Status s = check_plan(network, plan); !s) return s.error();
+    // Once per frame, before anything moves, instead of both patches at every edge.
+    if (Status s = check_all_finite(network, plan.parallel_for); !s) return s.error();
+    return connect_planned(network, plan);
+}
+
+Result<ConnectReport> detail::connect_all_unchecked_points(PatchNetwork& network, const ConnectPlan& plan) {
+    if (Status s = check_plan(network, plan); !s) return s.error();
+    return connect_planned(network, plan);
 }
 
 Result<ConnectReport> connect_all(PatchNetwork& network) {
