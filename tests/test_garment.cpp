@@ -898,3 +898,141 @@ TEST(Garment, CapsuleThroughAClosedCapStopsRaisingMarginsWhenTheDeficitStopsShri
         EXPECT_NEAR(pen.min_clearance, f.value().min_surface_clearance, 1e-6) << "the figure is the surface's";
     }
 }
+
+namespace {
+
+// Each twin of a patch edge connect_all never joins (not in net.edges: the
+// sleeve's cuff and shoulder end) with the grid points beside it: the
+// boundary point beside it on its edge, the point beside it on the edge
+// crossing at the nearer end, and that end's corner (inner[k], boundary[k],
+// inner[0] or inner[3], boundary[0] or boundary[3]; docs/gregory-patch.md#twins-and-edges).
+struct OpenTwin {
+    std::uint32_t patch;
+    int twin, boundary, crossing, corner;
+};
+
+std::vector<OpenTwin> open_twins(const PatchNetwork& net) {
+    std::vector<std::uint8_t> joined(net.patches.size() * 4, 0);
+    for (const SharedEdge& e : net.edges) {
+        joined[std::size_t(e.a) * 4 + std::size_t(e.ea)] = 1;
+        joined[std::size_t(e.b) * 4 + std::size_t(e.eb)] = 1;
+    }
+    std::vector<OpenTwin> out;
+    for (std::uint32_t p = 0; p < net.patches.size(); ++p) {
+        for (Edge edge : {Edge::u0, Edge::u1, Edge::v0, Edge::v1}) {
+            if (joined[std::size_t(p) * 4 + std::size_t(edge)]) continue;
+            const EdgeIndices i = edge_indices(edge);
+            out.push_back({p, i.inner[1], i.boundary[1], i.inner[0], i.boundary[0]});
+            out.push_back({p, i.inner[2], i.boundary[2], i.inner[3], i.boundary[3]});
+        }
+    }
+    return out;
+}
+
+} // namespace
+
+TEST(Garment, AreaSlideCarriesTheTwinsOfOpenEdges) {
+    // The slide moves the open ends' boundary points towards the seam;
+    // connect_all never writes an open edge's twins, so unless the slide
+    // moves them too they stay behind and the strip along the edge turns
+    // back (fold_sleeve_quads.gltf's wrist: 0.055 behind, 402 of 4,225
+    // samples a patch flipped, 199 crossing pairs). Each twin must move as
+    // the grid beside it: by its boundary point's move plus the crossing
+    // edge's point's, less their corner's (the cuff, all slid, carries its
+    // twins; the shoulder end, where the slide starts, keeps them with the
+    // points beside them). Without a body nothing else moves those points.
+    Garment g = sleeve_garment(BodyConstraintDesc{});
+    Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(150)));
+    ASSERT_TRUE(f) << f.error().message;
+    const std::vector<OpenTwin> twins = open_twins(g.network);
+    ASSERT_FALSE(twins.empty());
+    float carried = 0.0f, worst = 0.0f;
+    for (const OpenTwin& t : twins) {
+        const Patch &now = g.network.patches[t.patch], &folded = g.folded.patches[t.patch];
+        auto move = [&](int k) { return glm::vec3(now.points[std::size_t(k)]) - glm::vec3(folded.points[std::size_t(k)]); };
+        carried = std::max(carried, glm::length(move(t.twin)));
+        worst = std::max(worst, glm::length(move(t.twin) - (move(t.boundary) + move(t.crossing) - move(t.corner))));
+    }
+    std::printf("  %zu open-edge twins, slide %.4f: twins moved up to %.4f, off the grid's parallelogram by %.2e\n", twins.size(),
+                f.value().slide, double(carried), double(worst));
+    ASSERT_GT(f.value().slide, 1e-2) << "the cloth slid";
+    EXPECT_GT(carried, 0.5f * float(f.value().slide)) << "the cuff's twins slid with it";
+    EXPECT_LT(worst, 1e-3f * float(f.value().slide));
+}
+
+TEST(Garment, RegionTrialsCarryTheOpenTwinsAsWholeTrialsDo) {
+    // On the sample's sleeve every patch is held, so the region trials
+    // slide the open ends' twins themselves: the frames must be those of
+    // whole trials, to the bit.
+    Garment region = sleeve_garment(), whole = sleeve_garment();
+    ASSERT_FALSE(region.area.twin_point.empty()) << "the open ends' twins slide";
+    whole.region = TrialRegion{};
+    MotionCounts counts;
+    ASSERT_NO_FATAL_FAILURE(expect_same_frames_over_the_motion(region, whole, counts));
+    EXPECT_GT(counts.region_trials, 0);
+}
+
+TEST(Garment, FoldCarriesTheTwinsOfOpenEdgesItMoves) {
+    // A fold reaching the sleeve's open shoulder end moves its boundary
+    // points (the band, docs/fold.md#fold-reach): each open edge's twin
+    // must take the same step (fold_sleeve_quads.gltf's shoulder ring
+    // flipped without it).
+    const Sleeve s = make_sleeve(SleeveDesc{}).value();
+    NetworkFoldDesc d;
+    for (std::uint32_t i = 0; i < s.network.edges.size(); ++i) {
+        const SharedEdge& e = s.network.edges[i];
+        if (e.ea == Edge::v1 && int(e.a) / s.desc.around == s.desc.fold_row - 1) d.seam.push_back(i);
+    }
+    d.lift_side = -s.desc.axis;
+    d.reach = 0.5f * s.desc.length;
+    const NetworkFold fold = make_network_fold(s.network, d).value();
+    PatchNetwork net = s.network;
+    ASSERT_TRUE(apply_fold(net, fold, 1.0));
+    int moved = 0;
+    float worst = 0.0f;
+    for (const OpenTwin& t : open_twins(net)) {
+        const glm::vec3 step = net.patches[t.patch].points[std::size_t(t.boundary)] - s.network.patches[t.patch].points[std::size_t(t.boundary)];
+        const glm::vec3 twin_step = net.patches[t.patch].points[std::size_t(t.twin)] - s.network.patches[t.patch].points[std::size_t(t.twin)];
+        if (glm::length(step) > 1e-4f) ++moved;
+        worst = std::max(worst, glm::length(twin_step - step));
+    }
+    std::printf("  fold reaching the open ends: %d open-edge boundary points moved, twins off their step by %.2e\n", moved, double(worst));
+    ASSERT_GT(moved, 0) << "the band reaches an open end";
+    EXPECT_LT(worst, 1e-5f);
+}
+
+TEST(Garment, ClosedCapsPoleDoesNotSlide) {
+    // At a closed cap's centre every neighbour is one step nearer the seam:
+    // the unit vectors towards them cancel and their mean is rounding,
+    // which slid fold_sleeve.gltf's wrist centre the wrong way (16 crossing
+    // pairs). The pole stays where the fold left it while the cloth
+    // around it slides.
+    TriangleMesh m = tube_mesh(12, 13);
+    const std::uint32_t last = std::uint32_t(m.positions.size() - 12), pole = std::uint32_t(m.positions.size());
+    m.positions.push_back({0.0f, m.positions[last].y - 0.5f, 0.0f});
+    m.joints.push_back(m.joints[last]);
+    m.weights.push_back(m.weights[last]);
+    m.fold.push_back(0.0f);
+    for (std::uint32_t k = 0; k < 12; ++k) m.indices.insert(m.indices.end(), {last + (k + 1) % 12, last + k, pole});
+    GarmentFromBuildDesc d;
+    d.skin_method = SkinMethod::dual_quaternion;
+    Garment g = garment_from_build(build_garment(m).value(), d).value();
+    Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(150)));
+    ASSERT_TRUE(f) << f.error().message;
+    ASSERT_GT(std::abs(f.value().slide), 1e-4) << "the cloth slides";
+    const glm::vec3 at_pole = m.positions[pole];
+    float pole_moved = -1.0f, rim_moved = 0.0f;
+    for (std::size_t p = 0; p < g.rest.patches.size(); ++p) {
+        for (int c : {0, 3, 12, 15}) {
+            const glm::vec3 r = g.rest.patches[p].points[std::size_t(c)];
+            const float moved = glm::length(g.network.patches[p].points[std::size_t(c)] - g.folded.patches[p].points[std::size_t(c)]);
+            if (r == at_pole) pole_moved = std::max(pole_moved, moved);
+            else if (glm::length(r - at_pole) < 1.2f) rim_moved = std::max(rim_moved, moved);
+        }
+    }
+    std::printf("  capped tube, slide %.4f: the pole moved %.2e, the cap's rim up to %.4f\n", f.value().slide, double(pole_moved),
+                double(rim_moved));
+    ASSERT_GE(pole_moved, 0.0f) << "the pole is a patch corner";
+    EXPECT_GT(rim_moved, 1e-4f) << "the cloth around it slid";
+    EXPECT_EQ(pole_moved, 0.0f);
+}

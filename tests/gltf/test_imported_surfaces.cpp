@@ -537,33 +537,6 @@ INSTANTIATE_TEST_SUITE_P(Fixtures, ImportedInterpolatingSurface, testing::Values
 // input mesh, posed by the same joints, does not cross.
 class PosedImportedSurface : public testing::TestWithParam<Case> {};
 
-// Crossings the garment runtime's area step makes on the limit builds
-// (measured 2026-12-15, 9 samples a patch side; none with hold_area off, so
-// the slide and the reconnection after it, docs/fold.md#area-hold, make
-// them). Skipped only while they are there, so the case passes again once
-// the engine is fixed; every other case keeps the full check.
-const char* known_area_step_crossing(const Case& c) {
-    if (c.build != Build::limit) return nullptr;
-    const std::string name = c.fixture.name;
-    if (name == "fold_sleeve")
-        return "known engine defect, area step on the closed wrist cap: at the clip's end (frame 9 of 9, drive 1.000; none at "
-               "frames 5-8, 74 touching pairs of neighbouring patches near the cap's rim at frame 4) cap patch 1309, at the "
-               "cap's valence-16 centre 0.469 from the seam (41 reaches, tucking side), crosses itself: 16 pairs, depth "
-               "3e-8 (1e-6 of its 0.035 size; 194 pairs, depth 5e-6, at 17 samples). Its boundary points move 0.0023 "
-               "(the cap centre's opposite to the others) and connect_all puts its "
-               "P110/P210 twins 0.029/0.037 (0.8-1.1 patch sizes) off and 146 of 4225 samples' normals flip "
-               "(u 0.11-0.27, v 0.19-0.44)";
-    if (name == "fold_sleeve_quads")
-        return "known engine defect, area step at the open wrist edge: at frames 8 and 9 of 9 (drive 0.977, 1.000) each of the "
-               "16 last-ring patches 304-319, 0.440 from the seam (7.7 reaches, tucking side), crosses itself: 199 pairs "
-               "(12-13 a patch), depth under 1e-4 of the 0.033 patch size. The slide (copy_and_slide) moves grid slots "
-               "0-15 by 0.0551 but not the k=1 twins P211/P221 (points 17, 19) of the open u=1 edge, which connect_all "
-               "does not rewrite, so they stay 0.0551 (1.7 patch sizes) behind and the strip u 0.86-1 turns back (402 of "
-               "4225 samples' normals flipped; the interpolating build has the same stale twins, 0.043 behind, flipped "
-               "but not crossing)";
-    return nullptr;
-}
-
 TEST_P(PosedImportedSurface, HasNoSelfCrossingTrianglesWhereThePosedInputHasNone) {
     if (GetParam().build == Build::limit && !limit_surface_available()) GTEST_SKIP() << "built without OpenSubdiv";
     Imported im;
@@ -577,8 +550,6 @@ TEST_P(PosedImportedSurface, HasNoSelfCrossingTrianglesWhereThePosedInputHasNone
                 case_name({GetParam(), 0}).c_str(), posed.drive, posed.seam_edges, in.size(), out.size(),
                 where(surface, out, "patches").c_str());
     if (!in.empty()) GTEST_SKIP() << "the posed input crosses itself (" << in.size() << " pairs): nothing to hold the surface to";
-    if (const char* defect = known_area_step_crossing(GetParam()); defect && !out.empty())
-        GTEST_SKIP() << defect << "; this run: " << out.size() << " pairs" << where(surface, out, "patches");
     EXPECT_EQ(out.size(), 0u) << where(surface, out, "patches");
 }
 

@@ -133,11 +133,87 @@ std::vector<std::uint32_t> steps_from_seams(const PatchNetwork& net, const Point
     return steps;
 }
 
+// The twins of the edges connect_all leaves (not in net.edges), each with
+// the grid points beside it (AreaHoldPlan::twin_start): such a twin sets
+// the derivative across its edge (docs/gregory-patch.md#twins-and-edges)
+// and nothing else moves it, so left behind by the slide it turns the strip
+// along the edge back.
+void open_edge_twins(const PatchNetwork& net, AreaHoldPlan& plan) {
+    std::vector<std::uint8_t> joined(net.patches.size() * 4, 0); // patch * 4 + Edge
+    for (const SharedEdge& e : net.edges) {
+        joined[std::size_t(e.a) * 4 + std::size_t(e.ea)] = 1;
+        joined[std::size_t(e.b) * 4 + std::size_t(e.eb)] = 1;
+    }
+    std::vector<std::uint32_t> start{0};
+    for (std::uint32_t p = 0; p < net.patches.size(); ++p) {
+        for (Edge edge : {Edge::u0, Edge::u1, Edge::v0, Edge::v1}) {
+            if (joined[std::size_t(p) * 4 + std::size_t(edge)]) continue;
+            const EdgeIndices idx = edge_indices(edge);
+            // inner[1], inner[2]: the edge's twins, beside boundary[1] and
+            // boundary[2], whose nearer ends are boundary[0] (beside inner[0]
+            // on the crossing edge) and boundary[3] (beside inner[3]).
+            for (std::size_t i : {1u, 2u}) {
+                const std::size_t end = i == 1 ? 0 : 3;
+                plan.twin_point.push_back(p * kPatchPoints + std::uint32_t(idx.inner[i]));
+                plan.twin_grid.insert(plan.twin_grid.end(), {std::uint8_t(idx.boundary[i]), std::uint8_t(idx.inner[end]),
+                                                             std::uint8_t(idx.boundary[end])});
+            }
+        }
+        start.push_back(std::uint32_t(plan.twin_point.size()));
+    }
+    if (!plan.twin_point.empty()) plan.twin_start = std::move(start);
+}
+
+// A point whose every neighbour is one step nearer, the unit vectors to
+// them cancelling (their mean under a half), is a pole of the steps (a
+// closed cap's centre): every way leads to the seam, and the mean is
+// rounding (4e-7 at fold_sleeve.gltf's valence-16 wrist). A far corner of a
+// sheet, its two neighbours nearer at a right angle (0.71), is not one.
+bool is_pole(const PointGraph& graph, const std::vector<std::uint32_t>& steps, std::uint32_t n) {
+    if (steps[n] == kFar || graph.next[n].empty()) return false;
+    glm::vec3 towards(0.0f);
+    for (std::uint32_t m : graph.next[n]) {
+        if (steps[m] + 1 != steps[n]) return false;
+        const glm::vec3 d = graph.position[m] - graph.position[n];
+        if (glm::length(d) > 0.0f) towards += glm::normalize(d);
+    }
+    return glm::length(towards) < 0.5f * float(graph.next[n].size());
+}
+
+// A pole does not slide, and the slide fades in over the 3 steps around it
+// (q / 3 at q steps), so that the cap's first patches stretch evenly rather
+// than at the pole alone (docs/fold.md#area-hold).
+void fade_towards_poles(const PointGraph& graph, const std::vector<std::uint32_t>& steps, const PointGroups& g, AreaHoldPlan& plan) {
+    std::vector<std::uint32_t> from_pole(graph.next.size(), kFar);
+    std::deque<std::uint32_t> queue;
+    for (std::uint32_t n = 0; n < g.size(); ++n) {
+        if (!is_pole(graph, steps, n)) continue;
+        from_pole[n] = 0;
+        queue.push_back(n);
+    }
+    if (queue.empty()) return;
+    while (!queue.empty()) {
+        const std::uint32_t n = queue.front();
+        queue.pop_front();
+        for (std::uint32_t m : graph.next[n]) {
+            if (from_pole[m] != kFar || from_pole[n] + 1 >= kSlideSteps) continue;
+            from_pole[m] = from_pole[n] + 1;
+            queue.push_back(m);
+        }
+    }
+    if (plan.slide_weight.empty()) plan.slide_weight.assign(plan.slide_groups.size(), 1.0f);
+    for (std::size_t i = 0; i < plan.slide_groups.size(); ++i) {
+        const std::uint32_t q = from_pole[plan.slide_groups[i]];
+        if (q < kSlideSteps) plan.slide_weight[i] *= float(q) / float(kSlideSteps);
+    }
+}
+
 // The area step's plan: which groups slide, towards where, and which
 // patches' area it holds (docs/fold.md#area-hold).
 AreaHoldPlan area_hold_plan(const PatchNetwork& net, const PointGroups& g, std::span<const GarmentSeamDesc> seams,
                             std::span<const GarmentSeam> folds) {
     AreaHoldPlan plan;
+    open_edge_twins(net, plan);
     if (seams.empty()) {
         for (std::uint32_t p = 0; p < net.patches.size(); ++p) plan.free_patches.push_back(p);
         return plan;
@@ -157,6 +233,7 @@ AreaHoldPlan area_hold_plan(const PatchNetwork& net, const PointGroups& g, std::
     const std::uint32_t ramp_from = slide_steps > kSlideSteps ? kSlideSteps : slide_steps;
     for (std::uint32_t group = 0; group < g.size(); ++group) {
         if (steps[group] == kFar || (steps[group] <= ramp_from && steps[group] < slide_steps)) continue;
+        if (is_pole(graph, steps, group)) continue; // its unit vectors cancel: no direction (fade_towards_poles)
         glm::vec3 towards(0.0f);
         for (std::uint32_t m : graph.next[group]) {
             const glm::vec3 d = graph.position[m] - graph.position[group];
@@ -170,6 +247,7 @@ AreaHoldPlan area_hold_plan(const PatchNetwork& net, const PointGroups& g, std::
             plan.slide_weight.push_back(w);
         }
     }
+    fade_towards_poles(graph, steps, g, plan);
     const detail::PackedAreaRule& rule = detail::packed_area_rule();
     // With a reach every patch is held (docs/fold.md#area-hold): the band
     // and the ramp turn the cloth over several rows, and what the skin and

@@ -492,6 +492,27 @@ Result<ConnectReport> connect_trial(Garment& g) {
     return detail::connect_all_unchecked_points(g.network, g.plan);
 }
 
+// The twins [first, last) of area.twin_point, which connect_all never
+// writes, moved by the slide as the grid beside each: by the move of the
+// boundary point beside it plus that of the point beside it on the crossing
+// edge, less their corner's ((open-twin) of docs/fold.md#area-hold: a rigid
+// slide moves the twin with its edge, and where the slide starts at the
+// edge the crossing edge's points stay and so does the twin). Before the
+// body's push, which moves boundary points alone as it always has. A twin
+// whose three points did not move keeps its bits.
+void carry_open_twins(Garment& g, std::uint32_t first, std::uint32_t last) {
+    const std::uint32_t* __restrict point = g.area.twin_point.data();
+    const std::uint8_t* __restrict grid = g.area.twin_grid.data();
+    for (std::uint32_t k = first; k < last; ++k) {
+        const Patch& folded = g.folded.patches[point[k] / kPatchPoints];
+        Patch& out = g.network.patches[point[k] / kPatchPoints];
+        const std::uint8_t b = grid[3 * k], c = grid[3 * k + 1], e = grid[3 * k + 2];
+        const glm::vec3 db = out.points[b] - folded.points[b], dc = out.points[c] - folded.points[c], de = out.points[e] - folded.points[e];
+        if (db == glm::vec3(0.0f) && dc == glm::vec3(0.0f) && de == glm::vec3(0.0f)) continue;
+        out.points[point[k] % kPatchPoints] = glm::vec3(folded.points[point[k] % kPatchPoints]) + ((db + dc) - de);
+    }
+}
+
 // A whole trial's copy of the folded cage and its slide in one pass over
 // the patches, each patch's copy then its slid slots (the slide's step and
 // sum, so the bits of copying and then sliding each copy), and each group's
@@ -538,6 +559,7 @@ Result<double> trial(Garment& g, double lambda, bool measure = true) {
             }
         });
     }
+    if (lambda != 0.0) carry_open_twins(g, 0, std::uint32_t(g.area.twin_point.size()));
     push_out_of_body(g);
     if (Result<ConnectReport> r = connect_trial(g); !r) return bad(r.error().code, r.error().message);
     if (!measure) return 0.0;
@@ -582,6 +604,12 @@ Result<double> region_trial(Garment& g, double lambda, bool& whole) {
         const std::uint32_t slide = region.slides[i], in = region.slide_of[i];
         const glm::vec3 step = float(lambda) * g.slide_direction[slide];
         for (std::uint32_t k = region.ref_start[in]; k < region.ref_start[in + 1]; ++k) at(g.network, region.refs[k]) += step;
+    }
+    // The region's own open twins only: no edge reads them, and a patch
+    // outside it keeps the last whole trial's points.
+    for (std::size_t i = 0; lambda != 0.0 && !g.area.twin_start.empty() && i < region.patches.size(); ++i) {
+        const std::uint32_t p = region.patches[i];
+        carry_open_twins(g, g.area.twin_start[p], g.area.twin_start[p + 1]);
     }
     push_out_of_body(g, false);
     if (!region.patches.empty() && region_exact(g)) {

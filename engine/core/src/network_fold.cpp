@@ -1,6 +1,7 @@
 #include "gregfold/network_fold.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -198,6 +199,33 @@ Result<glm::vec3> vertex_move(const PatchNetwork& net, const NetworkFold& fold, 
     return amount * v.weight * unit * (d + fold.lift_ratio * n);
 }
 
+// The twin beside each boundary point that is not a corner, across its
+// edge (inner[k] beside boundary[k], k = 1, 2: docs/gregory-patch.md#twins-and-edges);
+// -1 at the corners.
+const std::array<int, 16>& twin_beside() {
+    static const std::array<int, 16> table = [] {
+        std::array<int, 16> t;
+        t.fill(-1);
+        for (Edge e : {Edge::u0, Edge::u1, Edge::v0, Edge::v1}) {
+            const EdgeIndices i = edge_indices(e);
+            for (std::size_t k : {1u, 2u}) t[std::size_t(i.boundary[k])] = i.inner[k];
+        }
+        return t;
+    }();
+    return table;
+}
+
+// A moved boundary point with no other copy lies on an open edge, whose
+// twins connect_all never writes: its twin moves with it, so the derivative
+// across the edge keeps its direction (a twin left behind turns the strip
+// along the edge back; docs/fold.md#area-hold). The fold translates the
+// point, so the twin takes the same step.
+void carry_open_twin(PatchNetwork& net, std::span<const PointRef> copies, const glm::vec3& step) {
+    if (copies.size() != 1 || copies[0].point >= 16) return;
+    const int twin = twin_beside()[copies[0].point];
+    if (twin >= 0) net.patches[copies[0].patch].points[std::size_t(twin)] += step;
+}
+
 // The fold with a reach (docs/fold.md#fold-reach): every seam vertex's move
 // first, from the points before any moves, then the band, then B = 2V - A'.
 Status apply_band_fold(PatchNetwork& net, const NetworkFold& fold, float amount) {
@@ -213,12 +241,17 @@ Status apply_band_fold(PatchNetwork& net, const NetworkFold& fold, float amount)
         const float a = fold.band_along[k];
         const glm::vec3 move = glm::mix(glm::vec3(fold.vertex_moves[fold.band_from[k]]), glm::vec3(fold.vertex_moves[fold.band_to[k]]), a);
         const glm::vec3 pull = glm::mix(glm::vec3(fold.vertex_pulls[fold.band_from[k]]), glm::vec3(fold.vertex_pulls[fold.band_to[k]]), a);
-        const glm::vec3 moved = at(net, fold.band_refs[fold.band_start[k]]) + fold.band_coefficient[k] * move + fold.band_pull[k] * pull;
+        const glm::vec3 before = at(net, fold.band_refs[fold.band_start[k]]);
+        const glm::vec3 moved = before + fold.band_coefficient[k] * move + fold.band_pull[k] * pull;
         for (std::uint32_t r = fold.band_start[k]; r < fold.band_start[k + 1]; ++r) at(net, fold.band_refs[r]) = moved;
+        const std::span<const PointRef> copies(fold.band_refs.data() + fold.band_start[k], fold.band_start[k + 1] - fold.band_start[k]);
+        carry_open_twin(net, copies, moved - before);
     }
     for (const NetworkFold::Vertex& v : fold.vertices) {
+        const glm::vec3 before = at(net, v.b[0]);
         const glm::vec3 mirrored = 2.0f * at(net, v.v) - at(net, v.a[0]); // b0 = -a0: the seam correction
         for (const PointRef& r : v.b) at(net, r) = mirrored;
+        carry_open_twin(net, v.b, mirrored - before);
     }
     return {};
 }
@@ -317,8 +350,11 @@ Status apply_fold(PatchNetwork& net, const NetworkFold& fold, double drive) {
         if (!m) return m.error();
         const glm::vec3 moved = at(net, v.a[0]) + m.value();
         for (const PointRef& r : v.a) at(net, r) = moved;
+        carry_open_twin(net, v.a, m.value());
+        const glm::vec3 before = at(net, v.b[0]);
         const glm::vec3 mirrored = 2.0f * at(net, v.v) - moved; // b0 = -a0: the seam correction
         for (const PointRef& r : v.b) at(net, r) = mirrored;
+        carry_open_twin(net, v.b, mirrored - before);
     }
     return {};
 }

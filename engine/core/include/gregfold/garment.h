@@ -99,6 +99,15 @@ struct AreaHoldPlan {
     std::vector<std::uint32_t> slide_groups; // groups S or more steps from a seam (with a reach: more than 3)
     std::vector<PackedVec3> slide_rest;       // per slide group: unit direction towards the seam, at rest
     std::vector<float> slide_weight;         // per slide group: its share of the slide, fading in from 3 steps to S (slide-ramp); empty: all 1
+    // The twins connect_all never writes (of edges not in network.edges: open
+    // boundaries, creases): after each trial's slide each moves as the grid
+    // beside it (docs/fold.md#area-hold). Patch p's are
+    // [twin_start[p], twin_start[p + 1]); twin_point = patch * 20 + canonical
+    // index; twin_grid[3 k .. 3 k + 2]: the canonical indices of the boundary
+    // point beside twin k on its edge, the point beside it on the edge crossing
+    // at the nearer end, and that end's corner. twin_start empty: none.
+    std::vector<std::uint32_t> twin_start, twin_point;
+    std::vector<std::uint8_t> twin_grid;
     std::vector<std::uint32_t> held_patches; // patches with a point within S steps of a seam (with a reach: all): their area is held
     std::vector<std::uint32_t> free_patches; // the others
     double rest_area = 0.0;                  // of held_patches, the 4 x 4 on 2 x 2 rule
