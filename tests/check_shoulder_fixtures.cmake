@@ -17,7 +17,11 @@
 # limit surface (LIMIT_BUILD on): through its vertices its patches
 # are twice as long, and the fold's reach (0.245 placed) is shorter than a
 # seam vertex's distance to its crossing point, so nothing within it moves
-# (docs/fold.md#fold-reach).
+# (docs/fold.md#fold-reach). fold_sleeve_taper.gltf paints its ring from 1 on
+# top to 0.4 underneath: the fold line must name those weights (a third
+# argument, the lightest painted weight), so the paint reaches the placed
+# garment's fold (the placement moves the patches, and make_network_fold
+# finds each weight by its position).
 # Inputs: SHOULDER (the executable), DATA_DIR (tests/data), OUT (a folder),
 # LIMIT_BUILD (ON when the sample's default build is the limit surface).
 cmake_minimum_required(VERSION 3.19)
@@ -80,6 +84,15 @@ function(run_fixture name folds)
     if(NOT CMAKE_MATCH_1 EQUAL 180.0 OR NOT CMAKE_MATCH_3 GREATER 0.0)
       message(FATAL_ERROR "${name}: no fold at the top of the raise: ${fold_text}")
     endif()
+    if(ARGC GREATER 2)
+      if(NOT out MATCHES "fold weights ([0-9.]+) to ([0-9.]+),")
+        message(FATAL_ERROR "${name}: no fold weights in the fold line:\n${out}")
+      endif()
+      if(NOT CMAKE_MATCH_1 EQUAL ${ARGV2} OR NOT CMAKE_MATCH_2 EQUAL 1)
+        message(FATAL_ERROR "${name}: the fold's weights run ${CMAKE_MATCH_1} to ${CMAKE_MATCH_2}, not the painted ${ARGV2} to 1")
+      endif()
+      string(APPEND fold_text ", weights ${CMAKE_MATCH_1} to ${CMAKE_MATCH_2}")
+    endif()
   endif()
   message(STATUS "${name}: G1 ${g1} deg, area drift ${drift}%, penetration ${penetration}%, at rest centre ${centre} "
                  "from the arm's axis, nearest point ${nearest} off the arm, largest side ${largest}; ${fold_text}")
@@ -91,3 +104,4 @@ run_fixture(folded_grid OFF)
 run_fixture(uv_sphere OFF)
 run_fixture(fold_sleeve ${LIMIT_BUILD})
 run_fixture(fold_sleeve_quads ON)
+run_fixture(fold_sleeve_taper ON 0.4)

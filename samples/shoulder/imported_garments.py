@@ -26,8 +26,11 @@ import zlib
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-FIXTURES = ["tube", "skinned_sleeve", "folded_grid", "uv_sphere", "fold_sleeve", "fold_sleeve_quads"]
-PAINTED = {"fold_sleeve", "fold_sleeve_quads"}  # a close-up row under theirs
+# fold_sleeve.gltf (its wrist closed by a triangle fan) stays in the tests
+# (tests/check_shoulder_fixtures.cmake); the picture shows the garment with
+# triangles a modeller makes, fold_sleeve_taper.gltf (docs/gltf.md#fixtures).
+FIXTURES = ["tube", "skinned_sleeve", "folded_grid", "uv_sphere", "fold_sleeve_taper", "fold_sleeve_quads"]
+PAINTED = {"fold_sleeve_taper", "fold_sleeve_quads"}  # a close-up row under theirs
 PAD = 6  # the sample's contact sheets' border (contact_sheet in samples/shoulder/main.cpp)
 
 

@@ -138,7 +138,9 @@ struct Gpu {
 // MSAA: the samples of the pictures written.
 constexpr VkSampleCountFlagBits kSamples = VK_SAMPLE_COUNT_4_BIT;
 // Whole triangles; a frame needs at most about 11,200: the shadow 1,152 an
-// overhanging seam edge, the lip's ink 96 a seam edge, the rim 72 an open edge.
+// overhanging seam edge, the lip's ink 96 a seam edge, the rim 72 an open edge
+// (an imported garment's shadow is coarsened to fit 12,000, append_lip_strokes:
+// 12,600 strokes in all at most on tests/data/fold_sleeve_taper.gltf).
 constexpr std::size_t kMaxStrokeVertices = 3 * 6000;
 // The rim's ink ribbon over the outline's width: centred on the rim, so on
 // the silhouette about half of it shows past the cloth, as wide as the outline.

@@ -577,7 +577,11 @@ inline void append_lip_shadow(const SeamEdge& e, std::span<const LipSample> edge
 // (smoothstep(-0.05, 0.4) of the ring's outward direction towards the eye),
 // so it never runs past the sleeve's outline. The shadow reaches
 // kShadowReach + 0.8 h past the lip, at most 0.6, with the ink's taper along
-// the lip (both ends) and the drive: the lip itself covers the first ~0.4 of
+// the lip (both ends), the drive and the fold's local amount (its weight
+// over the seam's largest, from one seam vertex to the next: a ring painted
+// 1 on top and 0.4 underneath casts a wedge, not an even band, where the
+// lip's h, over 0.6 of the largest all round, leaves the ink its full
+// width): the lip itself covers the first ~0.4 of
 // it at 77-103 deg, the 0.6 makes it a patch of tone under the large lip,
 // not a strip beside the line.
 constexpr float kLipShown = 0.025f;  // overhang (h) below which no step shows in the outline, nor ink
@@ -599,6 +603,16 @@ inline std::vector<LipSample> sample_lip(const std::vector<SeamEdge>& edges, con
         }
     }
     centre /= float(std::max<std::size_t>(seam.size(), 1));
+    // The fold's local amount along each edge, a share of the seam's
+    // largest: its weight (docs/fold.md#fold-amount) from end to end.
+    float heaviest = 0.0f;
+    for (const NetworkFold::Vertex& v : fold.vertices) heaviest = std::max(heaviest, v.weight);
+    std::vector<float> amount(samples.size(), 1.0f);
+    for (std::size_t k = 0; heaviest > 0.0f && k < edges.size(); ++k) {
+        const std::size_t first = k * (kLipSteps + 1);
+        const float w0 = seam_weight_at(net, fold, seam[first]), w1 = seam_weight_at(net, fold, seam[first + kLipSteps]);
+        for (int i = 0; i <= kLipSteps; ++i) amount[first + std::size_t(i)] = (w0 + (w1 - w0) * float(i) / kLipSteps) / heaviest;
+    }
     std::vector<float> overhang(samples.size());
     float largest = 0.12f; // below this the lip is small, and drawn lighter
     for (std::size_t at = 0; at < samples.size(); ++at) {
@@ -615,7 +629,7 @@ inline std::vector<LipSample> sample_lip(const std::vector<SeamEdge>& edges, con
         const float seen = smooth_step(-0.05f, 0.4f, facing);
         const float shown = smooth_step(kLipShown, 1.5f * kLipShown, h);
         s.ink = fold_fade * seen * shown * (0.45f + 0.55f * smooth_step(0.0f, 0.6f, h / largest));
-        s.reach = drive_fade * s.ink * std::min(kShadowReach + 0.8f * h, 0.6f);
+        s.reach = drive_fade * s.ink * amount[at] * std::min(kShadowReach + 0.8f * h, 0.6f);
     }
     return samples;
 }
@@ -694,10 +708,13 @@ inline void append_lip_strokes(const Garment& g, const PatchNetwork& net, const 
     // (the lip's, then the rims') come after the shadow: a band of 5 tucked
     // rows on a 16-edge ring (fold_sleeve_quads.gltf) made up to 38,000
     // shadow vertices at 12 steps a row, and the ink was cut off. The grid
-    // is coarsened (12, 6, 3 steps a row) until the shadow fits kShadowBudget.
+    // is coarsened (12, 6, 3, then 1 step a row) until the shadow fits
+    // kShadowBudget: fold_sleeve_taper.gltf's limit build (a 32-edge ring,
+    // 9 tucked rows half as long) still made about 23,700 at 3 steps a row,
+    // 30,800 strokes in all, and lost its lip's ink and its cuff's.
     constexpr std::size_t kShadowBudget = 12000;
     const std::size_t start = out.size();
-    for (int per_row = 12;; per_row /= 2) {
+    for (int per_row = 12;; per_row = per_row > 3 ? per_row / 2 : 1) {
         out.resize(start);
         for (std::size_t k = 0; k < edges.size(); ++k) { // the edges where the lip overhangs (about half the ring)
             const std::span<const LipSample> e = edge_of(k);
@@ -705,7 +722,7 @@ inline void append_lip_strokes(const Garment& g, const PatchNetwork& net, const 
                 append_lip_shadow(edges[k], e, down, view, per_row, out);
             }
         }
-        if (out.size() - start <= kShadowBudget || per_row <= 3) break;
+        if (out.size() - start <= kShadowBudget || per_row == 1) break;
     }
     for (std::size_t k = 0; k < edges.size(); ++k) append_lip_ink(edge_of(k), view, out);
 }

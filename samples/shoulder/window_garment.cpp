@@ -1,6 +1,7 @@
 #include "window_garment.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -560,6 +561,46 @@ Result<SampleGarment> make_sleeve_garment() {
     return g;
 }
 
+// The corner each of the build's fold weights sits on. make_network_fold
+// finds a weight by its position, bitwise, so once the placement has moved
+// the patches each weight must take its corner's new position (else every
+// seam vertex folds by weight 1 and a painted taper is lost).
+// Weights on no corner (none from the builders) keep their position.
+std::vector<std::pair<std::size_t, PointRef>> fold_weight_corners(const GarmentBuild& build) {
+    std::map<std::array<float, 3>, PointRef> corner;
+    for (std::uint32_t p = 0; p < build.network.patches.size(); ++p) {
+        for (int k : {0, 3, 12, 15}) {
+            const glm::vec3& q = build.network.patches[p].points[std::size_t(k)];
+            corner.emplace(std::array<float, 3>{q.x, q.y, q.z}, PointRef{p, std::uint8_t(k)});
+        }
+    }
+    std::vector<std::pair<std::size_t, PointRef>> out;
+    for (std::size_t i = 0; i < build.fold.weights.size(); ++i) {
+        const PackedVec3& w = build.fold.weights[i].position;
+        const auto it = corner.find({w.x, w.y, w.z});
+        if (it != corner.end()) out.emplace_back(i, it->second);
+    }
+    return out;
+}
+
+// Over the made garment's first seam: how many seam vertices fold by less
+// than the whole amount, and the weights' range (the painted _FOLD that
+// reached the fold, docs/gltf.md#fold-attribute).
+std::string fold_weight_text(const Garment& g) {
+    if (g.seams.empty() || g.seams[0].fold.vertices.empty()) return "";
+    float lo = 1.0f, hi = 0.0f;
+    std::size_t below = 0;
+    for (const NetworkFold::Vertex& v : g.seams[0].fold.vertices) {
+        lo = std::min(lo, v.weight);
+        hi = std::max(hi, v.weight);
+        if (v.weight < 1.0f) ++below;
+    }
+    char text[160];
+    std::snprintf(text, sizeof(text), "; fold weights %.3g to %.3g, %zu of %zu seam vertices below 1", lo, hi, below,
+                  g.seams[0].fold.vertices.size());
+    return text;
+}
+
 Result<SampleGarment> import_garment_on_body(const std::filesystem::path& path, const PlacementOptions& options) {
     Result<GltfMesh> mesh = load_gltf(path);
     if (!mesh) return mesh.error();
@@ -575,10 +616,12 @@ Result<SampleGarment> import_garment_on_body(const std::filesystem::path& path, 
     Result<glm::mat4> placed = placement(build, skin.value(), options, how, wrap);
     if (!placed) return in_file(path, placed.error());
     const glm::mat4& to_body = placed.value();
+    const std::vector<std::pair<std::size_t, PointRef>> painted = fold_weight_corners(build);
     for (Patch& p : build.network.patches) {
         for (glm::vec3& q : p.points) q = glm::vec3(to_body * glm::vec4(q, 1.0f));
     }
     if (wrap) wrap_round_upper_arm(build.network);
+    for (const auto& [i, at] : painted) build.fold.weights[i].position = build.network.patches[at.patch].points[at.point];
     const std::vector<std::string>& names = mesh.value().skin.joint_names;
     const bool file_skin = skin.value().has_value();
     if (file_skin) {
@@ -608,7 +651,7 @@ Result<SampleGarment> import_garment_on_body(const std::filesystem::path& path, 
     g.description = path.string() + ", " + std::to_string(g.garment.rest.patches.size()) + " patches, " + seam + ", " + skin_note;
     g.placement.push_back(surface);
     g.placement.push_back("placement: " + how);
-    if (!desc.seams.empty()) g.placement.push_back(fold);
+    if (!desc.seams.empty()) g.placement.push_back(fold + fold_weight_text(g.garment));
     size_frame_buffers(g);
     return g;
 }

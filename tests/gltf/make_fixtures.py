@@ -23,6 +23,10 @@
                        docs/gltf.md#extras)
   fold_sleeve_quads.gltf  the same without the fan, all quads, its max_fold
                        8 cm instead of 1.6 cm
+  fold_sleeve_taper.gltf  the rigged sleeve narrowing from 16 columns to 12
+                       in a transition ring of quads and 4 triangles, its
+                       cuff open, _FOLD tapering round the fourth ring from 1
+                       on top to 0.4 underneath, the same driver
 
 All carry TEXCOORD_0 and NORMAL; buffers are embedded (base64), so each
 fixture is one file. The output is deterministic: float32 values packed
@@ -271,6 +275,70 @@ def fold_sleeve(cap=True):
     return g.text()
 
 
+TAPER_AROUND, TAPER_RING = 12, 10  # fold_sleeve_taper: columns below its transition ring, which starts at this ring
+# fold_sleeve_taper's max_fold and lift_ratio, fold_sleeve_quads': in the
+# shoulder sample (limit build, patches half as long) 8 cm overhangs 0.62 and
+# 0.73 at 90 and 180 degrees, layered share 10% and 13.5%; 9 cm holds (0.69
+# and 0.83, 11% and 14%), 10 cm reaches G1 180 degrees at 180 (at 90 with
+# lift_ratio 0.4), 12 cm at 90; 7 cm at 0.2 overhangs 0.53 and 0.63, layered
+# 11% and 14% (measured 2026-12-15, docs/gltf.md#fixtures).
+MAX_FOLD_TAPER, LIFT_TAPER = 0.08, 0.3
+
+
+def taper_weight(a):
+    """fold_sleeve_taper's _FOLD at angle a round the arm: 1 on its outer side
+    (+x, on top once the arm is raised about +z), 0.4 underneath."""
+    return 0.4 + 0.3 * (1.0 + math.cos(a))
+
+
+def fold_sleeve_taper():
+    """The painted sleeve narrowing as a modeller narrows one: 16 columns from
+    the armhole to ring TAPER_RING, 12 below it to an open cuff, the 4 columns
+    lost in one transition ring where each quarter's 4 quads above meet 3
+    below as 3 quads and a triangle. Each quad beside a triangle is cut
+    along the diagonal through the triangle's lower corner, so no triangle
+    of the ring makes a convex quad with the triangle (the pairing leaves
+    the 4 triangles as triangles, docs/gltf.md#quad-pairing). _FOLD is
+    painted on the fourth ring from the top, tapering round it from 1 on
+    top of the raised arm to 0.4 underneath (taper_weight), so the fold is
+    deep on top and shallow underneath; the rig, clip and driver are
+    fold_sleeve_quads' (max_fold MAX_FOLD_TAPER, lift_ratio LIFT_TAPER)."""
+    g = Gltf()
+    heights = [SLEEVE_LENGTH * r / SLEEVE_ROWS for r in range(SLEEVE_ROWS + 1)]
+    radii = [0.065 - 0.02 * h / SLEEVE_LENGTH for h in heights]
+    tilt = 0.02 / SLEEVE_LENGTH
+    positions, normals, uvs, fold, vertex_heights, start = [], [], [], [], [], []
+    for r, (radius, h) in enumerate(zip(radii, heights)):
+        around = SLEEVE_AROUND if r <= TAPER_RING else TAPER_AROUND
+        start.append(len(positions))
+        for k in range(around + 1):
+            a = 2.0 * math.pi * (k % around) / around
+            positions.append([UPPER_ARM[0] + radius * math.cos(a), UPPER_ARM[1] - h, UPPER_ARM[2] + radius * math.sin(a)])
+            normals.append(normalize([math.cos(a), tilt, math.sin(a)]))
+            uvs.append([k / around, r / SLEEVE_ROWS])
+            fold.append([taper_weight(a) if r == FOLD_RING else 0.0])
+            vertex_heights.append(h)
+    triangles = []
+    for r in range(SLEEVE_ROWS):
+        top, bottom = start[r], start[r + 1]
+        if r != TAPER_RING:
+            around = SLEEVE_AROUND if r < TAPER_RING else TAPER_AROUND
+            for k in range(around):
+                triangles += quad_triangles(top + k, top + k + 1, bottom + k + 1, bottom + k)
+            continue
+        for q in range(4):
+            t = [top + 4 * q + j for j in range(5)]
+            b = [bottom + 3 * q + j for j in range(4)]
+            triangles += quad_triangles(t[0], t[1], b[1], b[0], 0)  # cut t0-b1
+            triangles.append((t[1], t[2], b[1]))
+            triangles += quad_triangles(t[2], t[3], b[2], b[1], 1)  # cut t3-b1
+            triangles += quad_triangles(t[3], t[4], b[3], b[2], 0)
+    mesh = g.mesh("sleeve", positions, normals, uvs, triangles, {"_FOLD": g.floats(fold, "SCALAR")},
+                  fold_extras(MAX_FOLD_TAPER, LIFT_TAPER))
+    add_rig(g, mesh, vertex_heights)
+    return g.text()
+
+
 def close_wrist(positions, normals, uvs, triangles, vertex_heights):
     # The wrist closed by a flat fan about a centre vertex, facing down the
     # arm: its rim is the last ring again with the cap's normal (split
@@ -359,7 +427,8 @@ def uv_sphere():
 
 
 FIXTURES = {"tube.gltf": tube, "skinned_sleeve.gltf": skinned_sleeve, "folded_grid.gltf": folded_grid, "uv_sphere.gltf": uv_sphere,
-            "fold_sleeve.gltf": fold_sleeve, "fold_sleeve_quads.gltf": lambda: fold_sleeve(cap=False)}
+            "fold_sleeve.gltf": fold_sleeve, "fold_sleeve_quads.gltf": lambda: fold_sleeve(cap=False),
+            "fold_sleeve_taper.gltf": fold_sleeve_taper}
 
 
 def write_all(folder):

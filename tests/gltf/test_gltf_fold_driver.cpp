@@ -18,6 +18,7 @@
 #include <gregfold/measure.h>
 #include <gregfold/garment_builder.h>
 #include <gregfold/gltf.h>
+#include <gregfold/limit_surface.h>
 #include <gregfold/network.h>
 #include <gregfold/network_fold.h>
 
@@ -440,4 +441,70 @@ TEST(NetworkFoldReach, WithAReachTheAreaStepHoldsTheWholeGarmentAndFadesItsSlide
     EXPECT_GT(f.value().slide, 0.0);
     EXPECT_LT(std::abs(now - rest) / rest, 1e-3);
     EXPECT_LT(f.value().max_g1_error_degrees, 0.01);
+}
+
+namespace {
+
+// _FOLD on the painted ring of painted_tube tapering from 1 at angle 0 to
+// 0.4 opposite, as tests/data/fold_sleeve_taper.gltf paints its ring.
+float taper_weight(float angle) { return 0.4f + 0.3f * (1.0f + std::cos(angle)); }
+
+TriangleMesh taper_painted_tube(int around, int rows) {
+    TriangleMesh m = painted_tube(around, rows);
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+        if (m.fold[i] > 0.0f) m.fold[i] = taper_weight(std::atan2(m.positions[i].z, m.positions[i].x));
+    }
+    return m;
+}
+
+// Per seam vertex of `b`'s fold (reach 0, max_fold 0.2 as a length): its
+// painted weight at its angle and how far its crossing point A moves at
+// drive 1, as (weight, move) pairs.
+std::vector<std::pair<double, double>> painted_moves(const GarmentBuild& b) {
+    NetworkFoldDesc desc = b.fold;
+    desc.unit = FoldUnit::length;
+    desc.max_fold = 0.2f;
+    Result<NetworkFold> fold = make_network_fold(b.network, desc);
+    EXPECT_TRUE(fold) << fold.error().message;
+    if (!fold) return {};
+    PatchNetwork folded = b.network;
+    EXPECT_TRUE(apply_fold(folded, fold.value(), 1.0));
+    std::vector<std::pair<double, double>> out;
+    for (const NetworkFold::Vertex& v : fold.value().vertices) {
+        const glm::vec3 at = b.network.patches[v.v.patch].points[v.v.point];
+        const PointRef& a = v.a.front();
+        const glm::vec3 moved = folded.patches[a.patch].points[a.point] - b.network.patches[a.patch].points[a.point];
+        out.push_back({taper_weight(std::atan2(at.z, at.x)), glm::length(moved)});
+    }
+    return out;
+}
+
+void expect_moves_follow_the_paint(const std::vector<std::pair<double, double>>& moves, const char* build) {
+    ASSERT_FALSE(moves.empty()) << build;
+    // The move a unit weight makes: the most heavily painted vertex's.
+    const auto heaviest = std::max_element(moves.begin(), moves.end());
+    const double unit = heaviest->second / heaviest->first;
+    double lightest = 1.0;
+    for (const auto& [w, move] : moves) lightest = std::min(lightest, w);
+    EXPECT_LT(lightest, 0.45) << build << ": the ring's light side is among the seam vertices";
+    for (const auto& [w, move] : moves) EXPECT_NEAR(move / unit, w, 1e-3) << build << ": a vertex painted " << w;
+}
+
+} // namespace
+
+// docs/gltf.md#fold-attribute: a ring painted from 1.0 on one side to 0.4 on
+// the other folds each seam vertex by its own weight on either build, so
+// the crossing points' moves keep the paint's ratio (a lost weight folds
+// by 1: its move / unit would read 1 where 0.4 was painted).
+TEST(GltfFoldWeights, APaintedTaperReachesEachSeamVertexOnTheInterpolatingBuild) {
+    Result<GarmentBuild> b = build_garment(taper_painted_tube(24, 12));
+    ASSERT_TRUE(b) << b.error().message;
+    expect_moves_follow_the_paint(painted_moves(b.value()), "interpolating build");
+}
+
+TEST(GltfFoldWeights, APaintedTaperReachesEachSeamVertexOnTheLimitBuild) {
+    if (!limit_surface_available()) GTEST_SKIP() << "built without OpenSubdiv";
+    Result<GarmentBuild> b = build_limit_surface(taper_painted_tube(24, 12));
+    ASSERT_TRUE(b) << b.error().message;
+    expect_moves_follow_the_paint(painted_moves(b.value()), "limit build");
 }

@@ -47,13 +47,15 @@ constexpr int kSamples = 9; // per patch side in the tessellation: 8 x 8 cells, 
 struct Fixture {
     const char* name;
     // The triangles the script writes as triangles, not as halves of a
-    // quad: the sphere's two fans of 16, the painted sleeve's wrist fan of 16.
+    // quad: the sphere's two fans of 16, the painted sleeve's wrist fan of 16,
+    // the tapering sleeve's 4 in the ring where it loses 4 columns.
     std::size_t source_triangles;
 };
 
 constexpr Fixture kFixtures[] = {{"tube", 0},      {"skinned_sleeve", 0}, {"folded_grid", 0},
-                                 {"uv_sphere", 32}, {"fold_sleeve", 16},   {"fold_sleeve_quads", 0}};
-constexpr Fixture kPosedFixtures[] = {{"skinned_sleeve", 0}, {"fold_sleeve", 16}, {"fold_sleeve_quads", 0}};
+                                 {"uv_sphere", 32}, {"fold_sleeve", 16},   {"fold_sleeve_quads", 0},
+                                 {"fold_sleeve_taper", 4}};
+constexpr Fixture kPosedFixtures[] = {{"skinned_sleeve", 0}, {"fold_sleeve", 16}, {"fold_sleeve_quads", 0}, {"fold_sleeve_taper", 4}};
 
 enum class Build { interpolating, limit };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <unordered_map>
@@ -470,6 +471,36 @@ void put_edge_points_on_one_plane(Patches& p, const Refined& r, const std::vecto
     }
 }
 
+// Every copy of a shared boundary point takes one skin: a regular patch's
+// where one has the point (as its boundary curve is the one kept, step 5 of
+// docs/gltf.md#limit-surface), else the first end cap's. Each patch blends
+// its points' skins by its own stencil, so where an end cap meets a regular
+// patch in a blended region (fold_sleeve_taper.gltf's transition ring, over
+// the elbow's blend) the copies' skins differ by rounding, skinning moves
+// them apart by an ulp, and connect_all finds the edge's boundary points no
+// longer shared.
+void share_boundary_skins(const std::vector<Patch>& patches, const std::vector<bool>& gregory, std::vector<PointSkin>& skin) {
+    if (skin.empty()) return;
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> seen; // position hash -> the kept copies there
+    for (bool caps : {false, true}) {
+        for (std::size_t f = 0; f < patches.size(); ++f) {
+            if (gregory[f] != caps) continue;
+            for (std::size_t k = 0; k < 16; ++k) {
+                if (!(k % 4 == 0 || k % 4 == 3 || k < 4 || k >= 12)) continue;
+                const glm::vec3& q = patches[f].points[k];
+                std::uint32_t bits[3];
+                std::memcpy(bits, &q, sizeof(bits));
+                std::vector<std::size_t>& bucket = seen[(std::uint64_t(bits[0]) * 0x9E3779B97F4A7C15ull) ^ (std::uint64_t(bits[1]) << 21) ^ bits[2]];
+                const auto same = std::find_if(bucket.begin(), bucket.end(), [&](std::size_t i) {
+                    return std::memcmp(&patches[i / kPatchPoints].points[i % kPatchPoints], &q, sizeof(q)) == 0;
+                });
+                if (same == bucket.end()) bucket.push_back(f * kPatchPoints + k);
+                else skin[f * kPatchPoints + k] = skin[*same];
+            }
+        }
+    }
+}
+
 struct Joined {
     std::vector<SharedEdge> all; // every interior edge that is not a crease
     std::size_t boundary = 0, crease = 0;
@@ -593,6 +624,7 @@ Result<GarmentBuild> build_limit_surface(const TriangleMesh& mesh, const LimitSu
     // turn the normal by 0.04 degrees at most (the sphere) and cost less.
     for (SharedEdge& e : out.network.edges) e.keep_while_g1 = p.gregory[e.a] || p.gregory[e.b];
     out.skin = std::move(p.skin);
+    share_boundary_skins(out.network.patches, p.gregory, out.skin);
     out.fold = fold_seam(r, out.network);
 
     GarmentBuildReport& rep = out.report;
