@@ -413,7 +413,19 @@ if(TARGET gregfold-import)
       COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/fold_sleeve.gltf -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/fold_sleeve.json
               -DSURFACE=limit -DANIMATION=0 -DDUMP_DIR=${CMAKE_CURRENT_BINARY_DIR}/fold_sleeve_frames
               "-DEXPECT_TEXT=fold: joint 'upper_arm' against 'shoulder'" -DMIN_LAYERED=0 ${import_clip})
+    add_test(NAME Tools.ImportFoldsTheTaperingSleeveOnItsLimitSurface
+      COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/fold_sleeve_taper.gltf -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/fold_sleeve_taper_limit.json
+              -DSURFACE=limit -DANIMATION=0 -DDUMP_DIR=${CMAKE_CURRENT_BINARY_DIR}/fold_sleeve_taper_limit_frames
+              "-DEXPECT_TEXT=fold: joint 'upper_arm' against 'shoulder'" -DMIN_LAYERED=5 -DMAX_AREA_DRIFT=1 ${import_clip})
   endif()
+  # The painted sleeve whose triangles sit where it loses columns
+  # (docs/gltf.md#fixtures): its quads recovered, the 4 triangles kept, the
+  # interpolating build folds it by its file's driver too (11% layered at
+  # the clip's end when measured, 2026-12-15).
+  add_test(NAME Tools.ImportFoldsTheTaperingSleeveWithTrianglesByItsFileDriver
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/fold_sleeve_taper.gltf -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/fold_sleeve_taper.json
+            -DANIMATION=0 -DDUMP_DIR=${CMAKE_CURRENT_BINARY_DIR}/fold_sleeve_taper_frames
+            "-DEXPECT_TEXT=fold: joint 'upper_arm' against 'shoulder'" -DMIN_LAYERED=5 -DMAX_AREA_DRIFT=1 ${import_clip})
   add_test(NAME Tools.ImportOfAnUnknownClipNamesTheClipsThereAre
     COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:gregfold-import> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/skinned_sleeve.gltf
             -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/unknown_clip.json -DANIMATION=wave -DFRAMES=2 -DDUMP_DIR=${CMAKE_CURRENT_BINARY_DIR}/unknown_clip
