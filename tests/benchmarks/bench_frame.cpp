@@ -11,7 +11,8 @@
 // figures) runs on the same 10,000-patch sleeve as a Garment, on an arm
 // capsule along the whole sleeve and a shoulder sphere, on one thread and two,
 // with its figures and without them (GarmentUpdateOptions); its rows time a
-// cycle of 8 frames over the raise (the summary divides by 8).
+// cycle of 8 frames over the raise (the summary divides by 8), and its
+// Consecutive rows the same raise as 120 consecutive frames at 60 a second.
 //
 // One-thread rows report CPU time per frame; two-thread rows report wall
 // time (the CPU time of the calling thread alone would hide the helper's).
@@ -20,7 +21,8 @@
 // G1 error of the last frame, the area drift of every frame, and whether the
 // control points are bitwise equal; and the garment runtime's 8 frames on
 // one thread against two (and against a file of an earlier build's, with
-// GREGFOLD_GARMENT_REFERENCE=FILE: written when missing, else compared).
+// GREGFOLD_GARMENT_REFERENCE=FILE: written when missing, else compared), and
+// the 120 consecutive frames on one thread against two.
 //
 //   gregfold_bench_frame [--benchmark_repetitions=5] [google-benchmark flags]
 #include <benchmark/benchmark.h>
@@ -378,13 +380,16 @@ SleeveDesc synthetic_desc(int around = 100, int along = 100) {
     return d;
 }
 
-ArmPose pose_of_frame(int f, double& drive) {
-    const double raise = 90.0 * (1.0 - std::cos(0.1 * double(f)));
+// The raise at `phase` of its cycle: 0 degrees at 0, 180 at pi, 0 again at 2 pi.
+ArmPose pose_of_phase(double phase, double& drive) {
+    const double raise = 90.0 * (1.0 - std::cos(phase));
     ArmPose pose;
     pose.angle = float(raise * std::numbers::pi / 180.0);
     drive = raise / 180.0;
     return pose;
 }
+
+ArmPose pose_of_frame(int f, double& drive) { return pose_of_phase(0.1 * double(f), drive); }
 
 enum class Path { today, library };
 
@@ -449,27 +454,46 @@ Garment garment_10k() {
 // fixed cycle keeps the mix the same whatever the iteration count.
 constexpr int kGarmentCycle = 8;
 
-void garment_path(benchmark::State& state, int threads, const GarmentUpdateOptions& options = {}) {
+// The same raise as a game shows it, frame after frame at 60 frames a
+// second: 0 to 180 degrees in one second and back in the next, 120 frames
+// a cycle (consecutive frames 1.5 degrees apart at most), where the 8
+// frames above are up to 60 degrees apart: what a frame costs in a game.
+constexpr int kConsecutiveCycle = 120;
+
+enum class Motion { far_apart, consecutive };
+
+int cycle_of(Motion m) { return m == Motion::far_apart ? kGarmentCycle : kConsecutiveCycle; }
+
+std::array<glm::mat4, 2> joints_of_frame(Motion m, int f) {
+    double drive = 0.0;
+    const ArmPose pose = m == Motion::far_apart ? pose_of_frame(7 * f, drive)
+                                                : pose_of_phase(2.0 * std::numbers::pi * double(f) / double(kConsecutiveCycle), drive);
+    return sleeve_joint_matrices(pose);
+}
+
+void garment_path(benchmark::State& state, int threads, const GarmentUpdateOptions& options = {}, Motion motion = Motion::far_apart) {
     Garment g = garment_10k();
     SpinPool pool(threads - 1);
     if (threads > 1) g.plan.parallel_for = pool.parallel_for();
     std::vector<Patch> upload(g.network.patches.size());
-    double evaluations = 0.0;
+    double evaluations = 0.0, region_trials = 0.0;
+    const int cycle = cycle_of(motion);
     for (auto _ : state) {
-        for (int f = 0; f < kGarmentCycle; ++f) {
-            double drive = 0.0;
-            const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(pose_of_frame(7 * f, drive));
+        for (int f = 0; f < cycle; ++f) {
+            const std::array<glm::mat4, 2> joints = joints_of_frame(motion, f);
             Result<GarmentFrame> u = update_garment(g, joints, options);
             if (!u) state.SkipWithError(u.error().message.c_str());
             evaluations += u ? double(u.value().area_evaluations) : 0.0;
+            region_trials += u ? double(u.value().region_trials) : 0.0;
             std::memcpy(upload.data(), g.network.patches.data(), upload.size() * sizeof(Patch));
             benchmark::DoNotOptimize(upload.data());
             benchmark::ClobberMemory();
         }
     }
+    const double frames = double(cycle * std::max<benchmark::IterationCount>(state.iterations(), 1));
     state.counters["patches"] = double(upload.size());
-    state.counters["area_trials"] =
-        evaluations / double(kGarmentCycle * std::max<benchmark::IterationCount>(state.iterations(), 1));
+    state.counters["area_trials"] = evaluations / frames;
+    state.counters["region_trials"] = region_trials / frames;
 }
 
 // The frame without its figures (GarmentUpdateOptions): no G1 measure, no
@@ -491,6 +515,10 @@ void BM_Garment_1Thread(benchmark::State& s) { garment_path(s, 1); }
 void BM_Garment_2Threads(benchmark::State& s) { garment_path(s, 2); }
 void BM_GarmentNoFigures_1Thread(benchmark::State& s) { garment_path(s, 1, without_figures()); }
 void BM_GarmentNoFigures_2Threads(benchmark::State& s) { garment_path(s, 2, without_figures()); }
+void BM_GarmentConsecutive_1Thread(benchmark::State& s) { garment_path(s, 1, {}, Motion::consecutive); }
+void BM_GarmentConsecutive_2Threads(benchmark::State& s) { garment_path(s, 2, {}, Motion::consecutive); }
+void BM_GarmentConsecutiveNoFigures_1Thread(benchmark::State& s) { garment_path(s, 1, without_figures(), Motion::consecutive); }
+void BM_GarmentConsecutiveNoFigures_2Threads(benchmark::State& s) { garment_path(s, 2, without_figures(), Motion::consecutive); }
 void BM_ConnectAll_Today(benchmark::State& s) { connect_path(s, Path::today, 1); }
 void BM_ConnectAll_Library_1Thread(benchmark::State& s) { connect_path(s, Path::library, 1); }
 void BM_ConnectAll_Library_2Threads(benchmark::State& s) { connect_path(s, Path::library, 2); }
@@ -503,6 +531,10 @@ BENCHMARK(BM_Garment_1Thread)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Garment_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_GarmentNoFigures_1Thread)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GarmentNoFigures_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_GarmentConsecutive_1Thread)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GarmentConsecutive_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_GarmentConsecutiveNoFigures_1Thread)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GarmentConsecutiveNoFigures_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_ConnectAll_Today)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ConnectAll_Library_1Thread)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ConnectAll_Library_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
@@ -591,14 +623,17 @@ GarmentOutcome garment_frames(int threads) {
 // thread frames written there by an earlier build (written when missing).
 void print_garment_bits() {
     const GarmentOutcome one = garment_frames(1), two = garment_frames(2);
-    double g1 = 0.0, drift = 0.0;
+    double g1 = 0.0, drift = 0.0, held = 0.0, trials = 0.0;
     for (std::size_t f = 0; f < one.figures.size(); f += 8) {
         g1 = std::max(g1, one.figures[f]);
         drift = std::max(drift, std::abs(one.figures[f + 1]));
+        held = std::max(held, std::abs(one.figures[f + 2]));
+        trials += one.figures[f + 6];
     }
-    std::printf("  garment runtime over its %d frames: max G1 %.3e deg, largest |area drift| %.3e%%; 2 threads vs 1: %zu of %zu "
-                "floats differ, figures %s\n",
-                kGarmentCycle, g1, drift, differing_floats(one.patches, two.patches), one.patches.size() * kPatchPoints * 3,
+    std::printf("  garment runtime over its %d frames: max G1 %.3e deg, largest |area drift| %.3e%%, |held drift| %.3e%%, %.2f area "
+                "trials a frame; 2 threads vs 1: %zu of %zu floats differ, figures %s\n",
+                kGarmentCycle, g1, drift, held, trials / kGarmentCycle, differing_floats(one.patches, two.patches),
+                one.patches.size() * kPatchPoints * 3,
                 std::memcmp(one.figures.data(), two.figures.data(), one.figures.size() * sizeof(double)) == 0 ? "equal" : "DIFFER");
     const char* path = std::getenv("GREGFOLD_GARMENT_REFERENCE");
     if (path == nullptr) return;
@@ -624,6 +659,44 @@ void print_garment_bits() {
     }
 }
 
+// The consecutive frames (garment_path's Motion::consecutive) on one thread
+// and on two side by side: the floats and figures that differ over the
+// cycle, the largest G1 error and area drifts, the trials a frame.
+void print_consecutive_bits() {
+    Garment one = garment_10k(), two = garment_10k();
+    SpinPool pool(1);
+    two.plan.parallel_for = pool.parallel_for();
+    std::size_t floats = 0, figures = 0;
+    double g1 = 0.0, drift = 0.0, held = 0.0, trials = 0.0, regions = 0.0, reruns = 0.0;
+    for (int f = 0; f < kConsecutiveCycle; ++f) {
+        const std::array<glm::mat4, 2> joints = joints_of_frame(Motion::consecutive, f);
+        const Result<GarmentFrame> a = update_garment(one, joints), b = update_garment(two, joints);
+        if (!a || !b) {
+            std::printf("  consecutive frames: frame %d failed: %s\n", f, (!a ? a.error() : b.error()).message.c_str());
+            return;
+        }
+        const GarmentFrame& x = a.value();
+        const GarmentFrame& y = b.value();
+        const double fx[] = {x.max_g1_error_degrees, x.area_drift_percent, x.held_area_drift_percent, x.min_point_clearance,
+                             x.min_surface_clearance, x.slide, double(x.area_evaluations), double(x.surface_iterations)};
+        const double fy[] = {y.max_g1_error_degrees, y.area_drift_percent, y.held_area_drift_percent, y.min_point_clearance,
+                             y.min_surface_clearance, y.slide, double(y.area_evaluations), double(y.surface_iterations)};
+        figures += std::memcmp(fx, fy, sizeof(fx)) != 0;
+        floats += differing_floats(one.network.patches, two.network.patches);
+        g1 = std::max(g1, x.max_g1_error_degrees);
+        drift = std::max(drift, std::abs(x.area_drift_percent));
+        held = std::max(held, std::abs(x.held_area_drift_percent));
+        trials += double(x.area_evaluations);
+        regions += double(x.region_trials);
+        reruns += double(x.surface_iterations);
+    }
+    std::printf("  garment runtime over %d consecutive frames: max G1 %.3e deg, largest |area drift| %.3e%%, |held drift| %.3e%%, "
+                "%.2f area trials a frame (%.2f of them on the region alone), %.2f surface re-runs; 2 threads vs 1: %zu floats and %zu frames' "
+                "figures differ\n",
+                kConsecutiveCycle, g1, drift, held, trials / kConsecutiveCycle, regions / kConsecutiveCycle, reruns / kConsecutiveCycle, floats,
+                figures);
+}
+
 void print_summary(TimeReporter& rep) {
     auto cpu = [&](const char* n) { return rep.cpu_us[n]; };
     auto wall = [&](const char* n) { return rep.wall_us[n]; };
@@ -639,14 +712,16 @@ void print_summary(TimeReporter& rep) {
                     std::strcmp(what, "Frame") == 0 ? "whole frame" : "connect_all", today_cpu, one_cpu,
                     today_cpu / one_cpu, one_wall, two_wall, one_wall / two_wall);
     }
-    for (const char* what : {"Garment", "GarmentNoFigures"}) {
+    for (const char* what : {"Garment", "GarmentNoFigures", "GarmentConsecutive", "GarmentConsecutiveNoFigures"}) {
         const std::string b = std::string("BM_") + what;
-        const double one_cpu = cpu((b + "_1Thread").c_str()) / kGarmentCycle, one_wall = wall((b + "_1Thread").c_str()) / kGarmentCycle;
-        const double two_wall = wall((b + "_2Threads").c_str()) / kGarmentCycle;
-        std::printf("  garment runtime (update_garment, 10,000 patches, arm capsule and shoulder sphere%s), a frame: "
+        const bool consecutive = b.find("Consecutive") != std::string::npos, figures = b.find("NoFigures") == std::string::npos;
+        const double cycle = consecutive ? kConsecutiveCycle : kGarmentCycle;
+        const double one_cpu = cpu((b + "_1Thread").c_str()) / cycle, one_wall = wall((b + "_1Thread").c_str()) / cycle;
+        const double two_wall = wall((b + "_2Threads").c_str()) / cycle;
+        std::printf("  garment runtime (update_garment, 10,000 patches, arm capsule and shoulder sphere%s, %s), a frame: "
                     "1 thread %8.1f us CPU, %8.1f us wall | 2 threads %8.1f us wall (%.2fx the 1-thread wall)\n",
-                    std::strcmp(what, "Garment") == 0 ? ", with its figures" : ", figures off", one_cpu, one_wall, two_wall,
-                    one_wall / two_wall);
+                    figures ? ", with its figures" : ", figures off", consecutive ? "120 consecutive frames" : "8 far-apart frames", one_cpu,
+                    one_wall, two_wall, one_wall / two_wall);
     }
     std::printf("  the sample's sleeve (24 patches): today %.1f us CPU | library, 1 thread %.1f us CPU (%.2fx)\n",
                 cpu("BM_SampleFrame_Today"), cpu("BM_SampleFrame_Library_1Thread"),
@@ -669,6 +744,7 @@ void print_summary(TimeReporter& rep) {
                 differing_floats(t.patches, one.patches), differing_floats(t.patches, two.patches),
                 t.patches.size() * kPatchPoints * 3, differing_floats(one.patches, two.patches));
     print_garment_bits();
+    print_consecutive_bits();
 }
 
 } // namespace
