@@ -46,9 +46,16 @@ void main() {
     vec3 base = pc.base_color.rgb;
     vec3 to_eye = normalize(pc.camera.xyz - gf_world);
     float ndl = dot(n, pc.light.xyz);
-    // Hard terminator between the lit tone and a cooler shadow tone.
+    // Hard terminator between the lit tone and a cooler shadow tone. Where
+    // n.l changes by more than 0.15 a pixel (ripples a few pixels across,
+    // as the folded grid's at the shoulder sample's full-body framing) the
+    // terminator moves into the shadow by the excess, so shadows only a
+    // pixel or two wide are not drawn: a hard threshold paints them as
+    // specks and broken dashes. A smooth body's terminator, changing less,
+    // stays where it was (shaders/README.md, "The shadow of fine ripples").
     vec3 shadow = base * vec3(0.55, 0.52, 0.68);
-    vec3 color = ndl > 0.15 ? base : shadow;
+    float fine = max(fwidth(ndl) - 0.15, 0.0);
+    vec3 color = ndl > 0.15 - fine ? base : shadow;
     // Rim: a thin bright band where the surface turns away, on the lit side.
     float rim = 1.0 - max(dot(n, to_eye), 0.0);
     bool inked = (pc.misc.z & GF_SHADE_INKED) != 0u;

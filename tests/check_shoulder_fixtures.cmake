@@ -17,8 +17,8 @@
 # limit surface (LIMIT_BUILD on): through its vertices its patches
 # are twice as long, and the fold's reach (0.245 placed) is shorter than a
 # seam vertex's distance to its crossing point, so nothing within it moves
-# (docs/fold.md#fold-reach). fold_sleeve_taper.gltf paints its ring from 1 on
-# top to 0.4 underneath: the fold line must name those weights (a third
+# (docs/fold.md#fold-reach). fold_sleeve_taper.gltf and fold_sleeve_quads.gltf
+# paint their ring from 1 on top to 0.4 underneath: the fold line must name those weights (a third
 # argument, the lightest painted weight), so the paint reaches the placed
 # garment's fold (the placement moves the patches, and make_network_fold
 # finds each weight by its position).
@@ -103,5 +103,5 @@ run_fixture(skinned_sleeve OFF)
 run_fixture(folded_grid OFF)
 run_fixture(uv_sphere OFF)
 run_fixture(fold_sleeve ${LIMIT_BUILD})
-run_fixture(fold_sleeve_quads ON)
+run_fixture(fold_sleeve_quads ON 0.4)
 run_fixture(fold_sleeve_taper ON 0.4)

@@ -4,7 +4,7 @@
 and 180 degrees of the arm's raise (each row is `shoulder --garment FILE
 --strip ROW.png`; this script runs the sample and stacks the rows). Under
 each painted sleeve's row (the fold is a few pixels at the figure's
-framing), a row of its shoulder close up at 90, 135 and 180 degrees: three
+framing) and the folded grid's, a row of its shoulder close up at 90, 135 and 180 degrees: three
 tiles of the same run's closeup_sheet.png, under the labels of its strip
 (the 135 degree tile's band left blank).
 
@@ -30,7 +30,11 @@ ROOT = Path(__file__).resolve().parents[2]
 # (tests/check_shoulder_fixtures.cmake); the picture shows the garment with
 # triangles a modeller makes, fold_sleeve_taper.gltf (docs/gltf.md#fixtures).
 FIXTURES = ["tube", "skinned_sleeve", "folded_grid", "uv_sphere", "fold_sleeve_taper", "fold_sleeve_quads"]
-PAINTED = {"fold_sleeve_taper", "fold_sleeve_quads"}  # a close-up row under theirs
+# A close-up row under theirs: the painted sleeves' (the fold is a few
+# pixels at the figure's framing) and the folded grid's (its ripples, about
+# 5 pixels apart there, are drawn without their shadow; close up they are
+# large enough to shade, shaders/README.md).
+CLOSE_UPS = {"fold_sleeve_taper", "fold_sleeve_quads", "folded_grid"}
 PAD = 6  # the sample's contact sheets' border (contact_sheet in samples/shoulder/main.cpp)
 
 
@@ -145,7 +149,7 @@ def main():
                 sys.exit(f"{strip}: {w} pixels wide, the others {width}")
             width = w
             rows += strip_rows[:-PAD]  # one border between rows, not two
-            if name in PAINTED:
+            if name in CLOSE_UPS:
                 rows += closeup_row(w, strip_rows, read_png(Path(tmp) / name / "closeup_sheet.png"))[:-PAD]
             print(f"{name}: {len(strip_rows)} rows", flush=True)
     rows += rows[:PAD]  # the last row's lower border

@@ -22,7 +22,10 @@
                        the fold driver in the mesh's extras (gregfold_fold,
                        docs/gltf.md#extras)
   fold_sleeve_quads.gltf  the same without the fan, all quads, its max_fold
-                       8 cm instead of 1.6 cm
+                       8 cm instead of 1.6 cm, _FOLD tapering round its
+                       ring as fold_sleeve_taper's (1 on top to 0.4
+                       underneath; painted 1 all round, its lip and shadow
+                       were an even band, read as an armband)
   fold_sleeve_taper.gltf  the rigged sleeve narrowing from 16 columns to 12
                        in a transition ring of quads and 4 triangles, its
                        cuff open, _FOLD tapering round the fourth ring from 1
@@ -246,13 +249,15 @@ def fold_extras(max_fold, lift_ratio=None):
 
 
 def fold_sleeve(cap=True):
-    """The sleeve painted and driven; with the cap it has triangles. Its
-    max_fold: 1.6 cm with the cap, 8 cm without. No `reach` is written: the
+    """The sleeve painted and driven; with the cap it has triangles, _FOLD
+    1 all round the ring; without it, tapering as fold_sleeve_taper's
+    (taper_weight). Its max_fold: 1.6 cm with the cap, 8 cm without. No `reach` is written: the
     importer's default, 0.71 of the amount (docs/gltf.md#extras), applies.
     The area step's slide fades in over the band and holds the whole garment
     (docs/fold.md#area-hold), so without the cap 8 cm folds with G1 0.0011
-    degrees and 0.04% drift in the shoulder sample (9 cm: G1 0.012 degrees,
-    10 cm: 1.8% drift); the capped sleeve (built as the limit surface, its
+    degrees and 0.04% drift in the shoulder sample, painted evenly (9 cm: G1
+    0.012 degrees, 10 cm: 1.8% drift; painted as the taper, 8 cm: G1
+    0.00061 degrees, 0.005% drift over a 9-frame raise); the capped sleeve (built as the limit surface, its
     patches half as long, placed 17% larger) folds 1.6 cm with G1 0.004
     degrees, and at 2 cm a reconnection fails (the shoulder sample's
     close-up at 135 degrees), at 2.5 cm G1 180 degrees (measured
@@ -269,7 +274,13 @@ def fold_sleeve(cap=True):
     if cap:
         close_wrist(positions, normals, uvs, triangles, vertex_heights)
     ring = FOLD_RING * (SLEEVE_AROUND + 1)
-    fold = [[1.0 if ring <= i < ring + SLEEVE_AROUND + 1 else 0.0] for i in range(len(positions))]
+
+    def weight(i):
+        if not ring <= i < ring + SLEEVE_AROUND + 1:
+            return 0.0
+        return 1.0 if cap else taper_weight(2.0 * math.pi * ((i - ring) % SLEEVE_AROUND) / SLEEVE_AROUND)
+
+    fold = [[weight(i)] for i in range(len(positions))]
     mesh = g.mesh("sleeve", positions, normals, uvs, triangles, {"_FOLD": g.floats(fold, "SCALAR")}, fold_extras(MAX_FOLD_CAPPED) if cap else fold_extras(MAX_FOLD_QUADS, LIFT_QUADS))
     add_rig(g, mesh, vertex_heights)
     return g.text()
