@@ -1036,3 +1036,79 @@ TEST(Garment, ClosedCapsPoleDoesNotSlide) {
     EXPECT_GT(rim_moved, 1e-4f) << "the cloth around it slid";
     EXPECT_EQ(pole_moved, 0.0f);
 }
+
+namespace {
+
+// The capped tube of ClosedCapsPoleDoesNotSlide: 12 triangles around a pole
+// closing a 12 x 13 tube, built through its vertices.
+TriangleMesh capped_tube_mesh() {
+    TriangleMesh m = tube_mesh(12, 13);
+    const std::uint32_t last = std::uint32_t(m.positions.size() - 12), pole = std::uint32_t(m.positions.size());
+    m.positions.push_back({0.0f, m.positions[last].y - 0.5f, 0.0f});
+    m.joints.push_back(m.joints[last]);
+    m.weights.push_back(m.weights[last]);
+    m.fold.push_back(0.0f);
+    for (std::uint32_t k = 0; k < 12; ++k) m.indices.insert(m.indices.end(), {last + (k + 1) % 12, last + k, pole});
+    return m;
+}
+
+} // namespace
+
+TEST(Garment, ClosedCapSlidesRadiallyAboutItsPole) {
+    // The steps' level sets are ragged on a cap, and directions towards the
+    // seam from them slid two points 1.3e-3 apart on fold_sleeve.gltf's
+    // limit cap 70 degrees apart (a corner folded to 7 degrees, 20 crossing
+    // pairs under a slide 0.3% longer). Within 3 steps of the pole every
+    // point slides straight away from it: the cap is scaled about its pole.
+    const TriangleMesh m = capped_tube_mesh();
+    const glm::vec3 pole = m.positions.back();
+    GarmentFromBuildDesc d;
+    d.skin_method = SkinMethod::dual_quaternion;
+    const Garment g = garment_from_build(build_garment(m).value(), d).value();
+    ASSERT_EQ(g.area.slide_weight.size(), g.area.slide_groups.size());
+    int faded = 0;
+    double worst = 1.0;
+    for (std::size_t i = 0; i < g.area.slide_groups.size(); ++i) {
+        if (!(g.area.slide_weight[i] < 1.0f)) continue; // the fade: within 3 steps of the pole
+        const PointRef& r = g.groups.refs[g.groups.start[g.area.slide_groups[i]]];
+        const glm::vec3 radial = glm::normalize(glm::vec3(g.rest.patches[r.patch].points[r.point]) - pole);
+        worst = std::min(worst, double(glm::dot(radial, glm::vec3(g.area.slide_rest[i]))));
+        ++faded;
+    }
+    std::printf("  capped tube: %d points within 3 steps of the pole, the least cosine to the radial direction %.7f\n", faded, worst);
+    ASSERT_GE(faded, 12) << "the ring one step from the pole and more";
+    EXPECT_GT(worst, 1.0 - 1e-6);
+}
+
+TEST(Garment, CopiesOfASharedPointAreSkinnedAlikeWhereTheSkinsDifferInTheLastBit) {
+    // A builder blends weights per patch, so copies of one point can carry
+    // weights a few ulps apart (fold_sleeve_taper.gltf: 0.895716131 and
+    // 0.89571619): skinned apart by 1e-7, they made connect_g1 refuse a
+    // short edge. Every copy is skinned by its group's first copy's skin.
+    const TriangleMesh m = capped_tube_mesh();
+    GarmentBuild build = build_garment(m).value();
+    Garment plain = garment_from_build(build, {}).value();
+    int nudged = 0;
+    for (std::size_t group = 0; group < plain.groups.size(); ++group) {
+        if (plain.groups.start[group + 1] - plain.groups.start[group] < 2) continue;
+        const PointRef& r = plain.groups.refs[plain.groups.start[group] + 1];
+        PointSkin& s = build.skin[std::size_t(r.patch) * kPatchPoints + r.point];
+        if (!(s.weights[0] > 0.0f && s.weights[0] < 1.0f)) continue;
+        s.weights[0] = std::nextafter(float(s.weights[0]), 0.0f);
+        ++nudged;
+    }
+    ASSERT_GT(nudged, 0) << "copies with blended weights";
+    Garment g = garment_from_build(build, {}).value();
+    ASSERT_TRUE(update_garment(g, sleeve_joint_matrices(raised(150))));
+    int apart = 0;
+    for (std::size_t group = 0; group < g.groups.size(); ++group) {
+        const PointRef& first = g.groups.refs[g.groups.start[group]];
+        for (std::uint32_t k = g.groups.start[group] + 1; k < g.groups.start[group + 1]; ++k) {
+            const PointRef& r = g.groups.refs[k];
+            apart += std::memcmp(&g.folded.patches[r.patch].points[r.point], &g.folded.patches[first.patch].points[first.point],
+                                 sizeof(PackedVec3)) != 0;
+        }
+    }
+    std::printf("  %d copies' skins nudged by an ulp: %d copies skinned and folded apart\n", nudged, apart);
+    EXPECT_EQ(apart, 0);
+}

@@ -337,9 +337,12 @@ struct Posed {
     std::vector<glm::dvec3> input;  // the input mesh's positions skinned by the same joints (linear blend)
     std::size_t seam_edges = 0;
     double drive = 0.0;
+    double slide = 0.0;             // the area step's, at the clip's end
 };
 
-bool pose_at_clip_end(const Imported& im, Posed& out) {
+// held_area_offset: the area step's rest area off by this fraction (its
+// answer moved within or past its stop).
+bool pose_at_clip_end(const Imported& im, Posed& out, double held_area_offset = 0.0) {
     const GltfMesh& m = im.file;
     EXPECT_FALSE(m.animations.empty());
     EXPECT_FALSE(im.build.skin.empty());
@@ -355,6 +358,7 @@ bool pose_at_clip_end(const Imported& im, Posed& out) {
     EXPECT_TRUE(made) << made.error().message;
     if (!made) return false;
     Garment& g = made.value();
+    g.area.rest_area *= 1.0 + held_area_offset;
     const GltfAnimation& clip = m.animations[0];
     std::vector<glm::mat4> joints(m.skin.joint_names.size());
     GltfPoseScratch scratch;
@@ -364,6 +368,7 @@ bool pose_at_clip_end(const Imported& im, Posed& out) {
         Result<GarmentFrame> f = update_garment(g, joints);
         EXPECT_TRUE(f) << "frame " << k << ": " << f.error().message;
         if (!f) return false;
+        out.slide = f.value().slide;
         out.drive = f.value().drives.empty() ? 0.0 : f.value().drives[0];
     }
     out.network = g.network;
@@ -553,6 +558,29 @@ TEST_P(PosedImportedSurface, HasNoSelfCrossingTrianglesWhereThePosedInputHasNone
                 where(surface, out, "patches").c_str());
     if (!in.empty()) GTEST_SKIP() << "the posed input crosses itself (" << in.size() << " pairs): nothing to hold the surface to";
     EXPECT_EQ(out.size(), 0u) << where(surface, out, "patches");
+}
+
+// The area step stops where the held area is within 2e-5 of rest, so any
+// slide that leaves it within that is its answer (a warm start moved
+// fold_sleeve's by 1e-5 and crossed its limit cap 30 times). Rest areas
+// off by the stop and by 50 times it move the solved slide by 0.25% and
+// -12%/+13% on fold_sleeve's limit build: each must still make every frame
+// and leave the surface uncrossed (docs/fold.md#area-hold).
+TEST_P(PosedImportedSurface, HasNoSelfCrossingTrianglesUnderASlideOffByTheAreaStepsTolerance) {
+    if (GetParam().build == Build::limit && !limit_surface_available()) GTEST_SKIP() << "built without OpenSubdiv";
+    Imported im;
+    ASSERT_TRUE(import(GetParam(), im));
+    for (double off : {-1e-3, -2e-5, 2e-5, 1e-3}) {
+        Posed posed;
+        ASSERT_TRUE(pose_at_clip_end(im, posed, off)) << "held area off by " << off;
+        const test::WeldedSoup input = test::welded_mesh(posed.input, im.file.mesh.indices);
+        if (!test::self_intersections(input).empty()) GTEST_SKIP() << "the posed input crosses itself";
+        const test::WeldedSoup surface = test::welded_tessellation(posed.network, kSamples);
+        const std::vector<std::uint64_t> out = test::self_intersections(surface);
+        std::printf("  %s, held area off by %+g: slide %.7f, self-crossing pairs %zu\n", case_name({GetParam(), 0}).c_str(), off,
+                    posed.slide, out.size());
+        EXPECT_EQ(out.size(), 0u) << "held area off by " << off << where(surface, out, "patches");
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Fixtures, PosedImportedSurface, testing::ValuesIn(cases(std::begin(kPosedFixtures), std::end(kPosedFixtures))),

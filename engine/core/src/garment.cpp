@@ -182,13 +182,20 @@ bool is_pole(const PointGraph& graph, const std::vector<std::uint32_t>& steps, s
 
 // A pole does not slide, and the slide fades in over the 3 steps around it
 // (q / 3 at q steps), so that the cap's first patches stretch evenly rather
-// than at the pole alone (docs/fold.md#area-hold).
+// than at the pole alone. Within kCapSteps of the pole the direction turns
+// from the seams' (the steps' level sets are ragged on a cap: two points
+// 1.3e-3 apart on fold_sleeve.gltf's limit cap slid 70 degrees apart) to
+// the pole's radial one, all of it up to 3 steps, none at kCapSteps, so the
+// cap is scaled about its pole, not pulled apart (docs/fold.md#area-hold).
+constexpr std::uint32_t kCapSteps = 2 * kSlideSteps;
+
 void fade_towards_poles(const PointGraph& graph, const std::vector<std::uint32_t>& steps, const PointGroups& g, AreaHoldPlan& plan) {
-    std::vector<std::uint32_t> from_pole(graph.next.size(), kFar);
+    std::vector<std::uint32_t> from_pole(graph.next.size(), kFar), pole_of(graph.next.size(), kFar);
     std::deque<std::uint32_t> queue;
     for (std::uint32_t n = 0; n < g.size(); ++n) {
         if (!is_pole(graph, steps, n)) continue;
         from_pole[n] = 0;
+        pole_of[n] = n;
         queue.push_back(n);
     }
     if (queue.empty()) return;
@@ -196,15 +203,22 @@ void fade_towards_poles(const PointGraph& graph, const std::vector<std::uint32_t
         const std::uint32_t n = queue.front();
         queue.pop_front();
         for (std::uint32_t m : graph.next[n]) {
-            if (from_pole[m] != kFar || from_pole[n] + 1 >= kSlideSteps) continue;
+            if (from_pole[m] != kFar || from_pole[n] + 1 >= kCapSteps) continue;
             from_pole[m] = from_pole[n] + 1;
+            pole_of[m] = pole_of[n];
             queue.push_back(m);
         }
     }
     if (plan.slide_weight.empty()) plan.slide_weight.assign(plan.slide_groups.size(), 1.0f);
     for (std::size_t i = 0; i < plan.slide_groups.size(); ++i) {
-        const std::uint32_t q = from_pole[plan.slide_groups[i]];
+        const std::uint32_t n = plan.slide_groups[i], q = from_pole[n];
+        if (q >= kCapSteps) continue;
         if (q < kSlideSteps) plan.slide_weight[i] *= float(q) / float(kSlideSteps);
+        const glm::vec3 radial = graph.position[n] - graph.position[pole_of[n]];
+        if (!(glm::length(radial) > 0.0f)) continue;
+        const float t = q <= kSlideSteps ? 0.0f : float(q - kSlideSteps) / float(kCapSteps - kSlideSteps);
+        const glm::vec3 d = (1.0f - t) * glm::normalize(radial) + t * glm::vec3(plan.slide_rest[i]);
+        if (glm::length(d) > 0.0f) plan.slide_rest[i] = glm::normalize(d);
     }
 }
 
@@ -509,6 +523,18 @@ Result<Garment> make_garment(const PatchNetwork& rest, std::span<const PointSkin
         if (Status s = plan_rest(g, rest, skin, desc); !s) return s.error();
     }
     g.skin.assign(skin.begin(), skin.end());
+    // Every copy of a shared point takes its group's first copy's skin: a
+    // builder that blends weights per patch gives the copies weights a few
+    // ulps apart, the skinned copies then part by ~1e-7, and connect_g1
+    // refused a short edge of fold_sleeve_taper.gltf under a slide 1e-5 off
+    // (docs/fold.md#skinning-the-cage).
+    for (std::size_t m = 0; m < g.groups.size(); ++m) {
+        const PointRef& first = g.groups.refs[g.groups.start[m]];
+        const PointSkin shared = g.skin[std::size_t(first.patch) * kPatchPoints + first.point];
+        for (std::uint32_t k = g.groups.start[m] + 1; k < g.groups.start[m + 1]; ++k) {
+            g.skin[std::size_t(g.groups.refs[k].patch) * kPatchPoints + g.groups.refs[k].point] = shared;
+        }
+    }
     g.skin_method = desc.skin_method;
     g.body = desc.body;
     g.hold_area = desc.hold_area;
