@@ -726,4 +726,80 @@ TEST(SelfCrossingCheck, TriangleTestAgreesWithEdgesThroughTrianglesOnRandomPairs
     EXPECT_EQ(disagree, 0);
 }
 
+// ---------------------------------------------------------------------------
+// Every patch edge whose boundary curve another patch edge also has is
+// joined (in network.edges) or a crease: the builder finds shared edges by
+// the quad mesh's vertex ids, so an edge whose two sides reach the same
+// points by different vertices is left out, and connect_all's vertex pass
+// (docs/g1-connection.md#vertex-planes) then moves each side's copy of its
+// edge points by its own rounding, a crack of 1e-7 m. So the curves are
+// matched within 1e-5 m here (the crack's size, and 1000 times below any
+// fixture's edge), not bitwise: joined and crease curves are bitwise one
+// after the build, a missed one is no longer.
+struct EdgeCurve {
+    std::uint32_t patch;
+    Edge edge;
+    std::array<glm::vec3, 4> p;
+};
+
+bool same_curve(const EdgeCurve& x, const EdgeCurve& y, float tolerance) {
+    bool fwd = true, back = true;
+    for (int i = 0; i < 4; ++i) {
+        fwd = fwd && glm::length(x.p[std::size_t(i)] - y.p[std::size_t(i)]) <= tolerance;
+        back = back && glm::length(x.p[std::size_t(i)] - y.p[std::size_t(3 - i)]) <= tolerance;
+    }
+    return fwd || back;
+}
+
+std::uint64_t patch_edge_key(std::uint32_t patch, Edge e) { return (std::uint64_t(patch) << 3) | std::uint64_t(e); }
+
+// The pairs of patch edges with the same boundary curve (within
+// `tolerance`) that are neither joined nor bitwise one (a crease).
+std::size_t unjoined_shared_curves(const PatchNetwork& net, float tolerance) {
+    std::vector<EdgeCurve> curves;
+    for (std::uint32_t p = 0; p < net.patches.size(); ++p) {
+        for (Edge e : {Edge::u0, Edge::u1, Edge::v0, Edge::v1}) {
+            const EdgeIndices idx = edge_indices(e);
+            EdgeCurve c{p, e, {}};
+            for (int i = 0; i < 4; ++i) c.p[std::size_t(i)] = net.patches[p].points[std::size_t(idx.boundary[std::size_t(i)])];
+            if (glm::length(c.p[0] - c.p[3]) > tolerance) curves.push_back(c); // a pole's collapsed edge is no curve
+        }
+    }
+    std::unordered_map<std::uint64_t, std::uint64_t> paired; // patch edge -> the patch edge it is joined to or creased with
+    for (const SharedEdge& e : net.edges) paired[patch_edge_key(e.a, e.ea)] = patch_edge_key(e.b, e.eb);
+    for (const SharedEdge& e : find_shared_edges(net.patches).edges) paired[patch_edge_key(e.a, e.ea)] = patch_edge_key(e.b, e.eb);
+    std::size_t missed = 0;
+    for (std::size_t i = 0; i < curves.size(); ++i) {
+        for (std::size_t j = i + 1; j < curves.size(); ++j) {
+            if (curves[i].patch == curves[j].patch || !same_curve(curves[i], curves[j], tolerance)) continue;
+            const std::uint64_t a = patch_edge_key(curves[i].patch, curves[i].edge), b = patch_edge_key(curves[j].patch, curves[j].edge);
+            const auto ia = paired.find(a), ib = paired.find(b);
+            if (!(ia != paired.end() && ia->second == b) && !(ib != paired.end() && ib->second == a)) ++missed;
+        }
+    }
+    return missed;
+}
+
+TEST_P(ImportedSurface, EveryEdgeWhosePointsAreSharedIsJoined) {
+    ASSERT_TRUE(ok_);
+    const std::size_t missed = unjoined_shared_curves(im_.build.network, 1e-5f);
+    std::printf("  %s: %zu patch edge pairs share a boundary curve but are neither joined nor a crease\n",
+                case_name({GetParam(), 0}).c_str(), missed);
+    EXPECT_EQ(missed, 0u);
+}
+
+// The check above on the tube with one joined edge left out of
+// network.edges and one side's copy of an edge point moved by 1e-7 m, the
+// crack connect_all leaves on such an edge.
+TEST(UnjoinedSharedCurveCheck, SeesAnEdgeLeftOutOfTheNetwork) {
+    Imported im;
+    ASSERT_TRUE(import({kFixtures[0], Build::interpolating}, im));
+    PatchNetwork net = im.build.network;
+    ASSERT_EQ(unjoined_shared_curves(net, 1e-5f), 0u);
+    const SharedEdge e = net.edges.front();
+    net.edges.erase(net.edges.begin());
+    net.patches[e.a].points[std::size_t(edge_indices(e.ea).boundary[1])] += glm::vec3(0.0f, 1e-7f, 0.0f);
+    EXPECT_EQ(unjoined_shared_curves(net, 1e-5f), 1u);
+}
+
 } // namespace
