@@ -583,6 +583,22 @@ TEST_P(PosedImportedSurface, HasNoSelfCrossingTrianglesUnderASlideOffByTheAreaSt
     }
 }
 
+// Every curve two patches share bitwise at rest, joined or a crease the
+// mesh marks, is still one curve at the clip's end (docs/fold.md#creases-stay-closed):
+// connect_all's vertex pass left fold_sleeve's wrist rim 1.2e-7 apart.
+TEST_P(PosedImportedSurface, KeepsEveryCurveSharedAtRestShared) {
+    if (GetParam().build == Build::limit && !limit_surface_available()) GTEST_SKIP() << "built without OpenSubdiv";
+    Imported im;
+    ASSERT_TRUE(import(GetParam(), im));
+    Posed posed;
+    ASSERT_TRUE(pose_at_clip_end(im, posed));
+    const std::size_t rest = find_shared_edges(im.build.network.patches).edges.size();
+    const std::size_t after = find_shared_edges(posed.network.patches).edges.size();
+    std::printf("  %s: curves shared bitwise at rest %zu, at the clip's end %zu (joined edges %zu)\n", case_name({GetParam(), 0}).c_str(),
+                rest, after, im.build.network.edges.size());
+    EXPECT_EQ(after, rest);
+}
+
 INSTANTIATE_TEST_SUITE_P(Fixtures, PosedImportedSurface, testing::ValuesIn(cases(std::begin(kPosedFixtures), std::end(kPosedFixtures))),
                          case_name);
 

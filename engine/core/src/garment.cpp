@@ -486,12 +486,56 @@ Status size_buffers(Garment& g) {
     return {};
 }
 
+// The boundary points of every patch edge pair whose curves are bitwise one
+// at rest but which no SharedEdge joins: a crease (fold_sleeve.gltf's wrist
+// rim, written twice with two normals) or any curve the caller left
+// unjoined. connect_all's vertex pass projects each side's copies onto that
+// side's own plane, so posed they parted by up to 1.2e-7 (48 copies on
+// fold_sleeve's wrist), a crack; each `to` takes its `from` after it.
+std::vector<Garment::CreaseCopy> crease_copies(const PatchNetwork& rest) {
+    std::vector<std::uint8_t> joined(rest.patches.size() * 4, 0);
+    for (const SharedEdge& e : rest.edges) {
+        joined[std::size_t(e.a) * 4 + std::size_t(e.ea)] = 1;
+        joined[std::size_t(e.b) * 4 + std::size_t(e.eb)] = 1;
+    }
+    // Copies linked through several creases (a vertex where creases meet)
+    // all take one: the first of their set, found by union-find, so the
+    // copying order does not matter.
+    std::map<std::uint32_t, std::uint32_t> parent; // patch * kPatchPoints + point
+    auto root = [&](std::uint32_t k) {
+        while (parent[k] != k) k = parent[k] = parent[parent[k]];
+        return k;
+    };
+    auto key = [](std::uint32_t patch, int point) { return patch * std::uint32_t(kPatchPoints) + std::uint32_t(point); };
+    for (const SharedEdge& e : find_shared_edges(rest.patches).edges) {
+        if (joined[std::size_t(e.a) * 4 + std::size_t(e.ea)] || joined[std::size_t(e.b) * 4 + std::size_t(e.eb)]) continue;
+        const EdgeIndices from = edge_indices(e.ea), to = edge_indices(e.eb);
+        for (std::size_t k = 0; k < 4; ++k) {
+            const std::uint32_t x = key(e.a, from.boundary[k]), y = key(e.b, to.boundary[e.reversed ? 3 - k : k]);
+            parent.try_emplace(x, x);
+            parent.try_emplace(y, y);
+            const std::uint32_t rx = root(x), ry = root(y);
+            if (rx != ry) parent[std::max(rx, ry)] = std::min(rx, ry);
+        }
+    }
+    std::vector<Garment::CreaseCopy> out;
+    for (const auto& entry : parent) {
+        const std::uint32_t k = entry.first, r = root(k);
+        if (r == k) continue;
+        out.push_back({PointRef{r / std::uint32_t(kPatchPoints), std::uint8_t(r % kPatchPoints)},
+                       PointRef{k / std::uint32_t(kPatchPoints), std::uint8_t(k % kPatchPoints)}});
+    }
+    return out;
+}
+
 // The connected rest pose and everything found on it: seams, point groups,
 // the area, body and trial plans.
 Status plan_rest(Garment& g, const PatchNetwork& rest, std::span<const PointSkin> skin, const GarmentDesc& desc) {
     g.rest = rest;
     g.joint_count = 0;
+    g.crease_copies = crease_copies(rest);
     if (Result<ConnectReport> r = connect_all(g.rest, g.plan); !r) return bad(r.error().code, "rest: " + r.error().message);
+    for (const Garment::CreaseCopy& c : g.crease_copies) g.rest.patches[c.to.patch].points[c.to.point] = g.rest.patches[c.from.patch].points[c.from.point];
     if (Status s = check_skin(skin, rest.patches.size(), g.joint_count); !s) return s.error();
     if (Status s = check_body(desc.body, g.joint_count); !s) return s.error();
     Result<std::vector<GarmentSeam>> seams = make_seams(g.rest, desc.seams, g.joint_count);

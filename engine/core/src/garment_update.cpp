@@ -562,6 +562,7 @@ Result<double> trial(Garment& g, double lambda, bool measure = true) {
     if (lambda != 0.0) carry_open_twins(g, 0, std::uint32_t(g.area.twin_point.size()));
     push_out_of_body(g);
     if (Result<ConnectReport> r = connect_trial(g); !r) return bad(r.error().code, r.error().message);
+    for (const Garment::CreaseCopy& c : g.crease_copies) at(g.network, c.to) = at(g.network, c.from);
     if (!measure) return 0.0;
     g.held_area = sum_of_areas(g, 0.0, g.area.held_patches);
     return g.area.held_patches.empty() ? 0.0 : (g.held_area - g.area.rest_area) / g.area.rest_area;

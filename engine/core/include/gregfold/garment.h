@@ -166,6 +166,13 @@ struct Garment {
     bool hold_area = true;
     std::size_t joint_count = 0; // joint_matrices must hold at least this many (the skin, drivers and capsules name them)
     PointGroups groups;
+    // Boundary points of curves two patches share bitwise at rest without a
+    // SharedEdge (a crease the mesh marks): after each connect_all each
+    // `to` takes its `from`, so the curve stays one (docs/fold.md#creases-stay-closed).
+    struct CreaseCopy {
+        PointRef from, to;
+    };
+    std::vector<CreaseCopy> crease_copies;
     AreaHoldPlan area;
     BodyConstraintPlan constraint;
     TrialRegion region;
