@@ -1001,12 +1001,11 @@ TEST(Garment, FoldCarriesTheTwinsOfOpenEdgesItMoves) {
     EXPECT_LT(worst, 1e-5f);
 }
 
-TEST(Garment, ClosedCapsPoleDoesNotSlide) {
-    // At a closed cap's centre every neighbour is one step nearer the seam:
-    // the unit vectors towards them cancel and their mean is rounding,
-    // which slid fold_sleeve.gltf's wrist centre the wrong way (16 crossing
-    // pairs). The pole stays where the fold left it while the cloth
-    // around it slides.
+namespace {
+
+// A tube closed by a cap: 12 triangles around a pole
+// closing a 12 x 13 tube, built through its vertices.
+TriangleMesh capped_tube_mesh() {
     TriangleMesh m = tube_mesh(12, 13);
     const std::uint32_t last = std::uint32_t(m.positions.size() - 12), pole = std::uint32_t(m.positions.size());
     m.positions.push_back({0.0f, m.positions[last].y - 0.5f, 0.0f});
@@ -1014,6 +1013,19 @@ TEST(Garment, ClosedCapsPoleDoesNotSlide) {
     m.weights.push_back(m.weights[last]);
     m.fold.push_back(0.0f);
     for (std::uint32_t k = 0; k < 12; ++k) m.indices.insert(m.indices.end(), {last + (k + 1) % 12, last + k, pole});
+    return m;
+}
+
+} // namespace
+
+TEST(Garment, ClosedCapsPoleDoesNotSlide) {
+    // At a closed cap's centre every neighbour is one step nearer the seam:
+    // the unit vectors towards them cancel and their mean is rounding,
+    // which slid fold_sleeve.gltf's wrist centre the wrong way (16 crossing
+    // pairs). The pole stays where the fold left it while the cloth
+    // around it slides.
+    const TriangleMesh m = capped_tube_mesh();
+    const std::uint32_t pole = std::uint32_t(m.positions.size() - 1);
     GarmentFromBuildDesc d;
     d.skin_method = SkinMethod::dual_quaternion;
     Garment g = garment_from_build(build_garment(m).value(), d).value();
@@ -1036,23 +1048,6 @@ TEST(Garment, ClosedCapsPoleDoesNotSlide) {
     EXPECT_GT(rim_moved, 1e-4f) << "the cloth around it slid";
     EXPECT_EQ(pole_moved, 0.0f);
 }
-
-namespace {
-
-// The capped tube of ClosedCapsPoleDoesNotSlide: 12 triangles around a pole
-// closing a 12 x 13 tube, built through its vertices.
-TriangleMesh capped_tube_mesh() {
-    TriangleMesh m = tube_mesh(12, 13);
-    const std::uint32_t last = std::uint32_t(m.positions.size() - 12), pole = std::uint32_t(m.positions.size());
-    m.positions.push_back({0.0f, m.positions[last].y - 0.5f, 0.0f});
-    m.joints.push_back(m.joints[last]);
-    m.weights.push_back(m.weights[last]);
-    m.fold.push_back(0.0f);
-    for (std::uint32_t k = 0; k < 12; ++k) m.indices.insert(m.indices.end(), {last + (k + 1) % 12, last + k, pole});
-    return m;
-}
-
-} // namespace
 
 TEST(Garment, ClosedCapSlidesRadiallyAboutItsPole) {
     // The steps' level sets are ragged on a cap, and directions towards the
