@@ -133,17 +133,23 @@ std::vector<std::uint32_t> steps_from_seams(const PatchNetwork& net, const Point
     return steps;
 }
 
+// 1 for each patch edge (patch * 4 + Edge) a SharedEdge joins.
+std::vector<std::uint8_t> joined_patch_edges(const PatchNetwork& net) {
+    std::vector<std::uint8_t> joined(net.patches.size() * 4, 0);
+    for (const SharedEdge& e : net.edges) {
+        joined[std::size_t(e.a) * 4 + std::size_t(e.ea)] = 1;
+        joined[std::size_t(e.b) * 4 + std::size_t(e.eb)] = 1;
+    }
+    return joined;
+}
+
 // The twins of the edges connect_all leaves (not in net.edges), each with
 // the grid points beside it (AreaHoldPlan::twin_start): such a twin sets
 // the derivative across its edge (docs/gregory-patch.md#twins-and-edges)
 // and nothing else moves it, so left behind by the slide it turns the strip
 // along the edge back.
 void open_edge_twins(const PatchNetwork& net, AreaHoldPlan& plan) {
-    std::vector<std::uint8_t> joined(net.patches.size() * 4, 0); // patch * 4 + Edge
-    for (const SharedEdge& e : net.edges) {
-        joined[std::size_t(e.a) * 4 + std::size_t(e.ea)] = 1;
-        joined[std::size_t(e.b) * 4 + std::size_t(e.eb)] = 1;
-    }
+    const std::vector<std::uint8_t> joined = joined_patch_edges(net);
     std::vector<std::uint32_t> start{0};
     for (std::uint32_t p = 0; p < net.patches.size(); ++p) {
         for (Edge edge : {Edge::u0, Edge::u1, Edge::v0, Edge::v1}) {
@@ -493,11 +499,7 @@ Status size_buffers(Garment& g) {
 // side's own plane, so posed they parted by up to 1.2e-7 (48 copies on
 // fold_sleeve's wrist), a crack; each `to` takes its `from` after it.
 std::vector<Garment::CreaseCopy> crease_copies(const PatchNetwork& rest) {
-    std::vector<std::uint8_t> joined(rest.patches.size() * 4, 0);
-    for (const SharedEdge& e : rest.edges) {
-        joined[std::size_t(e.a) * 4 + std::size_t(e.ea)] = 1;
-        joined[std::size_t(e.b) * 4 + std::size_t(e.eb)] = 1;
-    }
+    const std::vector<std::uint8_t> joined = joined_patch_edges(rest);
     // Copies linked through several creases (a vertex where creases meet)
     // all take one: the first of their set, found by union-find, so the
     // copying order does not matter.
