@@ -27,8 +27,6 @@ constexpr std::uint32_t kFar = std::numeric_limits<std::uint32_t>::max();
 // far boundaries (docs/fold.md#area-hold).
 constexpr std::uint32_t kSlideSteps = 3;
 
-bool is_boundary_slot(int slot) { return slot % 4 == 0 || slot % 4 == 3 || slot < 4 || slot >= 12; }
-
 using Key = std::array<std::uint32_t, 3>;
 Key key_of(const glm::vec3& p) {
     Key k;
@@ -46,7 +44,7 @@ PointGroups find_point_groups(const PatchNetwork& net) {
     std::map<Key, std::vector<PointRef>> copies;
     for (std::uint32_t p = 0; p < net.patches.size(); ++p) {
         for (int slot = 0; slot < 16; ++slot) {
-            if (is_boundary_slot(slot)) copies[key_of(net.patches[p].points[std::size_t(slot)])].push_back({p, std::uint8_t(slot)});
+            if (is_boundary_point(slot)) copies[key_of(net.patches[p].points[std::size_t(slot)])].push_back({p, std::uint8_t(slot)});
         }
     }
     // Numbered in the order of their first copy (patch, then slot), so that

@@ -31,8 +31,6 @@ Key key_of(const glm::vec3& p) {
 
 glm::vec3& at(PatchNetwork& n, const PointRef& r) { return n.patches[r.patch].points[r.point]; }
 
-bool is_boundary(int k) { return k < 16 && (k % 4 == 0 || k % 4 == 3 || k < 4 || k >= 12); }
-
 // A seam point the band's distances start from: seam vertex `from`, or the
 // seam edge's point `along` of the way to vertex `to`.
 struct BandSource {
@@ -87,7 +85,7 @@ ControlNet control_net(const PatchNetwork& net, const std::map<Key, std::vector<
     }
     const std::size_t groups = c.refs.size();
     auto node = [&](std::uint32_t p, int k) {
-        return is_boundary(k) ? c.id.at(key_of(net.patches[p].points[std::size_t(k)]))
+        return is_boundary_point(k) ? c.id.at(key_of(net.patches[p].points[std::size_t(k)]))
                               : std::uint32_t(groups + p * 4 + std::size_t((k / 4 - 1) * 2 + (k % 4 - 1)));
     };
     c.next.resize(groups + net.patches.size() * 4);
@@ -325,7 +323,7 @@ Result<NetworkFold> make_network_fold(const PatchNetwork& net, const NetworkFold
     std::map<Key, std::vector<PointRef>> copies;
     for (std::uint32_t p = 0; p < net.patches.size(); ++p) {
         for (int k = 0; k < kPatchPoints; ++k) {
-            if (is_boundary(k)) copies[key_of(net.patches[p].points[std::size_t(k)])].push_back({p, std::uint8_t(k)});
+            if (is_boundary_point(k)) copies[key_of(net.patches[p].points[std::size_t(k)])].push_back({p, std::uint8_t(k)});
         }
     }
     for (NetworkFold::Vertex& v : fold.vertices) {

@@ -486,7 +486,7 @@ void share_boundary_skins(const std::vector<Patch>& patches, const std::vector<b
         for (std::size_t f = 0; f < patches.size(); ++f) {
             if (gregory[f] != caps) continue;
             for (std::size_t k = 0; k < 16; ++k) {
-                if (!(k % 4 == 0 || k % 4 == 3 || k < 4 || k >= 12)) continue;
+                if (!is_boundary_point(int(k))) continue;
                 const glm::vec3& q = patches[f].points[k];
                 std::uint32_t bits[3];
                 std::memcpy(bits, &q, sizeof(bits));

@@ -39,6 +39,12 @@ constexpr int point_index(int i, int j, int k = 0) {
     return 16 + (i - 1) + 2 * (j - 1);
 }
 
+// Whether canonical index `index` is one of the 12 boundary points (the
+// grid's outer ring); the twins (5, 6, 9, 10 and 16..19) are not.
+constexpr bool is_boundary_point(int index) {
+    return index < 16 && (index % 4 == 0 || index % 4 == 3 || index < 4 || index >= 12);
+}
+
 // A control point as uploaded: three tightly packed floats (PackedVec3,
 // gregfold/packed_types.h), whatever GLM options the host is built with.
 
