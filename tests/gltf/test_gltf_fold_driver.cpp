@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -204,23 +205,36 @@ TriangleMesh painted_tube(int around, int rows) {
 
 // The largest distance a surface point moves (each patch on a 9 x 9 grid)
 // when the seam folds at drive 1 and the network is reconnected.
-double fold_distance(const TriangleMesh& mesh, FoldUnit unit, float max_fold) {
+// The mesh's build at rest and folded by its painted seam at drive 1, then
+// reconnected; `reach` as NetworkFoldDesc::reach where given.
+struct RestAndFolded {
+    PatchNetwork rest, folded;
+};
+
+RestAndFolded fold_fully(const TriangleMesh& mesh, FoldUnit unit, float max_fold, std::optional<float> reach = std::nullopt) {
     Result<GarmentBuild> b = build_garment(mesh);
     EXPECT_TRUE(b) << b.error().message;
     NetworkFoldDesc desc = b.value().fold;
     EXPECT_FALSE(desc.seam.empty());
     desc.unit = unit;
     desc.max_fold = max_fold;
+    if (reach) desc.reach = *reach;
     Result<NetworkFold> fold = make_network_fold(b.value().network, desc);
     EXPECT_TRUE(fold) << fold.error().message;
-    PatchNetwork folded = b.value().network;
-    EXPECT_TRUE(apply_fold(folded, fold.value(), 1.0));
-    EXPECT_TRUE(connect_all(folded));
+    RestAndFolded out{b.value().network, b.value().network};
+    EXPECT_TRUE(apply_fold(out.folded, fold.value(), 1.0));
+    EXPECT_TRUE(connect_all(out.folded));
+    return out;
+}
+
+double fold_distance(const TriangleMesh& mesh, FoldUnit unit, float max_fold) {
+    const RestAndFolded n = fold_fully(mesh, unit, max_fold);
+    const PatchNetwork& folded = n.folded;
     double worst = 0.0;
     for (std::size_t p = 0; p < folded.patches.size(); ++p) {
         for (int i = 0; i <= 8; ++i) {
             for (int j = 0; j <= 8; ++j) {
-                const glm::vec3 a = evaluate(b.value().network.patches[p], float(i) / 8.0f, float(j) / 8.0f).position;
+                const glm::vec3 a = evaluate(n.rest.patches[p], float(i) / 8.0f, float(j) / 8.0f).position;
                 const glm::vec3 c = evaluate(folded.patches[p], float(i) / 8.0f, float(j) / 8.0f).position;
                 worst = std::max(worst, double(glm::length(c - a)));
             }
@@ -256,23 +270,14 @@ namespace {
 // (each patch on a 9 x 9 grid): the farthest sample that moves more than 5%
 // of the largest move, with `reach` as NetworkFoldDesc::reach.
 double fold_footprint(const TriangleMesh& mesh, float max_fold, float reach) {
-    Result<GarmentBuild> b = build_garment(mesh);
-    EXPECT_TRUE(b) << b.error().message;
-    NetworkFoldDesc desc = b.value().fold;
-    desc.unit = FoldUnit::length;
-    desc.max_fold = max_fold;
-    desc.reach = reach;
-    Result<NetworkFold> fold = make_network_fold(b.value().network, desc);
-    EXPECT_TRUE(fold) << fold.error().message;
-    PatchNetwork folded = b.value().network;
-    EXPECT_TRUE(apply_fold(folded, fold.value(), 1.0));
-    EXPECT_TRUE(connect_all(folded));
+    const RestAndFolded n = fold_fully(mesh, FoldUnit::length, max_fold, reach);
+    const PatchNetwork& folded = n.folded;
     std::vector<std::pair<double, double>> moves; // (distance from the seam's ring at y = -1, move)
     double largest = 0.0;
     for (std::size_t p = 0; p < folded.patches.size(); ++p) {
         for (int i = 0; i <= 8; ++i) {
             for (int j = 0; j <= 8; ++j) {
-                const glm::vec3 a = evaluate(b.value().network.patches[p], float(i) / 8.0f, float(j) / 8.0f).position;
+                const glm::vec3 a = evaluate(n.rest.patches[p], float(i) / 8.0f, float(j) / 8.0f).position;
                 const glm::vec3 c = evaluate(folded.patches[p], float(i) / 8.0f, float(j) / 8.0f).position;
                 moves.push_back({std::abs(double(a.y) + 1.0), double(glm::length(c - a))});
                 largest = std::max(largest, moves.back().second);
