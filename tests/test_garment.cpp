@@ -1107,3 +1107,62 @@ TEST(Garment, CopiesOfASharedPointAreSkinnedAlikeWhereTheSkinsDifferInTheLastBit
     std::printf("  %d copies' skins nudged by an ulp: %d copies skinned and folded apart\n", nudged, apart);
     EXPECT_EQ(apart, 0);
 }
+
+TEST(DualQuaternionSkinning, SkinningByBlockClassesGivesTheBitsOfReadingEachPointsClass) {
+    // With block_classes (per 64 points from point 0: their one class, or
+    // mixed) a block of one class reads no point's class: on a range that
+    // starts and ends off a block and off a patch, every point gets the bits
+    // of the per-point path and of transform_point.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-2.0f, 2.0f);
+    const std::vector<DualQuaternion> joints = {
+        DualQuaternion{glm::normalize(glm::quat(0.9f, 0.1f, -0.3f, 0.2f)), glm::quat(0.0f, 0.2f, -0.1f, 0.4f)},
+        DualQuaternion{glm::normalize(glm::quat(0.5f, -0.6f, 0.2f, 0.1f)), glm::quat(0.1f, -0.3f, 0.2f, 0.0f)}};
+    std::vector<PointSkin> classes;
+    for (float w : {0.0f, 0.3f, 0.6f, 1.0f}) classes.push_back(PointSkin{{0, 1, 0, 0}, {1.0f - w, w, 0.0f, 0.0f}});
+    std::vector<DualQuaternion> motion(classes.size());
+    std::vector<glm::vec3> translation(classes.size());
+    detail::blend_skins(classes, joints, motion.data(), translation.data());
+    constexpr std::size_t kPatches = 17; // 340 points: blocks 0-1 of class 2, 2 mixed, 3-4 of class 1, a short last block
+    std::vector<Patch> rest(kPatches), by_point(kPatches), by_block(kPatches);
+    std::vector<std::uint32_t> point_class(kPatches * kPatchPoints);
+    for (std::size_t i = 0; i < point_class.size(); ++i) {
+        rest[i / kPatchPoints].points[i % kPatchPoints] = glm::vec3(u(rng), u(rng), u(rng));
+        point_class[i] = i < 128 ? 2u : i < 192 ? std::uint32_t(rng() % classes.size()) : i < 320 ? 1u : 3u;
+    }
+    point_class[150] = 0u, point_class[151] = 3u; // block 2 surely mixed
+    const std::vector<std::uint32_t> blocks = detail::block_classes(point_class);
+    ASSERT_EQ(blocks.size(), 6u);
+    EXPECT_EQ(blocks[0], 2u);
+    EXPECT_EQ(blocks[2], 0xffffffffu);
+    EXPECT_EQ(blocks[4], 1u);
+    EXPECT_EQ(blocks[5], 3u);
+    detail::skin_patches_by_class(rest.data(), point_class.data(), motion.data(), translation.data(), by_point.data(), 1, kPatches - 1);
+    detail::skin_patches_by_class(rest.data(), point_class.data(), motion.data(), translation.data(), by_block.data(), 1, kPatches - 1,
+                                  blocks.data());
+    std::size_t differing = 0;
+    for (std::size_t i = kPatchPoints; i < (kPatches - 1) * kPatchPoints; ++i) {
+        const std::size_t p = i / kPatchPoints, k = i % kPatchPoints;
+        const glm::vec3 want = transform_point(motion[point_class[i]], rest[p].points[k]);
+        differing += std::memcmp(&want, &by_block[p].points[k], sizeof(glm::vec3)) != 0 ? 1 : 0;
+        differing += std::memcmp(&by_point[p].points[k], &by_block[p].points[k], sizeof(glm::vec3)) != 0 ? 1 : 0;
+    }
+    EXPECT_EQ(differing, 0u);
+}
+
+TEST(Garment, EachGroupsPointIsReadFromItsLowestSlotInItsFirstPatch) {
+    // group_position is read from group_slot: the lowest grid slot holding
+    // the group in the patch of its first copy, the copy that walking each
+    // patch's slot_group downwards read.
+    Garment g = long_sleeve_garment();
+    ASSERT_FALSE(g.patch_groups.empty());
+    ASSERT_EQ(g.group_slot.size(), g.groups.size());
+    std::size_t wrong = 0;
+    for (std::uint32_t m = 0; m < g.groups.size(); ++m) {
+        const std::size_t p = g.groups.refs[g.groups.start[m]].patch;
+        std::size_t lowest = 16;
+        for (std::size_t s = 16; s-- > 0;) lowest = g.groups.slot_group[p * 16 + s] == m ? s : lowest;
+        wrong += lowest == g.group_slot[m] ? 0 : 1;
+    }
+    EXPECT_EQ(wrong, 0u) << "of " << g.groups.size() << " groups";
+}

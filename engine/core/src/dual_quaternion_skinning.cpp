@@ -168,23 +168,34 @@ namespace {
 // instruction-set clone vectorises the arithmetic (this file does not
 // contract, so every clone gives the bits of the baseline and of
 // move_points).
+// With block_class (block_classes: per kMoveBlock points from point 0, their
+// one class or kMixedBlock) the blocks are those, and a block of one class
+// reads no point's class: the pass is bound by memory, and the classes were
+// a quarter of the bytes it read (docs/fold.md#skinning-the-cage).
 constexpr std::size_t kMoveBlock = 64;
+constexpr std::uint32_t kMixedBlock = 0xffffffffu;
 
 GREGFOLD_ISA_CLONES
 void move_points_by_class(const float* __restrict rest, const std::uint32_t* __restrict point_class,
-                          const DualQuaternion* __restrict motion, const glm::vec3* __restrict translation, float* __restrict out,
-                          std::size_t first, std::size_t last) {
+                          const std::uint32_t* __restrict block_class, const DualQuaternion* __restrict motion,
+                          const glm::vec3* __restrict translation, float* __restrict out, std::size_t first, std::size_t last) {
     float qx[kMoveBlock], qy[kMoveBlock], qz[kMoveBlock], qw[kMoveBlock], tx[kMoveBlock], ty[kMoveBlock], tz[kMoveBlock];
     float px[kMoveBlock], py[kMoveBlock], pz[kMoveBlock];
-    for (std::size_t block = first; block < last; block += kMoveBlock) {
-        const std::size_t n = std::min(kMoveBlock, last - block);
+    for (std::size_t block = first, next = first; block < last; block = next) {
+        next = block_class != nullptr ? std::min(last, (block / kMoveBlock + 1) * kMoveBlock) : std::min(last, block + kMoveBlock);
+        const std::size_t n = next - block;
         const float* r = rest + 3 * block;
         float* o = out + 3 * block;
-        const std::uint32_t c0 = point_class[block];
         // Most blocks are of one class (a ring's runs of points are hundreds
         // long). An or of differences, not a chain of &&: it vectorises.
-        std::uint32_t differ = 0;
-        for (std::size_t l = 1; l < n; ++l) differ |= point_class[block + l] ^ c0;
+        std::uint32_t c0 = 0, differ = 0;
+        if (block_class != nullptr) {
+            c0 = block_class[block / kMoveBlock];
+            differ = c0 == kMixedBlock ? 1u : 0u;
+        } else {
+            c0 = point_class[block];
+            for (std::size_t l = 1; l < n; ++l) differ |= point_class[block + l] ^ c0;
+        }
         if (differ == 0) { // the same operations with the class's values held, no gather
             const float sx = motion[c0].real.x, sy = motion[c0].real.y, sz = motion[c0].real.z, sw = motion[c0].real.w;
             const float ax = translation[c0].x, ay = translation[c0].y, az = translation[c0].z;
@@ -222,10 +233,22 @@ void move_points_by_class(const float* __restrict rest, const std::uint32_t* __r
 } // namespace
 
 void skin_patches_by_class(const Patch* rest, const std::uint32_t* point_class, const DualQuaternion* motion,
-                           const glm::vec3* translation, Patch* out, std::size_t first, std::size_t last) {
+                           const glm::vec3* translation, Patch* out, std::size_t first, std::size_t last, const std::uint32_t* block_class) {
     static_assert(sizeof(Patch) == sizeof(float) * 3 * kPatchPoints);
-    move_points_by_class(&rest[0].points[0].x, point_class, motion, translation, &out[0].points[0].x, first * kPatchPoints,
+    move_points_by_class(&rest[0].points[0].x, point_class, block_class, motion, translation, &out[0].points[0].x, first * kPatchPoints,
                          last * kPatchPoints);
+}
+
+std::vector<std::uint32_t> block_classes(std::span<const std::uint32_t> point_class) {
+    std::vector<std::uint32_t> out((point_class.size() + kMoveBlock - 1) / kMoveBlock);
+    for (std::size_t b = 0; b < out.size(); ++b) {
+        const std::size_t end = std::min(point_class.size(), (b + 1) * kMoveBlock);
+        out[b] = point_class[b * kMoveBlock];
+        for (std::size_t i = b * kMoveBlock; i < end; ++i) {
+            if (point_class[i] != out[b]) out[b] = kMixedBlock;
+        }
+    }
+    return out;
 }
 
 } // namespace detail

@@ -18,6 +18,7 @@
 
 #include "garment_area.h"
 #include "garment_chunks.h"
+#include "skinning_detail.h"
 
 namespace gregfold {
 namespace {
@@ -460,6 +461,13 @@ Status size_buffers(Garment& g) {
         if (g.groups.refs[g.groups.start[group]].patch < g.groups.refs[g.groups.start[group - 1]].patch) g.patch_groups.clear();
     }
     g.group_position.resize(g.groups.size());
+    g.group_slot.assign(g.patch_groups.empty() ? 0 : g.groups.size(), 0);
+    for (std::size_t p = 0; !g.patch_groups.empty() && p < g.rest.patches.size(); ++p) {
+        for (std::size_t s = 16; s-- > 0;) { // downwards: the lowest slot of each of the patch's own groups last
+            const std::uint32_t m = g.groups.slot_group[p * 16 + s];
+            if (m != PointGroups::kNoGroup && m >= g.patch_groups[p] && m < g.patch_groups[p + 1]) g.group_slot[m] = std::uint8_t(s);
+        }
+    }
     std::map<std::array<std::uint32_t, 8>, std::uint32_t> classes; // a skin's bits
     auto class_of = [&](const PointSkin& skin) {
         std::array<std::uint32_t, 8> key;
@@ -470,6 +478,7 @@ Status size_buffers(Garment& g) {
         return it->second;
     };
     for (const PointSkin& skin : g.skin) g.point_class.push_back(class_of(skin));
+    g.block_class = detail::block_classes(g.point_class);
     for (std::uint32_t group : g.area.slide_groups) {
         const PointRef& r = g.groups.refs[g.groups.start[group]];
         g.slide_class.push_back(g.point_class[std::size_t(r.patch) * kPatchPoints + r.point]);

@@ -119,22 +119,16 @@ glm::vec3 skinned_direction(const Garment& g, const PointSkin& s, std::span<cons
 
 // group_position of the groups first copied in patches [lo, hi) of net,
 // read while those patches are at hand (for push_each).
-// A group's first copy is its lowest slot in its first patch: the slots are
-// walked downwards, each of the patch's own groups written at each of its
-// slots, so the last write is that copy (slot_group read in order, instead
-// of each group's first ref).
+// A group's first copy is its lowest slot in its first patch (group_slot,
+// made once: a byte a group, where walking the patch's slot_group read 13
+// times the bytes, and these passes are bound by memory).
 void read_group_positions(Garment& g, const PatchNetwork& net, std::size_t lo, std::size_t hi) {
-    const std::uint32_t* __restrict slot_group = g.groups.slot_group.data();
+    const std::uint8_t* __restrict slot = g.group_slot.data();
     const std::uint32_t* __restrict first = g.patch_groups.data();
     glm::vec3* __restrict out = g.group_position.data();
     for (std::size_t p = lo; p < hi; ++p) {
-        const std::uint32_t own = first[p], count = first[p + 1] - own;
-        if (count == 0) continue;
         const glm::vec3* points = net.patches[p].points.data();
-        for (std::size_t s = 16; s-- > 0;) {
-            const std::uint32_t m = slot_group[p * 16 + s];
-            if (m - own < count) out[m] = points[s]; // kNoGroup and other patches' groups fall outside
-        }
+        for (std::uint32_t m = first[p]; m < first[p + 1]; ++m) out[m] = points[slot[m]];
     }
 }
 
@@ -152,7 +146,7 @@ Status skin_cage(Garment& g, std::span<const glm::mat4> joints) {
     for_chunks(g, g.rest.patches.size(), detail::kGarmentPatchGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
         if (g.skin_method == SkinMethod::dual_quaternion) {
             detail::skin_patches_by_class(g.rest.patches.data(), g.point_class.data(), g.class_motion.data(), g.class_translation.data(),
-                                          g.folded.patches.data(), lo, hi);
+                                          g.folded.patches.data(), lo, hi, g.block_class.data());
         } else {
             detail::skin_patches_linear(g.rest.patches.data(), g.skin.data(), joints.data(), g.folded.patches.data(), lo, hi);
         }

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include <glm/mat4x4.hpp>
 
@@ -29,7 +30,13 @@ void skin_patches_dual_quaternion(const Patch* rest, const PointSkin* skin, std:
 // then moves by class point_class[i]'s (the same bits as blending each).
 void blend_skins(std::span<const PointSkin> skins, std::span<const DualQuaternion> joints, DualQuaternion* motion,
                  glm::vec3* translation);
+// With block_class (block_classes(point_class)), a block of 64 points of one
+// class is moved without reading the points' classes: the same bits.
 void skin_patches_by_class(const Patch* rest, const std::uint32_t* point_class, const DualQuaternion* motion,
-                           const glm::vec3* translation, Patch* out, std::size_t first, std::size_t last);
+                           const glm::vec3* translation, Patch* out, std::size_t first, std::size_t last,
+                           const std::uint32_t* block_class = nullptr);
+// Per 64 points of point_class from point 0: their one class, or 0xffffffff
+// where they have several.
+std::vector<std::uint32_t> block_classes(std::span<const std::uint32_t> point_class);
 
 } // namespace gregfold::detail

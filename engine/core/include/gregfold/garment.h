@@ -195,11 +195,16 @@ struct Garment {
     // group_position is each group's point after the slide (this trial).
     std::vector<std::uint32_t> slot_slide, patch_groups;
     std::vector<PackedVec3> group_position;
+    // Per group (with patch_groups): the grid slot of its first copy, its
+    // lowest slot in its first patch, which group_position is read from
+    // (50 KB where slot_group is 640 KB: those passes are bound by memory).
+    std::vector<std::uint8_t> group_slot;
     // The skin's distinct entries (bitwise), each blended once a frame for
     // dual-quaternion skinning: point_class[patch * 20 + point] and
     // slide_class[slide group] index them.
     std::vector<PointSkin> skin_classes;
     std::vector<std::uint32_t> point_class, slide_class;
+    std::vector<std::uint32_t> block_class; // per 64 entries of point_class: their one class, or 0xffffffff (several)
     std::vector<DualQuaternion> class_motion;
     std::vector<PackedVec3> class_translation;
     SurfaceSampler sampler;                   // its basis; one patch's samples
