@@ -645,3 +645,70 @@ TEST(Network, GarmentFrameOnABodyRefusesANonFinitePointNoEdgeReads) {
     EXPECT_EQ(f.error().code, ErrorCode::non_finite) << f.error().message;
     std::printf("  %s\n", f.error().message.c_str());
 }
+
+namespace {
+
+// How many of the network's edges have an end that the edge kernel's
+// fit_plane leaves to connect_g1's own test (connect_kernels.inl): its
+// residual within 1% of the tolerance from float lengths, an ill-conditioned
+// fit, or squares outside float's range. Measured on the connected network
+// (the edge pass moves none of the vectors involved).
+int edges_left_to_the_exact_test(const PatchNetwork& net) {
+    int left = 0;
+    for (const SharedEdge& e : net.edges) {
+        EdgeIndices ia = edge_indices(e.ea), ib = edge_indices(e.eb);
+        if (e.reversed) {
+            std::reverse(ib.boundary.begin(), ib.boundary.end());
+            std::reverse(ib.inner.begin(), ib.inner.end());
+        }
+        const Patch &a = net.patches[e.a], &b = net.patches[e.b];
+        bool exact = false;
+        for (int end : {0, 3}) {
+            const int next = end == 0 ? 1 : 2;
+            const glm::dvec3 v(a.points[std::size_t(ia.boundary[std::size_t(end)])]);
+            const glm::dvec3 av = glm::dvec3(a.points[std::size_t(ia.inner[std::size_t(end)])]) - v;
+            const glm::dvec3 bv = glm::dvec3(b.points[std::size_t(ib.inner[std::size_t(end)])]) - v;
+            const glm::dvec3 cv = glm::dvec3(a.points[std::size_t(ia.boundary[std::size_t(next)])]) - v;
+            const double aa = glm::dot(av, av), ac = glm::dot(av, cv), cc = glm::dot(cv, cv), bb = glm::dot(bv, bv);
+            const double det = aa * cc - ac * ac;
+            const double k = (glm::dot(av, bv) * cc - ac * glm::dot(cv, bv)) / det;
+            const double h = (aa * glm::dot(cv, bv) - ac * glm::dot(av, bv)) / det;
+            const glm::dvec3 r = bv - (k * av + h * cv);
+            const double rr = glm::dot(r, r), squares = (aa + bb) + cc;
+            const double t = 1e-5 * double((std::sqrt(float(bb)) + std::sqrt(float(aa))) + std::sqrt(float(cc)));
+            const bool decidable = det > 1e-12 * aa * cc && squares > 1e-30 && squares < 1e30;
+            exact = exact || !decidable || (rr >= 0.99 * t * t && rr <= 1.01 * t * t);
+        }
+        left += exact ? 1 : 0;
+    }
+    return left;
+}
+
+} // namespace
+
+TEST(Network, EdgesTheFloatLengthsCannotDecideAreCountedByConnectG1sOwnTest) {
+    // A larger sleeve far from the origin, so that some ends' residuals fall
+    // within 1% of the tolerance, where the kernel repeats connect_g1's test
+    // with its divisions and square roots.
+    std::mt19937 rng(69);
+    PatchNetwork net = jittered_network(cylinder(64, 32, 1.0f, 6.0f), rng, 0.02f);
+    for (Patch& p : net.patches) {
+        for (glm::vec3& q : p.points) q += glm::vec3(80.0f, -60.0f, 40.0f);
+    }
+    const ConnectPlan plan = make_connect_plan(net).value();
+    PatchNetwork reference = net;
+    const ConnectReport want = reference_connect_all(reference, plan);
+    const int left = edges_left_to_the_exact_test(reference);
+    EXPECT_GT(left, 0) << "no edge left to the exact test: the test does not reach it";
+    for (int isa : {1, 3, 4}) {
+        const int used = detail::set_kernel_isa(isa);
+        PatchNetwork copy = net;
+        Result<ConnectReport> got = connect_all(copy, plan);
+        ASSERT_TRUE(got) << got.error().message;
+        if (used != isa) continue;
+        EXPECT_EQ(got.value().least_squares_edges, want.least_squares_edges) << "instruction set " << isa;
+    }
+    detail::set_kernel_isa(4);
+    std::printf("  %zu edges, %d left to the exact test, %d least squares\n", net.edges.size(), left,
+                want.least_squares_edges);
+}

@@ -83,6 +83,16 @@ Frame& frame() {
 
 void restore(std::vector<Patch>& to, const std::vector<Patch>& from) { std::memcpy(to.data(), from.data(), from.size() * sizeof(Patch)); }
 
+// Points of a that are not bitwise b's (for the vertex planes: how many
+// edge points they move, each a scatter's lane).
+std::size_t moved_points(const std::vector<Patch>& a, const std::vector<Patch>& b) {
+    std::size_t n = 0;
+    for (std::size_t p = 0; p < a.size(); ++p) {
+        for (std::size_t i = 0; i < kPatchPoints; ++i) n += std::memcmp(&a[p].points[i], &b[p].points[i], sizeof(glm::vec3)) != 0 ? 1 : 0;
+    }
+    return n;
+}
+
 void BM_Kernel_PlaneVertices(benchmark::State& state) {
     Frame& f = frame();
     std::vector<Patch> work = f.unconnected;
@@ -94,6 +104,7 @@ void BM_Kernel_PlaneVertices(benchmark::State& state) {
         benchmark::DoNotOptimize(r);
         benchmark::ClobberMemory();
     }
+    state.counters["moved"] = double(moved_points(f.unconnected, f.planed));
 }
 
 // Edges whose boundary points are not bitwise the same on both patches (the

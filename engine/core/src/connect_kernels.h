@@ -8,7 +8,10 @@
 // stored in: in the tests and the benchmark every stored point comes out
 // bitwise as before). What they drop is per-edge work that cannot change the
 // result: the NaN check of both patches at every edge (connect_all checks
-// every point once) and square roots whose only use is a comparison that the
+// every point once) and connect_g1's divisions and square roots for its
+// least-squares test where the residual is clear of the tolerance (then
+// decided from the squares and the tolerance from float lengths), and in
+// the vertex pass square roots whose only use is a comparison that the
 // squares already decide.
 #pragma once
 
@@ -46,9 +49,9 @@ struct EdgeRunResult {
 // an edge whose boundary points are not bitwise shared (connect_g1 would
 // check and copy them) or that is degenerate goes through connect_g1
 // itself, and the edges after it are loaded again. An edge whose end
-// residual is too close to its tolerance for the squares to decide is
-// decided by connect_g1's own test, in lanes (it only counts the edge as
-// least squares).
+// residual is within 1% of its tolerance (too close for the tolerance from
+// float lengths to decide) is decided by connect_g1's own test, in lanes
+// (it only counts the edge as least squares).
 EdgeRunResult connect_edges(Patch* patches, std::size_t patch_count, const SharedEdge* edges, const std::uint32_t* order,
                             std::size_t count);
 

@@ -121,11 +121,15 @@ constexpr CornerTables make_corner_tables() {
 constexpr CornerTables kCornerTables = make_corner_tables();
 
 GREGFOLD_KERNEL_INLINE CornerRefs corner_refs(const VertexBlock& b, const ConnectPlan& plan, int j) {
-    Offsets slot, orientation;
-    for (int l = 0; l < kLanes; ++l) {
-        slot[l] = std::int32_t(b.first[l]) + j;
-        orientation[l] = plan.orientation[std::size_t(slot[l])];
-    }
+    Offsets first;
+    std::memcpy(&first, b.first, sizeof(first));
+    const Offsets slot = first + j;
+    // Each lane's orientation byte from the aligned 4-byte word that holds
+    // it, by one gather instead of eight byte loads: such a word never
+    // crosses a page (or the allocation's 16-byte granule), so the bytes
+    // read past the array's end are only ever its allocation's padding.
+    const Offsets word = gather_i32(reinterpret_cast<const unsigned char*>(plan.orientation.data()), slot & ~3);
+    const Offsets orientation = (word << (24 - 8 * (slot & 3))) >> 24; // the byte, sign-extended
     const Offsets corner = gather_i32(reinterpret_cast<const unsigned char*>(plan.corners.data()), slot * 4);
     const Offsets k = corner & 3, patch = (corner >> 2) * std::int32_t(sizeof(Patch));
     CornerRefs r;
@@ -179,21 +183,31 @@ GREGFOLD_KERNEL_INLINE CornerRefs refs_of(const VertexBlock& b, const Patch* pat
 #endif
 }
 
-// Adds corner j's oriented unit du x dv to every lane's sum.
-GREGFOLD_KERNEL_INLINE void add_corner_normals(VertexBlock& b, const Patch* patches, const ConnectPlan& plan, int j) {
-    const CornerRefs r = refs_of(b, patches, plan, j);
+// du x dv of corner j of every lane, its points loaded (and kept for the
+// projection where j < kSaved, whose places are already in b.refs).
+GREGFOLD_KERNEL_INLINE V3 corner_cross(VertexBlock& b, const Patch* patches, const ConnectPlan& plan, int j) {
+    const CornerRefs r = j < kSaved ? b.refs[j] : refs_of(b, patches, plan, j);
     const V3 c = load_corner_point(patches, r), eu = load_edge_point(patches, r, 0), ev = load_edge_point(patches, r, 1);
     if (j == 0) b.vertex = c;
     if (j < kSaved) {
         b.edge_point[j][0] = eu;
         b.edge_point[j][1] = ev;
-        b.refs[j] = r;
     }
-    const V3 n = cross(eu - c, ev - c);
+    return cross(eu - c, ev - c);
+}
+
+// Adds a corner's oriented unit du x dv (n, with the corner's sign) to
+// every lane's sum.
+GREGFOLD_KERNEL_INLINE void add_corner_normal(VertexBlock& b, const V3& n, Lane sign) {
     const Lane len = lane_sqrt(dot(n, n));
     const Mask use = len > 0.0;
-    const V3 sum = b.normal + (r.sign / select(use, len, splat(1.0))) * n; // mirrored patches vote for one plane
+    const V3 sum = b.normal + (sign / select(use, len, splat(1.0))) * n; // mirrored patches vote for one plane
     b.normal = select(use, sum, b.normal);
+}
+
+// Corner j's s_c (docs/g1-connection.md#vertex-planes).
+GREGFOLD_KERNEL_INLINE Lane corner_sign(const VertexBlock& b, const Patch* patches, const ConnectPlan& plan, int j) {
+    return j < kSaved ? b.refs[j].sign : refs_of(b, patches, plan, j).sign;
 }
 
 GREGFOLD_KERNEL_INLINE void normalise(VertexBlock& b) {
@@ -230,30 +244,40 @@ GREGFOLD_KERNEL_INLINE V3 edge_points_of(const VertexBlock& b, const Patch* patc
     return load_edge_point(patches, refs_of(b, patches, plan, j), which);
 }
 
-// Moves the off-plane edge points of corner j onto their planes (the rare
-// case: most vertices of a garment are already planar); returns the largest move.
+#if GREGFOLD_KERNEL_ISA >= 4
+// Moves the off-plane edge points of corner j onto their planes and keeps,
+// lane by lane, the largest move in `worst`. The tests of project() on
+// AVX-512 masks (`live`: the real lanes with a plane): the lanes that move
+// are the sure ones and the unsure ones the square root decides, as the
+// scalar test below, then one scatter. A maximum does not depend on its
+// order, and every move kept is > 0 (the others +0), so reducing `worst`
+// at the end gives the bits of the lane-by-lane std::max.
+GREGFOLD_KERNEL_INLINE void move_edge_points(const VertexBlock& b, __mmask8 live, Patch* patches, const ConnectPlan& plan,
+                                             int j, int which, Lane& worst) {
+    const V3 e = edge_points_of(b, patches, plan, j, which);
+    const V3 d = e - b.vertex;
+    const Lane off = dot(d, b.normal);
+    const __m512d off2 = __m512d(off * off), dd = __m512d(dot(d, d));
+    const __mmask8 over = _mm512_mask_cmp_pd_mask(live, off2, __m512d(1.000001e-12 * Lane(dd)), _CMP_GT_OQ);
+    const __mmask8 near = _mm512_mask_cmp_pd_mask(live, off2, __m512d(0.999999e-12 * Lane(dd)), _CMP_GT_OQ);
+    __mmask8 write = over;
+    const __mmask8 unsure = near & __mmask8(~over);
+    if (unsure != 0) {
+        write |= _mm512_mask_cmp_pd_mask(unsure, __m512d(lane_abs(off)), __m512d(1e-6 * lane_sqrt(Lane(dd))), _CMP_GT_OQ);
+    }
+    if (write == 0) return;
+    const CornerRefs r = j < kSaved ? b.refs[j] : refs_of(b, patches, plan, j);
+    scatter_points(reinterpret_cast<unsigned char*>(patches), write, r.e[which], e - off * b.normal);
+    worst = lane_max(worst, Lane(_mm512_maskz_mov_pd(write, __m512d(lane_abs(off)))));
+}
+#else
+// Moves the off-plane edge points of corner j onto their planes; returns
+// the largest move.
 GREGFOLD_KERNEL_INLINE double move_edge_points(const VertexBlock& b, Patch* patches, const ConnectPlan& plan, int j,
                                                int which) {
     const Projection p = project(b, edge_points_of(b, patches, plan, j, which));
     if (none(p.move | p.unsure)) return 0.0;
     const CornerRefs r = j < kSaved ? b.refs[j] : refs_of(b, patches, plan, j);
-#if GREGFOLD_KERNEL_ISA >= 4
-    // The lanes that move: the sure ones, and the unsure ones the square root
-    // decides, as the scalar test below (all of them, then one scatter).
-    Mask write = p.move;
-    if (!none(p.unsure)) write = write | (p.unsure & (lane_abs(p.off) > 1e-6 * lane_sqrt(p.dd)));
-    const __mmask8 lanes = mask_bits(write) & first_lanes(b.count);
-    if (lanes == 0) return 0.0;
-    scatter_points(reinterpret_cast<unsigned char*>(patches), lanes, r.e[which], p.e - p.off * b.normal);
-    // The largest move of the written lanes (each > 0, the others +0): a
-    // maximum does not depend on its order, so the vector reduction gives
-    // the bits of the lane-by-lane std::max.
-    Lane m = Lane(_mm512_maskz_mov_pd(lanes, __m512d(lane_abs(p.off))));
-    m = lane_max(m, __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3));
-    m = lane_max(m, __builtin_shufflevector(m, m, 2, 3, 0, 1, 6, 7, 4, 5));
-    m = lane_max(m, __builtin_shufflevector(m, m, 1, 0, 3, 2, 5, 4, 7, 6));
-    return m[0];
-#else
     float x[kLanes], y[kLanes], z[kLanes];
     to_floats(p.e - p.off * b.normal, x, y, z);
     double worst = 0.0;
@@ -263,28 +287,50 @@ GREGFOLD_KERNEL_INLINE double move_edge_points(const VertexBlock& b, Patch* patc
         worst = std::max(worst, std::abs(double(p.off[l])));
     }
     return worst;
-#endif
 }
+#endif
 
 // N blocks of vertices of one valence: V corners each (V > 0, so the loops
 // unroll and the corners' square roots and divisions overlap), or
 // b.valence (V = 0). Two blocks side by side (N = 2) give the processor two
 // independent chains of square roots and divisions to overlap.
 template <int V, int N>
-GREGFOLD_KERNEL_INLINE void plane_blocks(VertexBlock* b, Patch* patches, const ConnectPlan& plan, VertexChunkResult& out) {
+GREGFOLD_KERNEL_INLINE void plane_blocks(VertexBlock* b, Patch* patches, const ConnectPlan& plan, VertexChunkResult& out,
+                                         Lane& worst) {
     const int m = V > 0 ? V : b[0].valence;
     for (int n = 0; n < N; ++n) b[n].normal = {splat(0.0), splat(0.0), splat(0.0)};
-    for (int j = 0; j < m; ++j) {
-        for (int n = 0; n < N; ++n) add_corner_normals(b[n], patches, plan, j);
+    // Where the corners are, first: the gathers of the points depend on
+    // them, and one corner's chain of gathers, square root and division is
+    // longer than the processor looks ahead.
+    for (int j = 0; j < std::min(m, kSaved); ++j) {
+        for (int n = 0; n < N; ++n) b[n].refs[j] = refs_of(b[n], patches, plan, j);
     }
+    // Corner j's loads and cross product, then corner j - 1's square root
+    // and division: the latter's input is ready, so the two chains overlap
+    // (in the order loads, root and division of one corner, the processor
+    // waits on each corner's loads and then on its root). The sum takes the
+    // corners in the same order.
+    V3 pending[N];
+    for (int n = 0; n < N; ++n) pending[n] = corner_cross(b[n], patches, plan, 0);
+    for (int j = 1; j < m; ++j) {
+        for (int n = 0; n < N; ++n) {
+            const V3 next = corner_cross(b[n], patches, plan, j);
+            add_corner_normal(b[n], pending[n], corner_sign(b[n], patches, plan, j - 1));
+            pending[n] = next;
+        }
+    }
+    for (int n = 0; n < N; ++n) add_corner_normal(b[n], pending[n], corner_sign(b[n], patches, plan, m - 1));
     for (int n = 0; n < N; ++n) normalise(b[n]);
     for (int n = 0; n < N; ++n) {
 #if GREGFOLD_KERNEL_ISA >= 4
-        out.degenerate += __builtin_popcount(unsigned(first_lanes(b[n].count) & ~mask_bits(b[n].planar)));
+        const __mmask8 live = first_lanes(b[n].count) & mask_bits(b[n].planar);
+        out.degenerate += b[n].count - __builtin_popcount(unsigned(live));
+        for (int j = 0; j < m; ++j) {
+            for (int which = 0; which < 2; ++which) move_edge_points(b[n], live, patches, plan, j, which, worst);
+        }
 #else
+        (void)worst;
         for (int l = 0; l < b[n].count; ++l) out.degenerate += b[n].planar[l] ? 0 : 1;
-#endif
-#if GREGFOLD_KERNEL_ISA < 4
         // First only whether any edge point of the block moves, with one test
         // (with AVX-512 each corner's scatter costs less than testing twice).
         Mask any = {};
@@ -295,12 +341,12 @@ GREGFOLD_KERNEL_INLINE void plane_blocks(VertexBlock* b, Patch* patches, const C
             }
         }
         if (none(any)) continue;
-#endif
         for (int j = 0; j < m; ++j) {
             for (int which = 0; which < 2; ++which) {
                 out.max_move = std::max(out.max_move, move_edge_points(b[n], patches, plan, j, which));
             }
         }
+#endif
     }
 }
 
@@ -319,7 +365,6 @@ GREGFOLD_KERNEL_INLINE void form_block(VertexBlock& b, const ConnectPlan& plan, 
 // ------------------------------------------------------------------- edges
 
 struct EdgeBlock {
-    std::uint32_t index[kLanes]; // the edges (for connect_g1, when a lane is not solved here)
 #if GREGFOLD_KERNEL_ISA >= 3
     Offsets twin[4]; // a's twins 1 and 2, b's twins 1 and 2 (what the block writes), as byte offsets from the first patch
 #else
@@ -364,17 +409,26 @@ constexpr EdgeTables kEdgeTables = make_edge_tables();
 
 GREGFOLD_KERNEL_INLINE void load_edges(EdgeBlock& k, Patch* patches, const SharedEdge* edges, const std::uint32_t* order,
                                        int count) {
-    Offsets record;
-    for (int l = 0; l < kLanes; ++l) {
-        k.index[l] = order[std::min(l, count - 1)];
-        record[l] = std::int32_t(k.index[l] * sizeof(SharedEdge));
+    Offsets index; // a short block repeats its last edge
+    if (count == kLanes) {
+        std::memcpy(&index, order, sizeof(index));
+    } else {
+        for (int l = 0; l < kLanes; ++l) index[l] = std::int32_t(order[std::min(l, count - 1)]);
     }
+    // At most two edges a patch, so these offsets stay under 2^31 too.
+    const Offsets record = index * std::int32_t(sizeof(SharedEdge));
+    // Each record's (a, ea) and (b, eb, reversed) as two 64-bit elements:
+    // two gathers, not four.
     const unsigned char* e = reinterpret_cast<const unsigned char*>(edges);
-    const Offsets pa = gather_i32(e + offsetof(SharedEdge, a), record) * std::int32_t(sizeof(Patch));
-    const Offsets pb = gather_i32(e + offsetof(SharedEdge, b), record) * std::int32_t(sizeof(Patch));
-    const Offsets ea = gather_i32(e + offsetof(SharedEdge, ea), record) & 0xff; // the bytes after it are not read
-    const Offsets eb_rev = gather_i32(e + offsetof(SharedEdge, eb), record); // eb, then `reversed` (checked below)
-    static_assert(offsetof(SharedEdge, reversed) == offsetof(SharedEdge, eb) + 1);
+    static_assert(offsetof(SharedEdge, ea) == offsetof(SharedEdge, a) + 4 && offsetof(SharedEdge, b) == 8 &&
+                  offsetof(SharedEdge, eb) == offsetof(SharedEdge, b) + 4 &&
+                  offsetof(SharedEdge, reversed) == offsetof(SharedEdge, eb) + 1);
+    const Mask a_ea = Mask(gather_xy(e + offsetof(SharedEdge, a), record));
+    const Mask b_eb = Mask(gather_xy(e + offsetof(SharedEdge, b), record));
+    const Offsets pa = __builtin_convertvector(a_ea, Offsets) * std::int32_t(sizeof(Patch));
+    const Offsets pb = __builtin_convertvector(b_eb, Offsets) * std::int32_t(sizeof(Patch));
+    const Offsets ea = __builtin_convertvector(a_ea >> 32, Offsets) & 0xff; // the bytes after it are padding
+    const Offsets eb_rev = __builtin_convertvector(b_eb >> 32, Offsets); // eb, then `reversed`
     const Offsets kind_b = (eb_rev & 0xff) + 4 * ((eb_rev >> 8) & 0xff);
     const unsigned char* base = reinterpret_cast<const unsigned char*>(patches);
     Offsets at_a[8], at_b[8];
@@ -382,13 +436,20 @@ GREGFOLD_KERNEL_INLINE void load_edges(EdgeBlock& k, Patch* patches, const Share
         at_a[t] = pa + lookup8(kEdgeTables.a[t], ea);
         at_b[t] = pb + lookup8(kEdgeTables.b[t], kind_b);
     }
-    for (int t = 0; t < 4; ++t) k.v[t] = gather_at(base, at_a[t]);
+    // b's copies of the boundary points only for the test that they are a's
+    // bitwise: compared as floats, not converted (for finite points, as
+    // same_bits would; a NaN lane is not solved here either way).
+    PointsF boundary[4];
+    for (int t = 0; t < 4; ++t) {
+        boundary[t] = gather_floats(base, at_a[t]);
+        k.v[t] = to_v3(boundary[t]);
+    }
     k.a0 = gather_at(base, at_a[4]);
     k.a3 = gather_at(base, at_a[5]);
     k.b0 = gather_at(base, at_b[0]);
     k.b3 = gather_at(base, at_b[1]);
     Mask shared = splat_mask(-1);
-    for (int t = 0; t < 4; ++t) shared = shared & same_bits(gather_at(base, at_b[2 + t]), k.v[t]);
+    for (int t = 0; t < 4; ++t) shared = shared & same_float_bits(gather_floats(base, at_b[2 + t]), boundary[t]);
     k.shared = shared;
     k.twin[0] = at_a[6];
     k.twin[1] = at_a[7];
@@ -401,8 +462,7 @@ GREGFOLD_KERNEL_INLINE void load_edges(EdgeBlock& k, Patch* patches, const Share
     // V0..V3, a's inner 0 and 3, b's inner 0 and 3, b's copies of V0..V3.
     const unsigned char* at[12][kLanes];
     for (int l = 0; l < kLanes; ++l) {
-        k.index[l] = order[std::min(l, count - 1)];
-        const SharedEdge& e = edges[k.index[l]];
+        const SharedEdge& e = edges[order[std::min(l, count - 1)]];
         Patch& pa = patches[e.a];
         Patch& pb = patches[e.b];
         const EdgePoints& ia = kEdgePoints[0][int(e.ea)];
@@ -432,9 +492,19 @@ GREGFOLD_KERNEL_INLINE void load_edges(EdgeBlock& k, Patch* patches, const Share
 #endif
 
 // b ~ k a + h c by the normal equations of (G1-kh), docs/g1-connection.md#finding-k-and-h,
-// as connect.cpp's fit_plane. Whether the residual is over 1e-5 (|b| + |a| + |c|)
-// is decided from the squares where they suffice: `below` and `above` are
-// sure answers, and a lane with neither is left to connect_g1.
+// as connect.cpp's fit_plane. Whether the residual is over connect_g1's
+// tolerance 1e-5 (|b| + |a| + |c|) is decided from rr against the square of
+// that tolerance from float lengths (float_length_sum: relative error under
+// 3e-7, so under 1e-6 in the square): `below` and `above` are sure answers
+// outside a window of 1% either side, wide against that error and against
+// the reciprocal's few ulps in k and h (connect_g1 divides), which a fit
+// with det > 1e-12 aa cc (sin^2 of the angle of a and c) turns into under
+// 1e-10 / sin of r near the tolerance, so 2e-4 of rr at most. A lane with
+// neither (in the window, ill-conditioned, or squares outside that range)
+// is left to connect_g1's own test (residual_above), as
+// docs/g1-connection.md#per-frame-plan says. The squares alone (rr against
+// their largest and their sum) left 15% of the benchmark garment's edges
+// to it; these leave 0.16%.
 struct LaneFit {
     Lane k, h;
     Mask ok, below, above;
@@ -450,11 +520,11 @@ GREGFOLD_KERNEL_INLINE LaneFit fit_plane(const V3& b, const V3& a, const V3& c) 
     const Lane h = (aa * cb - ac * ab) * inverse;
     const V3 r = b - (k * a + h * c);
     const Lane rr = dot(r, r), bb = dot(b, b);
-    // |r| <= 1e-5 max(|b|, |a|, |c|) <= tol, and tol <= 1e-5 sqrt(3 (|b|^2 + |a|^2 + |c|^2)),
-    // each with a margin far above the rounding of either side.
-    const Mask below = rr <= 0.9999e-10 * lane_max(bb, lane_max(aa, cc));
-    const Mask above = rr > 3.0003e-10 * (aa + bb + cc);
-    return {k, h, ok, below, above};
+    const Lane squares = (aa + bb) + cc;
+    const Mask decidable = (det > 1e-12 * aa * cc) & (squares > 1e-30) & (squares < 1e30);
+    const Lane t = 1e-5 * float_length_sum(bb, aa, cc);
+    const Lane tt = t * t;
+    return {k, h, ok, decidable & (rr < 0.99 * tt), decidable & (rr > 1.01 * tt)};
 }
 
 // connect_g1's own test of an end, residual > 1e-5 (|b| + |a| + |c|), for
@@ -496,10 +566,10 @@ GREGFOLD_KERNEL_INLINE EdgeSolution solve_edges(const EdgeBlock& k) {
     const V3 a2 = third * (a0 + 2.0 * a3);
     const V3 b1 = third * ((k1 - k0) * a0 + (3.0 * k0) * a1 + (2.0 * h0) * c1 + h1 * c0);
     const V3 b2 = third * ((3.0 * k1) * a2 - (k1 - k0) * a3 + h0 * c2 + (2.0 * h1) * c1);
-    // `above` excludes `below` (it needs rr > 0, `below` then rr below a
-    // smaller bound), so an edge is least squares when either end is above.
-    // Where the squares do not decide an end (a residual near 1e-5 of the
-    // vectors, common on a garment far from the origin), connect_g1's test.
+    // `above` excludes `below`, so an edge is least squares when either end
+    // is above. Where fit_plane does not decide an end (a residual within 1%
+    // of the tolerance: on the 10,000-patch benchmark garment, 90 units from
+    // the origin, float rounding puts the residuals near it), connect_g1's test.
     const Mask fast = k.shared & f0.ok & f3.ok;
     Mask least_squares = f0.above | f3.above;
     const Mask undecided = fast & ~((f0.below | f0.above) & (f3.below | f3.above));
@@ -573,6 +643,7 @@ std::size_t first_non_finite(const Patch* patches, std::size_t first, std::size_
 VertexChunkResult plane_vertices(Patch* patches, const ConnectPlan& plan, std::size_t first, std::size_t last) {
     VertexChunkResult out;
     VertexBlock b[4];
+    Lane worst = splat(0.0); // AVX-512: the largest move lane by lane
     std::size_t v = first;
     while (v < last) {
         form_block(b[0], plan, v, last);
@@ -587,21 +658,27 @@ VertexChunkResult plane_vertices(Patch* patches, const ConnectPlan& plan, std::s
             ++quads;
         }
         if (quads == 4) {
-            plane_blocks<4, 4>(b, patches, plan, out);
+            plane_blocks<4, 4>(b, patches, plan, out, worst);
             continue;
         }
         if (quads >= 2) {
-            plane_blocks<4, 2>(b, patches, plan, out);
-            if (quads == 3) plane_blocks<4, 1>(b + 2, patches, plan, out);
+            plane_blocks<4, 2>(b, patches, plan, out, worst);
+            if (quads == 3) plane_blocks<4, 1>(b + 2, patches, plan, out, worst);
             continue;
         }
         switch (b[0].valence) {
-        case 2: plane_blocks<2, 1>(b, patches, plan, out); break; // open boundaries
-        case 3: plane_blocks<3, 1>(b, patches, plan, out); break;
-        case 4: plane_blocks<4, 1>(b, patches, plan, out); break;
-        default: plane_blocks<0, 1>(b, patches, plan, out); break;
+        case 2: plane_blocks<2, 1>(b, patches, plan, out, worst); break; // open boundaries
+        case 3: plane_blocks<3, 1>(b, patches, plan, out, worst); break;
+        case 4: plane_blocks<4, 1>(b, patches, plan, out, worst); break;
+        default: plane_blocks<0, 1>(b, patches, plan, out, worst); break;
         }
     }
+#if GREGFOLD_KERNEL_ISA >= 4
+    worst = lane_max(worst, __builtin_shufflevector(worst, worst, 4, 5, 6, 7, 0, 1, 2, 3));
+    worst = lane_max(worst, __builtin_shufflevector(worst, worst, 2, 3, 0, 1, 6, 7, 4, 5));
+    worst = lane_max(worst, __builtin_shufflevector(worst, worst, 1, 0, 3, 2, 5, 4, 7, 6));
+    out.max_move = worst[0];
+#endif
     return out;
 }
 

@@ -90,12 +90,26 @@ GREGFOLD_KERNEL_INLINE PairsF gather_xy(const unsigned char* base, Offsets at) {
     return __builtin_shufflevector(first, second, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
 #endif
 }
-GREGFOLD_KERNEL_INLINE V3 gather_at(const unsigned char* base, Offsets at) {
-    const PairsF xy = gather_xy(base, at);
-    const LaneF x = __builtin_shufflevector(xy, xy, 0, 2, 4, 6, 8, 10, 12, 14);
-    const LaneF y = __builtin_shufflevector(xy, xy, 1, 3, 5, 7, 9, 11, 13, 15);
-    const LaneF z = LaneF(_mm256_i32gather_ps(reinterpret_cast<const float*>(base) + 2, __m256i(at), 1));
-    return {to_lane(x), to_lane(y), to_lane(z)};
+// The points as gathered, in float: (x, y) pairs and z.
+struct PointsF {
+    PairsF xy;
+    LaneF z;
+};
+GREGFOLD_KERNEL_INLINE PointsF gather_floats(const unsigned char* base, Offsets at) {
+    return {gather_xy(base, at), LaneF(_mm256_i32gather_ps(reinterpret_cast<const float*>(base) + 2, __m256i(at), 1))};
+}
+GREGFOLD_KERNEL_INLINE V3 to_v3(const PointsF& p) {
+    const LaneF x = __builtin_shufflevector(p.xy, p.xy, 0, 2, 4, 6, 8, 10, 12, 14);
+    const LaneF y = __builtin_shufflevector(p.xy, p.xy, 1, 3, 5, 7, 9, 11, 13, 15);
+    return {to_lane(x), to_lane(y), to_lane(p.z)};
+}
+GREGFOLD_KERNEL_INLINE V3 gather_at(const unsigned char* base, Offsets at) { return to_v3(gather_floats(base, at)); }
+// Lanes whose points are bitwise equal, compared as gathered (no
+// conversion): the bits of (x, y) as one 64-bit element, then z's.
+GREGFOLD_KERNEL_INLINE Mask same_float_bits(const PointsF& p, const PointsF& q) {
+    using Z = std::int32_t __attribute__((vector_size(4 * kLanes)));
+    const Z z_equal = Z(p.z) == Z(q.z);
+    return (Mask(p.xy) == Mask(q.xy)) & __builtin_convertvector(z_equal, Mask);
 }
 #endif
 
@@ -191,6 +205,30 @@ GREGFOLD_KERNEL_INLINE Lane lane_sqrt(Lane x) {
     for (int l = 0; l < kLanes; ++l) r[l] = std::sqrt(x[l]); // one vector square root once vectorised
     return r;
 }
+// (sqrt(pp) + sqrt(qq)) + sqrt(rr) with each square rounded to float and
+// the roots and sums in float: correctly rounded operations on every
+// instruction set (so every copy gives the same bits). Relative error under
+// 3e-7 where pp + qq + rr is in [1e-30, 1e30] (2^-25 from each rounded
+// square, 2^-24 from each operation; a square too small for float's normal
+// range adds under 1e-7).
+#if defined(GREGFOLD_VECTOR_LANES)
+GREGFOLD_KERNEL_INLINE Lane float_length_sum(Lane pp, Lane qq, Lane rr) {
+    const LaneF f[3] = {to_lane_f(pp), to_lane_f(qq), to_lane_f(rr)};
+    LaneF root[3];
+    for (int i = 0; i < 3; ++i) {
+        for (int l = 0; l < kLanes; ++l) root[i][l] = std::sqrt(f[i][l]); // one vector square root once vectorised
+    }
+    return to_lane((root[0] + root[1]) + root[2]);
+}
+#else
+inline Lane float_length_sum(Lane pp, Lane qq, Lane rr) {
+    Lane s;
+    for (int l = 0; l < kLanes; ++l) {
+        s[l] = double((std::sqrt(float(pp[l])) + std::sqrt(float(qq[l]))) + std::sqrt(float(rr[l])));
+    }
+    return s;
+}
+#endif
 GREGFOLD_KERNEL_INLINE Lane lane_abs(Lane x) { return select(x < 0.0, -x, x); }
 GREGFOLD_KERNEL_INLINE Lane lane_max(Lane a, Lane b) { return select(a < b, b, a); } // std::max's choice
 #if defined(GREGFOLD_VECTOR_LANES)
