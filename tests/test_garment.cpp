@@ -1166,3 +1166,83 @@ TEST(Garment, EachGroupsPointIsReadFromItsLowestSlotInItsFirstPatch) {
     }
     EXPECT_EQ(wrong, 0u) << "of " << g.groups.size() << " groups";
 }
+
+TEST(Garment, RegionCopyPairsAreEveryCopyInTheRegionWithItsGroupsFirst) {
+    // A region trial checks its copies through copy_pairs: one pair for
+    // each copy in the region after its group's first, the two bitwise the
+    // same at rest, as the copies of a group are.
+    const Garment g = long_sleeve_garment();
+    const TrialRegion& r = g.region;
+    ASSERT_FALSE(r.groups.empty());
+    ASSERT_EQ(r.copy_pairs.size(), r.refs.size() - r.groups.size());
+    std::size_t k = 0, wrong = 0;
+    auto point = [&](const PointRef& ref) { return ref.patch * kPatchPoints + ref.point; };
+    for (std::size_t i = 0; i < r.groups.size(); ++i) {
+        for (std::uint32_t c = r.ref_start[i] + 1; c < r.ref_start[i + 1]; ++c, ++k) {
+            const std::array<std::uint32_t, 2> want = {point(r.refs[r.ref_start[i]]), point(r.refs[c])};
+            wrong += r.copy_pairs[k] == want ? 0 : 1;
+            const glm::vec3& a = g.rest.patches[want[0] / kPatchPoints].points[want[0] % kPatchPoints];
+            const glm::vec3& b = g.rest.patches[want[1] / kPatchPoints].points[want[1] % kPatchPoints];
+            wrong += std::memcmp(&a, &b, sizeof(glm::vec3)) == 0 ? 0 : 1;
+        }
+    }
+    EXPECT_EQ(wrong, 0u) << "of " << r.copy_pairs.size() << " pairs";
+}
+
+TEST(Garment, RegionTrialsWhoseCopiesDifferRunOnTheWholeGarment) {
+    // A pair of points that are not copies (a corner and the point beside
+    // it) never agree: every trial must then run whole, and the frames be
+    // those of whole trials.
+    Garment region = long_sleeve_garment(), whole = long_sleeve_garment();
+    ASSERT_FALSE(region.region.copy_pairs.empty());
+    region.region.copy_pairs.back()[1] = region.region.copy_pairs.back()[0] + 1;
+    whole.region = TrialRegion{};
+    MotionCounts counts;
+    ASSERT_NO_FATAL_FAILURE(expect_same_frames_over_the_motion(region, whole, counts));
+    EXPECT_GT(counts.area_evaluations, int(motion().size())) << "the area step ran trials past the first";
+    EXPECT_EQ(counts.region_trials, 0) << "no trial ran on the region alone";
+}
+
+TEST(Garment, MarginsAFrameDoesNotClearAreAllZero) {
+    // A frame clears the margins only where the last one's checks may have
+    // raised some (margins_raised): over the motion, frames that raise none
+    // and frames that do, every frame must be that of a garment that clears
+    // them every frame, and margins left unraised must all be 0.
+    Garment g = long_sleeve_garment(), cleared = long_sleeve_garment();
+    int raising = 0, quiet = 0;
+    for (double deg : motion()) {
+        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(deg));
+        cleared.margins_raised = true;
+        Result<GarmentFrame> a = update_garment(g, joints), b = update_garment(cleared, joints);
+        ASSERT_TRUE(a && b);
+        EXPECT_TRUE(same_bits(a.value(), b.value())) << "at " << deg << " deg";
+        EXPECT_EQ(std::memcmp(g.network.patches.data(), cleared.network.patches.data(), g.network.patches.size() * sizeof(Patch)), 0)
+            << "control points at " << deg << " deg";
+        (g.margins_raised ? raising : quiet) += 1;
+        if (!g.margins_raised) {
+            EXPECT_TRUE(std::all_of(g.margins.begin(), g.margins.end(), [](float m) { return m == 0.0f; })) << "at " << deg << " deg";
+        }
+    }
+    EXPECT_GT(raising, 0) << "some frames raise margins";
+    EXPECT_GT(quiet, 0) << "and some raise none";
+}
+
+TEST(Garment, ReRunsFirstTrialMeasuresOnlyTheHeldPatchesItChangedAndKeepsTheFrames) {
+    // A surface re-run's first trial is at the slide the last solve ended
+    // on: only the held patches whose points its raised margins changed are
+    // measured again. The frames must be those of measuring every held
+    // patch (the region's scratch emptied), and some frames must re-run.
+    Garment some = long_sleeve_garment(), all = long_sleeve_garment();
+    all.region.held_points.clear();
+    int reruns = 0;
+    for (double deg : motion()) {
+        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(deg));
+        Result<GarmentFrame> a = update_garment(some, joints), b = update_garment(all, joints);
+        ASSERT_TRUE(a && b);
+        EXPECT_TRUE(same_bits(a.value(), b.value())) << "at " << deg << " deg";
+        EXPECT_EQ(std::memcmp(some.network.patches.data(), all.network.patches.data(), some.network.patches.size() * sizeof(Patch)), 0)
+            << "control points at " << deg << " deg";
+        reruns += a.value().surface_iterations;
+    }
+    EXPECT_GT(reruns, 0) << "the surface check re-ran";
+}

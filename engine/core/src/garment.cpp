@@ -364,22 +364,23 @@ TrialRegion trial_region(const PatchNetwork& net, const ConnectPlan& full, const
     for (std::uint32_t e : full.edge_order) {
         if (held[net.edges[e].a] || held[net.edges[e].b]) r.edges.push_back(e);
     }
-    std::vector<std::uint32_t> index_in(groups.size(), kFar);
     r.ref_start.push_back(0);
     for (std::uint32_t g = 0; g < groups.size(); ++g) {
         for (std::uint32_t k = groups.start[g]; k < groups.start[g + 1]; ++k) {
             if (in_region[groups.refs[k].patch]) r.refs.push_back(groups.refs[k]);
         }
         if (r.refs.size() == r.ref_start.back()) continue;
-        index_in[g] = std::uint32_t(r.groups.size());
         r.groups.push_back(g);
+        for (std::size_t k = r.ref_start.back() + 1; k < r.refs.size(); ++k) {
+            const PointRef& first = r.refs[r.ref_start.back()];
+            r.copy_pairs.push_back({first.patch * kPatchPoints + first.point, r.refs[k].patch * kPatchPoints + r.refs[k].point});
+        }
         r.ref_start.push_back(std::uint32_t(r.refs.size()));
     }
-    for (std::uint32_t i = 0; i < area.slide_groups.size(); ++i) {
-        if (index_in[area.slide_groups[i]] == kFar) continue;
-        r.slides.push_back(i);
-        r.slide_of.push_back(index_in[area.slide_groups[i]]);
-    }
+    r.held_points.resize(area.held_patches.size());
+    r.changed_at.resize(area.held_patches.size());
+    r.changed_patches.resize(area.held_patches.size());
+    r.changed_areas.resize(area.held_patches.size());
     return r;
 }
 

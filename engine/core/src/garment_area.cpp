@@ -75,7 +75,7 @@ double packed_patch_area(const Patch& patch, const PackedAreaRule& rule) {
 
 namespace {
 
-constexpr std::size_t kAreaLanes = 16;
+constexpr std::size_t kAreaLanes = kPackedAreaLanes;
 
 struct AreaLanes {
     float x[kPatchPoints][kAreaLanes], y[kPatchPoints][kAreaLanes], z[kPatchPoints][kAreaLanes]; // point k of lane l

@@ -20,7 +20,9 @@ struct PackedAreaRule {
 const PackedAreaRule& packed_area_rule();
 double packed_patch_area(const Patch& patch, const PackedAreaRule& rule);
 // out[i] = packed_patch_area(patches[list[i]]) for i < count, to the bit:
-// 16 patches a time as lanes, each lane's sums in the same order.
+// kPackedAreaLanes patches a time as lanes, each lane's sums in the same
+// order (the last block padded with its last patch).
+inline constexpr std::size_t kPackedAreaLanes = 16;
 void packed_patch_areas(const Patch* patches, const std::uint32_t* list, std::size_t count, const PackedAreaRule& rule, double* out);
 
 } // namespace gregfold::detail

@@ -14,11 +14,6 @@ namespace gregfold::detail {
 // (microseconds); a patch's surface check or area is about 0.3-1 us.
 inline constexpr std::size_t kGarmentPatchGrain = 512, kGarmentGroupGrain = 2048, kGarmentEdgeGrain = 2048;
 inline constexpr std::size_t kGarmentMaxChunks = 64;
-// Areas a chunk: the area step's region trials measure a few hundred held
-// patches (300 on the 10,000-patch sleeve) each, about 50 us on one thread;
-// chunks of 128 let the host's threads share them. Summed in order after
-// the chunks, so the chunking leaves the bits as they are.
-inline constexpr std::size_t kGarmentAreaGrain = 128;
 
 inline std::size_t garment_patch_chunks(std::size_t patches) {
     return chunk_count(patches, kGarmentPatchGrain, kGarmentMaxChunks);

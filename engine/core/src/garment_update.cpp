@@ -372,40 +372,85 @@ void push_each(Garment& g, PatchNetwork& net, bool with_margins, const glm::vec3
     });
 }
 
+// Lane blocks (detail::kPackedAreaLanes patches) an area chunk at least: a
+// region trial's 300 held patches are 19 blocks, 4 chunks of 4 or 5, which
+// two threads share 10:9 (chunks of 128 patches went 11:8) with no block
+// padded but the last.
+constexpr std::size_t kAreaGrainBlocks = 5;
+
+// out[i]: the area of patches[i], in chunks of whole lane blocks.
+void measure_areas(Garment& g, std::span<const std::uint32_t> patches, double* out) {
+    const detail::PackedAreaRule& rule = detail::packed_area_rule();
+    constexpr std::size_t lanes = detail::kPackedAreaLanes;
+    for_chunks(g, (patches.size() + lanes - 1) / lanes, kAreaGrainBlocks, [&](std::size_t, std::size_t lo, std::size_t hi) {
+        const std::size_t first = lo * lanes, last = std::min(patches.size(), hi * lanes);
+        detail::packed_patch_areas(g.network.patches.data(), patches.data() + first, last - first, rule, out + first);
+    });
+}
+
 // start plus the areas of `patches` (into g.patch_areas, a chunk each),
 // added in order: the bits of adding them one after another.
 double sum_of_areas(Garment& g, double start, std::span<const std::uint32_t> patches) {
-    const detail::PackedAreaRule& rule = detail::packed_area_rule();
-    for_chunks(g, patches.size(), detail::kGarmentAreaGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
-        detail::packed_patch_areas(g.network.patches.data(), patches.data() + lo, hi - lo, rule, g.patch_areas.data() + lo);
-    });
+    measure_areas(g, patches, g.patch_areas.data());
     double area = start;
     for (std::size_t i = 0; i < patches.size(); ++i) area += g.patch_areas[i];
     return area;
 }
 
-// As push_each, on the trial region's groups and their copies in it, a
-// block at a time (push_out_points: push_out's bits).
-void push_region(Garment& g) {
-    constexpr std::size_t kBlock = 64, kMaxCapsules = 16;
+// The region trial's loops run in chunks through the host's threads (a
+// region is a few hundred patches, 400 on the 10,000-patch sleeve, so its
+// chunks are smaller than the whole garment's); each chunk writes points no
+// other touches, so the bits are those of one thread.
+constexpr std::size_t kRegionPatchGrain = 128, kRegionGroupGrain = 576, kRegionVertexGrain = 128;
+
+// As push_each, on the trial region's groups [lo, hi) and their copies in
+// it, a block at a time: those points_to_move finds are pushed
+// (push_out_points: push_out's bits), as push_each_block pushes them.
+void push_region_groups(Garment& g, std::size_t lo, std::size_t hi) {
     const TrialRegion& r = g.region;
     const std::size_t k = g.posed_body.size();
-    glm::vec3 before[kBlock], after[kBlock];
-    float margins[kBlock * kMaxCapsules];
-    const std::size_t per_block = k <= kMaxCapsules ? kBlock : 1;
-    for (std::size_t block = 0; block < r.groups.size(); block += per_block) {
-        const std::size_t n = std::min(per_block, r.groups.size() - block);
-        for (std::size_t j = 0; j < n; ++j) {
-            before[j] = after[j] = at(g.network, r.refs[r.ref_start[block + j]]);
-            if (k <= kMaxCapsules) std::copy_n(g.margins.data() + std::size_t(r.groups[block + j]) * k, k, margins + j * k);
+    auto write = [&](std::size_t i, const glm::vec3& p) {
+        for (std::uint32_t c = r.ref_start[i]; c < r.ref_start[i + 1]; ++c) at(g.network, r.refs[c]) = p;
+    };
+    if (k > kEachCapsules) { // more capsules than a block's margins hold: one group at a time
+        for (std::size_t i = lo; i < hi; ++i) {
+            const glm::vec3 before = at(g.network, r.refs[r.ref_start[i]]);
+            glm::vec3 after = before;
+            push_out_points(g.posed_body, g.body.clearance, margins_of(g, r.groups[i]), std::span(&after, 1));
+            if (!unmoved(after, before)) write(i, after);
         }
-        const std::span<const float> held = k <= kMaxCapsules ? std::span<const float>(margins, n * k) : margins_of(g, r.groups[block]);
-        push_out_points(g.posed_body, g.body.clearance, held, std::span(after, n));
+        return;
+    }
+    glm::vec3 before[kEachBlock], after[kEachBlock];
+    float margins[kEachBlock * kEachCapsules], held[kEachBlock * kEachCapsules], holds[kEachBlock];
+    std::int32_t flags[kEachBlock];
+    std::uint32_t moving[kEachBlock];
+    for (std::size_t block = lo; block < hi; block += kEachBlock) {
+        const std::size_t n = std::min(kEachBlock, hi - block);
         for (std::size_t j = 0; j < n; ++j) {
-            if (unmoved(after[j], before[j])) continue;
-            for (std::uint32_t c = r.ref_start[block + j]; c < r.ref_start[block + j + 1]; ++c) at(g.network, r.refs[c]) = after[j];
+            before[j] = at(g.network, r.refs[r.ref_start[block + j]]);
+            std::copy_n(g.margins.data() + std::size_t(r.groups[block + j]) * k, k, margins + j * k);
+        }
+        // As push_each_block: only the few points push_out may move are pushed.
+        if (!points_to_move(g.posed_body.data(), k, g.body.clearance, margins, before, n, holds, flags)) continue;
+        std::size_t count = 0;
+        for (std::size_t j = 0; j < n; ++j) {
+            if (flags[j] == 0) continue;
+            moving[count] = std::uint32_t(j);
+            after[count] = before[j];
+            std::copy_n(margins + j * k, k, held + count * k);
+            ++count;
+        }
+        push_out_points(g.posed_body, g.body.clearance, std::span<const float>(held, count * k), std::span(after, count));
+        for (std::size_t m = 0; m < count; ++m) {
+            if (!unmoved(after[m], before[moving[m]])) write(block + moving[m], after[m]);
         }
     }
+}
+
+// The region's groups in chunks (groups own disjoint points).
+void push_region(Garment& g) {
+    for_chunks(g, g.region.groups.size(), kRegionGroupGrain, [&](std::size_t, std::size_t lo, std::size_t hi) { push_region_groups(g, lo, hi); });
 }
 
 constexpr std::size_t kClusterBlock = 64;
@@ -564,27 +609,100 @@ Result<double> trial(Garment& g, double lambda, bool measure = true) {
 
 // Every copy of each region group's point bitwise the same, every region
 // point finite: what makes a region trial exact (TrialRegion).
+// Region patches [lo, hi): each one's copy of the folded cage, then its slid
+// slots (copy_and_slide's step and sum: every copy in the region of a slid
+// group moves by the same step), then its own open twins (no edge reads
+// them; a patch outside the region keeps the last whole trial's points).
+void copy_and_slide_region(Garment& g, double lambda, std::size_t lo, std::size_t hi) {
+    const float l = float(lambda);
+    const std::uint32_t* __restrict slot_slide = g.slot_slide.data();
+    const glm::vec3* __restrict direction = g.slide_direction.data();
+    for (std::size_t i = lo; i < hi; ++i) {
+        const std::uint32_t p = g.region.patches[i];
+        Patch& out = g.network.patches[p];
+        out = g.folded.patches[p];
+        const std::uint32_t* slide = slot_slide + std::size_t(p) * 16;
+        for (std::size_t s = 0; lambda != 0.0 && s < 16; ++s) {
+            if (slide[s] != PointGroups::kNoGroup) out.points[s] += l * direction[slide[s]];
+        }
+        if (lambda != 0.0 && !g.area.twin_start.empty()) carry_open_twins(g, g.area.twin_start[p], g.area.twin_start[p + 1]);
+    }
+}
+
+// Whether any point of the listed patches is not finite (its exponent bits
+// all set), over bit patterns without a branch, so that it vectorises.
+GREGFOLD_ISA_CLONES
+bool any_non_finite(const Patch* patches, const std::uint32_t* list, std::size_t n) {
+    constexpr std::uint32_t kExponent = 0x7f800000u;
+    constexpr std::size_t kFloats = sizeof(Patch::points) / sizeof(float);
+    std::uint32_t infinite = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uint32_t f[kFloats];
+        std::memcpy(f, patches[list[i]].points.data(), sizeof(f));
+        for (std::size_t k = 0; k < kFloats; ++k) infinite |= std::uint32_t((f[k] & kExponent) == kExponent);
+    }
+    return infinite != 0;
+}
+
+// Whether the copies in pairs [0, n) (TrialRegion::copy_pairs) are bitwise
+// the same, branch-free over bit patterns.
+bool copies_equal(const Patch* patches, const std::array<std::uint32_t, 2>* pairs, std::size_t n) {
+    const auto* points = reinterpret_cast<const unsigned char*>(patches);
+    auto bits = [&](std::uint32_t point) {
+        std::array<std::uint32_t, 3> b;
+        std::memcpy(b.data(), points + std::size_t(point) * sizeof(b), sizeof(b));
+        return b;
+    };
+    std::uint32_t differ = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::array<std::uint32_t, 3> p = bits(pairs[i][0]), q = bits(pairs[i][1]);
+        differ |= (p[0] ^ q[0]) | (p[1] ^ q[1]) | (p[2] ^ q[2]);
+    }
+    return differ == 0;
+}
+
+// In chunks of the region's patches, each with its share of the pairs.
 bool region_exact(const Garment& g) {
     const TrialRegion& r = g.region;
-    for (std::size_t i = 0; i < r.groups.size(); ++i) {
-        const glm::vec3& p = g.network.patches[r.refs[r.ref_start[i]].patch].points[r.refs[r.ref_start[i]].point];
-        for (std::uint32_t k = r.ref_start[i] + 1; k < r.ref_start[i + 1]; ++k) {
-            if (std::memcmp(&g.network.patches[r.refs[k].patch].points[r.refs[k].point], &p, sizeof(glm::vec3)) != 0) return false;
-        }
-    }
-    for (std::uint32_t p : g.region.patches) {
-        for (const glm::vec3& q : g.network.patches[p].points) {
-            if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) return false;
-        }
-    }
-    return true;
+    const std::size_t chunks = detail::chunk_count(r.patches.size(), kRegionPatchGrain, detail::kGarmentMaxChunks);
+    bool exact[detail::kGarmentMaxChunks];
+    for_chunks(g, r.patches.size(), kRegionPatchGrain, [&](std::size_t c, std::size_t lo, std::size_t hi) {
+        const std::size_t first = chunk_begin(r.copy_pairs.size(), chunks, c), last = chunk_begin(r.copy_pairs.size(), chunks, c + 1);
+        exact[c] = copies_equal(g.network.patches.data(), r.copy_pairs.data() + first, last - first) &&
+                   !any_non_finite(g.network.patches.data(), r.patches.data() + lo, hi - lo);
+    });
+    return std::all_of(exact, exact + chunks, [](bool e) { return e; });
 }
 
 // A trial on the region alone (TrialRegion): the held area a whole trial
 // gives, bit for bit; where the region's conditions fail or an edge is
 // refused, a whole trial instead (which then also reports the error).
-Result<double> region_trial(Garment& g, double lambda, bool& whole) {
-    const TrialRegion& region = g.region;
+// The held area where g.patch_areas holds the held patches' areas at the
+// points in region.held_points: a patch whose 20 points are bitwise those
+// has that area, so only the others are measured again (a re-run's first
+// trial, at the slide of the last: on the 10,000-patch sleeve its raised
+// margins change 40 to 49 of the 300), then all are summed in order, as
+// sum_of_areas sums them.
+double held_area_of_changed_patches(Garment& g) {
+    TrialRegion& r = g.region;
+    const std::vector<std::uint32_t>& held = g.area.held_patches;
+    std::size_t n = 0;
+    for (std::uint32_t i = 0; i < held.size(); ++i) {
+        if (std::memcmp(&r.held_points[i], &g.network.patches[held[i]], sizeof(Patch)) == 0) continue;
+        r.changed_at[n] = i;
+        r.changed_patches[n++] = held[i];
+    }
+    measure_areas(g, std::span<const std::uint32_t>(r.changed_patches.data(), n), r.changed_areas.data());
+    for (std::size_t j = 0; j < n; ++j) g.patch_areas[r.changed_at[j]] = r.changed_areas[j];
+    double area = 0.0;
+    for (std::size_t i = 0; i < held.size(); ++i) area += g.patch_areas[i];
+    return area;
+}
+
+// again: the network's held patches are those whose areas g.patch_areas
+// holds, at this lambda (a surface re-run's first trial).
+Result<double> region_trial(Garment& g, double lambda, bool& whole, bool again = false) {
+    TrialRegion& region = g.region;
     whole = false;
     // Every patch held (a reach, docs/fold.md#area-hold): the region is the
     // garment, and a region trial's partial reconnection read the area of a
@@ -594,26 +712,19 @@ Result<double> region_trial(Garment& g, double lambda, bool& whole) {
         whole = true;
         return trial(g, lambda);
     }
-    for (std::uint32_t p : region.patches) g.network.patches[p] = g.folded.patches[p];
-    for (std::size_t i = 0; lambda != 0.0 && i < region.slides.size(); ++i) {
-        const std::uint32_t slide = region.slides[i], in = region.slide_of[i];
-        const glm::vec3 step = float(lambda) * g.slide_direction[slide];
-        for (std::uint32_t k = region.ref_start[in]; k < region.ref_start[in + 1]; ++k) at(g.network, region.refs[k]) += step;
-    }
-    // The region's own open twins only: no edge reads them, and a patch
-    // outside it keeps the last whole trial's points.
-    for (std::size_t i = 0; lambda != 0.0 && !g.area.twin_start.empty() && i < region.patches.size(); ++i) {
-        const std::uint32_t p = region.patches[i];
-        carry_open_twins(g, g.area.twin_start[p], g.area.twin_start[p + 1]);
-    }
+    const bool reuse = again && region.held_points.size() == g.area.held_patches.size();
+    for (std::size_t i = 0; reuse && i < g.area.held_patches.size(); ++i) region.held_points[i] = g.network.patches[g.area.held_patches[i]];
+    for_chunks(g, region.patches.size(), kRegionPatchGrain,
+               [&](std::size_t, std::size_t lo, std::size_t hi) { copy_and_slide_region(g, lambda, lo, hi); });
     push_out_of_body(g, false);
     if (!region.patches.empty() && region_exact(g)) {
-        const std::size_t vertices = g.region.plan.vertex_start.size() - 1;
-        detail::plane_vertices(g.network.patches.data(), g.region.plan, 0, vertices);
+        for_chunks(g, region.plan.vertex_start.size() - 1, kRegionVertexGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
+            detail::plane_vertices(g.network.patches.data(), region.plan, lo, hi); // each vertex writes its own corners' points
+        });
         const detail::EdgeRunResult r = detail::connect_edges(g.network.patches.data(), g.network.patches.size(), g.network.edges.data(),
                                                               g.region.edges.data(), g.region.edges.size());
         if (r.failed == detail::kNoEdge) {
-            g.held_area = sum_of_areas(g, 0.0, g.area.held_patches);
+            g.held_area = reuse ? held_area_of_changed_patches(g) : sum_of_areas(g, 0.0, g.area.held_patches);
             return (g.held_area - g.area.rest_area) / g.area.rest_area;
         }
     }
@@ -627,8 +738,9 @@ struct AreaSolve {
 };
 
 // 4. The secant of docs/fold.md#area-hold, from `start` (the previous
-// surface iteration's answer, 0 at first). The network ends at its last trial.
-Result<AreaSolve> hold_area(Garment& g, double start) {
+// surface iteration's answer, 0 at first; `again`: a re-run, whose network
+// ends the last solve's trial at `start`). The network ends at its last trial.
+Result<AreaSolve> hold_area(Garment& g, double start, bool again) {
     AreaSolve out;
     double l0 = start;
     const bool active = g.hold_area && !g.area.slide_groups.empty() && g.area.seam_length > 0.0 && !g.area.held_patches.empty();
@@ -645,7 +757,7 @@ Result<AreaSolve> hold_area(Garment& g, double start) {
         if (!e) return e.error();
         return solved;
     };
-    Result<double> e0 = region_trial(g, l0, whole);
+    Result<double> e0 = region_trial(g, l0, whole, again);
     if (!e0) return e0.error();
     double f0 = e0.value();
     out = {l0, f0, 1, whole ? 0 : 1};
@@ -1296,11 +1408,15 @@ Result<GarmentFrame> update_garment(Garment& g, std::span<const glm::mat4> joint
     if (Status s = pose_capsules(g.body.capsules, joints, g.posed_body); !s) return bad(s.error().code, s.error().message);
     if (Status s = skin_cage(g, joints); !s) return s.error();
     if (Status s = fold_seams(g, joints, o); !s) return s.error();
-    std::fill(g.margins.begin(), g.margins.end(), 0.0f);
+    // Margins start at 0 each frame; a frame whose checks raised none left
+    // them so (400 KB on the 10,000-patch sleeve, most frames).
+    if (g.margins_raised) std::fill(g.margins.begin(), g.margins.end(), 0.0f);
+    g.margins_raised = false;
     GarmentFrame f;
     double slide = 0.0, deficit_before = std::numeric_limits<double>::infinity();
+    bool raised = false;
     for (int it = 0;; ++it) {
-        Result<AreaSolve> solved = hold_area(g, slide);
+        Result<AreaSolve> solved = hold_area(g, slide, it > 0);
         if (!solved) return solved.error();
         slide = solved.value().slide;
         f.slide = slide;
@@ -1310,9 +1426,14 @@ Result<GarmentFrame> update_garment(Garment& g, std::span<const glm::mat4> joint
         if (g.posed_body.empty()) break;
         const bool last = it >= g.body.surface_iterations;
         if (!last && it > 0) std::copy(g.margins.begin(), g.margins.end(), g.margins_before.begin());
+        g.margins_raised = raised || !last; // until the check shows otherwise
         Result<double> nearest = check_surface(g, !last);
         if (!nearest) return nearest.error();
         f.min_surface_clearance = nearest.value();
+        // Only a sample nearer than the clearance raises a margin, and it is
+        // nearer than the nearest sample reported.
+        raised = raised || (!last && !(f.min_surface_clearance >= double(g.body.clearance)));
+        g.margins_raised = raised;
         if (last || f.min_surface_clearance >= 0.5 * double(g.body.clearance)) break;
         const double deficit = double(g.body.clearance) - f.min_surface_clearance;
         // A re-run that did not shrink the deficit ends the frame, this raise

@@ -151,8 +151,16 @@ struct TrialRegion {
     // edge also has copies outside it, which a region trial leaves alone)
     std::vector<std::uint32_t> ref_start;
     std::vector<PointRef> refs;
-    std::vector<std::uint32_t> slides;    // indices into area.slide_groups of groups in `groups`
-    std::vector<std::uint32_t> slide_of;  // per entry of `slides`: its index into `groups`
+    // Per copy in `refs` after its group's first: that first copy's point and
+    // its own, each as patch * 20 + canonical index (the pairs a region
+    // trial checks are bitwise the same, with no loop of its own a group).
+    std::vector<std::array<std::uint32_t, 2>> copy_pairs;
+    // Scratch for a surface re-run's first trial (docs/fold.md#area-hold),
+    // sized with the region: the held patches' points at its start, and the
+    // entries of area.held_patches it changed (their patches and areas).
+    std::vector<Patch> held_points;
+    std::vector<std::uint32_t> changed_at, changed_patches;
+    std::vector<double> changed_areas;
 };
 
 struct Garment {
@@ -184,6 +192,7 @@ struct Garment {
     std::vector<PosedCapsule> posed_body;
     std::vector<float> margins;               // group * capsules + capsule: held this much further out than the clearance
     std::vector<float> margins_before;        // before a re-run's raise: put back when the re-run did not help
+    bool margins_raised = false;              // a check may have left a margin above 0: the next frame clears them
     std::vector<PackedVec3> cluster_move;      // per cluster, this trial
     bool clusters_apart = false;              // no group in two clusters: their pushes can be taken at once
     double held_area = 0.0;                   // of area.held_patches, this trial
