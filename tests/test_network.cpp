@@ -515,12 +515,18 @@ TEST(Network, EveryInstructionSetsKernelsGiveTheSameBits) {
 
 namespace {
 
-// How many of the network's edges have an end whose least-squares residual
-// the edge kernel's squares cannot place on either side of connect_g1's
-// tolerance (the window of connect_kernels.inl's fit_plane), measured on
-// the connected network (the edge pass moves none of the vectors involved).
-int edges_near_the_threshold(const PatchNetwork& net) {
-    int near = 0;
+// One end of an edge as the edge kernel's fit_plane sees it, in double: the
+// squares of a's inner vector, b's and the boundary's (aa, bb, cc), the
+// normal equations' determinant and the squared residual of b ~ k a + h c.
+struct EndFit {
+    double aa, bb, cc, det, rr;
+};
+
+// How many of the network's edges have an end for which `pick` holds,
+// measured on the connected network (the edge pass moves none of the
+// vectors involved).
+template <class Pick> int edges_with_an_end(const PatchNetwork& net, Pick pick) {
+    int count = 0;
     for (const SharedEdge& e : net.edges) {
         EdgeIndices ia = edge_indices(e.ea), ib = edge_indices(e.eb);
         if (e.reversed) {
@@ -528,7 +534,7 @@ int edges_near_the_threshold(const PatchNetwork& net) {
             std::reverse(ib.inner.begin(), ib.inner.end());
         }
         const Patch &a = net.patches[e.a], &b = net.patches[e.b];
-        bool undecided = false;
+        bool picked = false;
         for (int end : {0, 3}) {
             const int next = end == 0 ? 1 : 2;
             const glm::dvec3 v(a.points[std::size_t(ia.boundary[std::size_t(end)])]);
@@ -540,20 +546,30 @@ int edges_near_the_threshold(const PatchNetwork& net) {
             const double k = (glm::dot(av, bv) * cc - ac * glm::dot(cv, bv)) / det;
             const double h = (aa * glm::dot(cv, bv) - ac * glm::dot(av, bv)) / det;
             const glm::dvec3 r = bv - (k * av + h * cv);
-            const double rr = glm::dot(r, r);
-            const bool below = rr <= 0.9999e-10 * std::max({bb, aa, cc}), above = rr > 3.0003e-10 * (aa + bb + cc);
-            undecided = undecided || (!below && !above);
+            picked = picked || pick(EndFit{aa, bb, cc, det, glm::dot(r, r)});
         }
-        near += undecided ? 1 : 0;
+        count += picked ? 1 : 0;
     }
-    return near;
+    return count;
+}
+
+// Edges with an end whose residual the squares alone (rr against their
+// largest and their sum) cannot place on either side of connect_g1's
+// tolerance: the window the edge kernel used before it compared rr with
+// the tolerance from float lengths, which now decides most of them
+// (edges_left_to_the_exact_test below is its own, narrower window).
+int edges_near_the_threshold(const PatchNetwork& net) {
+    return edges_with_an_end(net, [](const EndFit& f) {
+        const bool below = f.rr <= 0.9999e-10 * std::max({f.bb, f.aa, f.cc}), above = f.rr > 3.0003e-10 * (f.aa + f.bb + f.cc);
+        return !below && !above;
+    });
 }
 
 } // namespace
 
 TEST(Network, EdgesNearTheLeastSquaresThresholdAreCountedAsConnectG1CountsThem) {
     // A sleeve far from the origin: float rounding leaves the ends' residuals
-    // near 1e-5 of the vectors, where the kernel repeats connect_g1's test.
+    // near 1e-5 of the vectors, where the kernel must count as connect_g1 does.
     std::mt19937 rng(67);
     PatchNetwork net = jittered_network(cylinder(24, 12, 1.0f, 6.0f), rng, 0.02f);
     for (Patch& p : net.patches) {
@@ -648,40 +664,16 @@ TEST(Network, GarmentFrameOnABodyRefusesANonFinitePointNoEdgeReads) {
 
 namespace {
 
-// How many of the network's edges have an end that the edge kernel's
-// fit_plane leaves to connect_g1's own test (connect_kernels.inl): its
-// residual within 1% of the tolerance from float lengths, an ill-conditioned
-// fit, or squares outside float's range. Measured on the connected network
-// (the edge pass moves none of the vectors involved).
+// Edges with an end that the edge kernel's fit_plane leaves to connect_g1's
+// own test (connect_kernels.inl): its residual within 1% of the tolerance
+// from float lengths, an ill-conditioned fit, or squares outside float's range.
 int edges_left_to_the_exact_test(const PatchNetwork& net) {
-    int left = 0;
-    for (const SharedEdge& e : net.edges) {
-        EdgeIndices ia = edge_indices(e.ea), ib = edge_indices(e.eb);
-        if (e.reversed) {
-            std::reverse(ib.boundary.begin(), ib.boundary.end());
-            std::reverse(ib.inner.begin(), ib.inner.end());
-        }
-        const Patch &a = net.patches[e.a], &b = net.patches[e.b];
-        bool exact = false;
-        for (int end : {0, 3}) {
-            const int next = end == 0 ? 1 : 2;
-            const glm::dvec3 v(a.points[std::size_t(ia.boundary[std::size_t(end)])]);
-            const glm::dvec3 av = glm::dvec3(a.points[std::size_t(ia.inner[std::size_t(end)])]) - v;
-            const glm::dvec3 bv = glm::dvec3(b.points[std::size_t(ib.inner[std::size_t(end)])]) - v;
-            const glm::dvec3 cv = glm::dvec3(a.points[std::size_t(ia.boundary[std::size_t(next)])]) - v;
-            const double aa = glm::dot(av, av), ac = glm::dot(av, cv), cc = glm::dot(cv, cv), bb = glm::dot(bv, bv);
-            const double det = aa * cc - ac * ac;
-            const double k = (glm::dot(av, bv) * cc - ac * glm::dot(cv, bv)) / det;
-            const double h = (aa * glm::dot(cv, bv) - ac * glm::dot(av, bv)) / det;
-            const glm::dvec3 r = bv - (k * av + h * cv);
-            const double rr = glm::dot(r, r), squares = (aa + bb) + cc;
-            const double t = 1e-5 * double((std::sqrt(float(bb)) + std::sqrt(float(aa))) + std::sqrt(float(cc)));
-            const bool decidable = det > 1e-12 * aa * cc && squares > 1e-30 && squares < 1e30;
-            exact = exact || !decidable || (rr >= 0.99 * t * t && rr <= 1.01 * t * t);
-        }
-        left += exact ? 1 : 0;
-    }
-    return left;
+    return edges_with_an_end(net, [](const EndFit& f) {
+        const double squares = (f.aa + f.bb) + f.cc;
+        const double t = 1e-5 * double((std::sqrt(float(f.bb)) + std::sqrt(float(f.aa))) + std::sqrt(float(f.cc)));
+        const bool decidable = f.det > 1e-12 * f.aa * f.cc && squares > 1e-30 && squares < 1e30;
+        return !decidable || (f.rr >= 0.99 * t * t && f.rr <= 1.01 * t * t);
+    });
 }
 
 } // namespace
