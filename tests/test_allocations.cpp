@@ -37,27 +37,31 @@ TEST(Allocations, SleeveUpdateAllocatesNothingPerFrame) {
 
 TEST(Allocations, GarmentUpdateAllocatesNothingPerFrame) {
     // The sample's sleeve as a garment on an arm capsule and a shoulder
-    // sphere, through frames where the body pushes the cloth and the surface
-    // check re-runs the constraint, with either skin.
+    // sphere, through frames where the body pushes the cloth and margins are
+    // raised, with either skin: with the held patches sampled first, and
+    // without, where the surface check re-runs the constraint.
     for (SkinMethod method : {SkinMethod::dual_quaternion, SkinMethod::linear_blend}) {
-        BodyConstraintDesc body;
-        body.capsules.push_back({1, {0.0f, 0.0f, 0.0f}, {0.0f, -4.4f, 0.0f}, 0.72f});
-        body.capsules.push_back({0, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, 0.8f});
-        Garment g = garment_from_sleeve(make_sleeve(SleeveDesc{}).value(), body, method).value();
-        ArmPose pose;
-        pose.angle = 0.3f;
-        ASSERT_TRUE(update_garment(g, sleeve_joint_matrices(pose))); // not counted
-        const std::size_t before = g_allocations.load();
-        int re_runs = 0;
-        for (int f = 0; f < 50; ++f) {
-            pose.angle = 3.14159265f * float(f) / 49.0f;
-            const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(pose);
-            Result<GarmentFrame> u = update_garment(g, joints);
-            ASSERT_TRUE(u.ok());
-            re_runs += u.value().surface_iterations;
+        for (bool held_first : {true, false}) {
+            BodyConstraintDesc body;
+            body.sample_held_first = held_first;
+            body.capsules.push_back({1, {0.0f, 0.0f, 0.0f}, {0.0f, -4.4f, 0.0f}, 0.72f});
+            body.capsules.push_back({0, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, 0.8f});
+            Garment g = garment_from_sleeve(make_sleeve(SleeveDesc{}).value(), body, method).value();
+            ArmPose pose;
+            pose.angle = 0.3f;
+            ASSERT_TRUE(update_garment(g, sleeve_joint_matrices(pose))); // not counted
+            const std::size_t before = g_allocations.load();
+            int re_runs = 0;
+            for (int f = 0; f < 50; ++f) {
+                pose.angle = 3.14159265f * float(f) / 49.0f;
+                const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(pose);
+                Result<GarmentFrame> u = update_garment(g, joints);
+                ASSERT_TRUE(u.ok());
+                re_runs += u.value().surface_iterations;
+            }
+            EXPECT_EQ(g_allocations.load() - before, 0u) << "heap allocations in 50 frames" << (held_first ? ", held first" : "");
+            if (!held_first) EXPECT_GT(re_runs, 0) << "the surface check's re-runs were exercised";
         }
-        EXPECT_EQ(g_allocations.load() - before, 0u) << "heap allocations in 50 frames";
-        EXPECT_GT(re_runs, 0) << "the surface check's re-runs were exercised";
     }
 }
 

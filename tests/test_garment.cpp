@@ -151,9 +151,11 @@ TEST(Garment, TessellatedClothStaysOutsideTheBodyOverTheMotion) {
 TEST(Garment, ControlPointsAloneWouldLeaveTheSurfaceInTheArm) {
     // The constraint on the control points only (no surface iterations): the
     // surface between them sags into the arm where the cloth wraps it, as
-    // Body.ControlPointsOutsideDoNotKeepTheSurfaceOutside predicts.
+    // Body.ControlPointsOutsideDoNotKeepTheSurfaceOutside predicts (neither
+    // the held patches' samples nor the check raising margins).
     BodyConstraintDesc points_only = arm_and_shoulder();
     points_only.surface_iterations = 0;
+    points_only.sample_held_first = false;
     Garment g = sleeve_garment(points_only);
     const double worst = worst_penetration_over_the_motion(g);
     EXPECT_GT(worst, 0.5);
@@ -459,18 +461,22 @@ TEST(Garment, SurfaceFigureIsTheNearestOfEverySampleAlthoughMostPatchesAreNotSam
     // (docs/fold.md#surface-bound); over the motion, with frames where
     // samples fall below the clearance and margins are raised, its figure is
     // the brute-force minimum to the bit, on one chunk and on several.
+    // With the held patches sampled first and without (re-runs then).
     for (bool long_sleeve : {false, true}) {
-        Garment g = long_sleeve ? fine_sleeve_garment() : sleeve_garment();
-        int raised_frames = 0;
-        for (double deg : motion()) {
-            Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(deg)));
-            ASSERT_TRUE(f);
-            raised_frames += f.value().surface_iterations > 0 ? 1 : 0;
-            EXPECT_EQ(f.value().min_surface_clearance, nearest_sample_of_every_looked_at_patch(g))
-                << (long_sleeve ? "100 x 6" : "8 x 3") << " at " << deg << " deg";
-        }
-        if (!long_sleeve) {
-            EXPECT_GT(raised_frames, 0) << "some frames re-ran steps 3-5 for samples nearer than the clearance";
+        for (bool held_first : {true, false}) {
+            Garment g = long_sleeve ? fine_sleeve_garment() : sleeve_garment();
+            g.body.sample_held_first = held_first;
+            int raised_frames = 0;
+            for (double deg : motion()) {
+                Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(deg)));
+                ASSERT_TRUE(f);
+                raised_frames += f.value().surface_iterations > 0 ? 1 : 0;
+                EXPECT_EQ(f.value().min_surface_clearance, nearest_sample_of_every_looked_at_patch(g))
+                    << (long_sleeve ? "100 x 6" : "8 x 3") << (held_first ? ", held first" : "") << " at " << deg << " deg";
+            }
+            if (!long_sleeve && !held_first) {
+                EXPECT_GT(raised_frames, 0) << "some frames re-ran steps 3-5 for samples nearer than the clearance";
+            }
         }
     }
 }
@@ -723,8 +729,11 @@ TEST(Garment, OneSurfaceReRunBringsEveryFrameHalfTheClearanceOut) {
     // move out about three times as far as the sample does): over the
     // motion, a frame with samples nearer than the clearance re-runs steps
     // 3-5 once and then has every sample at least half the clearance out.
+    // The held patches are not sampled first here: that spares these
+    // frames their re-runs (HeldPatchesSampledFirstSpareTheFramesTheirReRuns).
     for (bool long_sleeve : {false, true}) {
         Garment g = long_sleeve ? fine_sleeve_garment() : sleeve_garment();
+        g.body.sample_held_first = false;
         int re_run = 0;
         for (double deg : motion()) {
             Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(deg)));
@@ -1234,6 +1243,7 @@ TEST(Garment, ReRunsFirstTrialMeasuresOnlyTheHeldPatchesItChangedAndKeepsTheFram
     // patch (the region's scratch emptied), and some frames must re-run.
     Garment some = long_sleeve_garment(), all = long_sleeve_garment();
     all.region.held_points.clear();
+    some.body.sample_held_first = all.body.sample_held_first = false; // else no frame re-runs
     int reruns = 0;
     for (double deg : motion()) {
         const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(deg));
@@ -1245,4 +1255,28 @@ TEST(Garment, ReRunsFirstTrialMeasuresOnlyTheHeldPatchesItChangedAndKeepsTheFram
         reruns += a.value().surface_iterations;
     }
     EXPECT_GT(reruns, 0) << "the surface check re-ran";
+}
+
+TEST(Garment, HeldPatchesSampledFirstSpareTheFramesTheirReRuns) {
+    // The margins a re-run raises lie on the held patches' region at the
+    // shoulder: raised from the area step's first trial, before the step,
+    // they leave no frame of the motion to re-run, and every frame's surface
+    // is still at least half the clearance out (docs/fold.md#held-patches-sampled-first).
+    for (bool long_sleeve : {false, true}) {
+        int re_runs[2] = {0, 0};
+        for (bool held_first : {true, false}) {
+            Garment g = long_sleeve ? fine_sleeve_garment() : sleeve_garment();
+            g.body.sample_held_first = held_first;
+            for (double deg : motion()) {
+                Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(deg)));
+                ASSERT_TRUE(f);
+                EXPECT_GE(f.value().min_surface_clearance, 0.5 * double(g.body.clearance)) << deg << " deg";
+                re_runs[held_first ? 0 : 1] += f.value().surface_iterations;
+            }
+        }
+        const char* name = long_sleeve ? "100 x 6" : "8 x 3";
+        EXPECT_EQ(re_runs[0], 0) << name;
+        EXPECT_GT(re_runs[1], 0) << name << ": without, some frames re-run";
+        std::printf("  %s: re-runs over the motion %d held first, %d without\n", name, re_runs[0], re_runs[1]);
+    }
 }

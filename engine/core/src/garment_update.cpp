@@ -737,6 +737,8 @@ struct AreaSolve {
     int evaluations = 0, region_trials = 0;
 };
 
+bool raise_held_margins(Garment& g);
+
 // 4. The secant of docs/fold.md#area-hold, from `start` (the previous
 // surface iteration's answer, 0 at first; `again`: a re-run, whose network
 // ends the last solve's trial at `start`). The network ends at its last trial.
@@ -759,8 +761,17 @@ Result<AreaSolve> hold_area(Garment& g, double start, bool again) {
     };
     Result<double> e0 = region_trial(g, l0, whole, again);
     if (!e0) return e0.error();
+    int first = 1;
+    // The frame's first trial again with the margins its held patches raised
+    // (docs/fold.md#held-patches-sampled-first).
+    if (!again && g.body.sample_held_first && !g.posed_body.empty() && !g.area.hold_all && raise_held_margins(g)) {
+        g.margins_raised = true;
+        e0 = region_trial(g, l0, whole);
+        if (!e0) return e0.error();
+        first = 2;
+    }
     double f0 = e0.value();
-    out = {l0, f0, 1, whole ? 0 : 1};
+    out = {l0, f0, first, whole ? 0 : first};
     if (std::abs(f0) <= 2e-5) return finish(out);
     const double limit = g.area.max_slide;
     // The held patches lose about two seam lengths of area per unit of slide
@@ -1108,6 +1119,25 @@ bool sample_patch(Garment& g, bool raise, std::size_t c, std::size_t p, double l
     return true;
 }
 
+// The area step's first trial (slide 0) leaves the held patches as a whole
+// trial would (TrialRegion): each is bounded and sampled against the body
+// as the surface check does, raising its margins where a sample is nearer
+// than the clearance ((surface-margin) of docs/fold.md#body-constraint).
+// True where one was. The margins a re-run raised all lay on the shoulder's
+// trial region, so raised before the area step they spare the frame the
+// re-run (docs/fold.md#held-patches-sampled-first). A patch evaluate_grid
+// refuses ends the sampling; the surface check reports it.
+bool raise_held_margins(Garment& g) {
+    const std::size_t capsules = g.posed_body.size();
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::uint32_t p : g.area.held_patches) {
+        detail::surface_bounds(&g.network.patches[p], 1, g.posed_body, g.body.clearance, &g.surface_bounds[std::size_t(p) * capsules],
+                               &g.point_bounds[p]);
+        if (!sample_patch(g, true, 0, p, double(g.body.clearance), nearest)) break;
+    }
+    return nearest < double(g.body.clearance);
+}
+
 // Patches [first, last): every pair with a bound below `limit` (and below
 // the chunk's nearest sample so far, when `to_nearest`), sampled. The chunk's
 // lowest remaining bound is kept for the next pass.
@@ -1418,6 +1448,7 @@ Result<GarmentFrame> update_garment(Garment& g, std::span<const glm::mat4> joint
     for (int it = 0;; ++it) {
         Result<AreaSolve> solved = hold_area(g, slide, it > 0);
         if (!solved) return solved.error();
+        raised = raised || g.margins_raised; // the held patches' own, before the area step
         slide = solved.value().slide;
         f.slide = slide;
         f.held_area_drift_percent = 100.0 * solved.value().drift;
