@@ -565,16 +565,22 @@ int edges_near_the_threshold(const PatchNetwork& net) {
     });
 }
 
-} // namespace
-
-TEST(Network, EdgesNearTheLeastSquaresThresholdAreCountedAsConnectG1CountsThem) {
-    // A sleeve far from the origin: float rounding leaves the ends' residuals
-    // near 1e-5 of the vectors, where the kernel must count as connect_g1 does.
-    std::mt19937 rng(67);
-    PatchNetwork net = jittered_network(cylinder(24, 12, 1.0f, 6.0f), rng, 0.02f);
+// A jittered sleeve moved far from the origin: float rounding leaves its
+// ends' residuals near 1e-5 of the vectors, connect_g1's tolerance.
+PatchNetwork sleeve_far_from_the_origin(int around, int along, unsigned seed) {
+    std::mt19937 rng(seed);
+    PatchNetwork net = jittered_network(cylinder(around, along, 1.0f, 6.0f), rng, 0.02f);
     for (Patch& p : net.patches) {
         for (glm::vec3& q : p.points) q += glm::vec3(80.0f, -60.0f, 40.0f);
     }
+    return net;
+}
+
+} // namespace
+
+TEST(Network, EdgesNearTheLeastSquaresThresholdAreCountedAsConnectG1CountsThem) {
+    // Where the residuals are near the tolerance the kernel must count as connect_g1 does.
+    const PatchNetwork net = sleeve_far_from_the_origin(24, 12, 67);
     const ConnectPlan plan = make_connect_plan(net).value();
     PatchNetwork reference = net;
     const ConnectReport want = reference_connect_all(reference, plan);
@@ -679,14 +685,10 @@ int edges_left_to_the_exact_test(const PatchNetwork& net) {
 } // namespace
 
 TEST(Network, EdgesTheFloatLengthsCannotDecideAreCountedByConnectG1sOwnTest) {
-    // A larger sleeve far from the origin, so that some ends' residuals fall
-    // within 1% of the tolerance, where the kernel repeats connect_g1's test
-    // with its divisions and square roots.
-    std::mt19937 rng(69);
-    PatchNetwork net = jittered_network(cylinder(64, 32, 1.0f, 6.0f), rng, 0.02f);
-    for (Patch& p : net.patches) {
-        for (glm::vec3& q : p.points) q += glm::vec3(80.0f, -60.0f, 40.0f);
-    }
+    // A larger sleeve, so that some ends' residuals fall within 1% of the
+    // tolerance, where the kernel repeats connect_g1's test with its
+    // divisions and square roots.
+    const PatchNetwork net = sleeve_far_from_the_origin(64, 32, 69);
     const ConnectPlan plan = make_connect_plan(net).value();
     PatchNetwork reference = net;
     const ConnectReport want = reference_connect_all(reference, plan);
