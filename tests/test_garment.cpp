@@ -151,11 +151,10 @@ TEST(Garment, TessellatedClothStaysOutsideTheBodyOverTheMotion) {
 TEST(Garment, ControlPointsAloneWouldLeaveTheSurfaceInTheArm) {
     // The constraint on the control points only (no surface iterations): the
     // surface between them sags into the arm where the cloth wraps it, as
-    // Body.ControlPointsOutsideDoNotKeepTheSurfaceOutside predicts (neither
-    // the held patches' samples nor the check raising margins).
+    // Body.ControlPointsOutsideDoNotKeepTheSurfaceOutside predicts (with no
+    // surface iterations the held patches raise no margins either).
     BodyConstraintDesc points_only = arm_and_shoulder();
     points_only.surface_iterations = 0;
-    points_only.sample_held_first = false;
     Garment g = sleeve_garment(points_only);
     const double worst = worst_penetration_over_the_motion(g);
     EXPECT_GT(worst, 0.5);

@@ -761,17 +761,20 @@ Result<AreaSolve> hold_area(Garment& g, double start, bool again) {
     };
     Result<double> e0 = region_trial(g, l0, whole, again);
     if (!e0) return e0.error();
-    int first = 1;
+    int first = 1, first_on_region = whole ? 0 : 1;
     // The frame's first trial again with the margins its held patches raised
-    // (docs/fold.md#held-patches-sampled-first).
-    if (!again && g.body.sample_held_first && !g.posed_body.empty() && !g.area.hold_all && raise_held_margins(g)) {
+    // (docs/fold.md#held-patches-sampled-first), where the check may raise
+    // margins at all (surface_iterations > 0).
+    const bool sample_held = g.body.sample_held_first && g.body.surface_iterations > 0 && !g.posed_body.empty() && !g.area.hold_all;
+    if (!again && sample_held && raise_held_margins(g)) {
         g.margins_raised = true;
         e0 = region_trial(g, l0, whole);
         if (!e0) return e0.error();
         first = 2;
+        first_on_region += whole ? 0 : 1;
     }
     double f0 = e0.value();
-    out = {l0, f0, first, whole ? 0 : first};
+    out = {l0, f0, first, first_on_region};
     if (std::abs(f0) <= 2e-5) return finish(out);
     const double limit = g.area.max_slide;
     // The held patches lose about two seam lengths of area per unit of slide

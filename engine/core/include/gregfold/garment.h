@@ -64,8 +64,9 @@ struct BodyConstraintDesc {
     int surface_iterations = 6;    // re-runs of steps 3-5 at most when the surface is too near (0..32)
     // The held patches' surface sampled at the area step's first trial, their
     // margins raised there as the check would raise them, so that a frame
-    // seldom re-runs (docs/fold.md#held-patches-sampled-first). Off: margins
-    // come from the check after the area step alone.
+    // seldom re-runs (docs/fold.md#held-patches-sampled-first); only where
+    // surface_iterations > 0. Off: margins come from the check after the
+    // area step alone.
     bool sample_held_first = true;
 };
 
