@@ -552,26 +552,31 @@ void carry_open_twins(Garment& g, std::uint32_t first, std::uint32_t last) {
     }
 }
 
+// One patch's copy of the folded cage, then its slid slots (`slide`: the
+// patch's 16 slot_slide entries) moved by float(lambda) times their
+// direction: the bits of copying and then sliding each copy, for whole
+// trials and region trials alike.
+inline void copy_and_slide_patch(const Patch& folded, Patch& out, const std::uint32_t* __restrict slide, const glm::vec3* __restrict direction,
+                                 double lambda) {
+    const float l = float(lambda);
+    out = folded;
+    for (std::size_t s = 0; lambda != 0.0 && s < 16; ++s) {
+        if (slide[s] != PointGroups::kNoGroup) out.points[s] += l * direction[slide[s]];
+    }
+}
+
 // A whole trial's copy of the folded cage and its slide in one pass over
 // the patches, each patch's copy then its slid slots (the slide's step and
 // sum, so the bits of copying and then sliding each copy), and each group's
 // point read while its first copy's patch is at hand (group_position), so
 // the body's pushes need not gather it from the network again.
 void copy_and_slide(Garment& g, double lambda) {
-    const float l = float(lambda);
     for_chunks(g, g.folded.patches.size(), detail::kGarmentPatchGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
         const Patch* __restrict folded = g.folded.patches.data();
         Patch* __restrict network = g.network.patches.data();
         const std::uint32_t* __restrict slot_slide = g.slot_slide.data();
         const glm::vec3* __restrict direction = g.slide_direction.data();
-        for (std::size_t p = lo; p < hi; ++p) {
-            Patch& out = network[p];
-            out = folded[p];
-            const std::uint32_t* slide = slot_slide + p * 16;
-            for (std::size_t s = 0; lambda != 0.0 && s < 16; ++s) {
-                if (slide[s] != PointGroups::kNoGroup) out.points[s] += l * direction[slide[s]];
-            }
-        }
+        for (std::size_t p = lo; p < hi; ++p) copy_and_slide_patch(folded[p], network[p], slot_slide + p * 16, direction, lambda);
         read_group_positions(g, g.network, lo, hi);
     });
 }
@@ -614,17 +619,11 @@ Result<double> trial(Garment& g, double lambda, bool measure = true) {
 // group moves by the same step), then its own open twins (no edge reads
 // them; a patch outside the region keeps the last whole trial's points).
 void copy_and_slide_region(Garment& g, double lambda, std::size_t lo, std::size_t hi) {
-    const float l = float(lambda);
     const std::uint32_t* __restrict slot_slide = g.slot_slide.data();
     const glm::vec3* __restrict direction = g.slide_direction.data();
     for (std::size_t i = lo; i < hi; ++i) {
         const std::uint32_t p = g.region.patches[i];
-        Patch& out = g.network.patches[p];
-        out = g.folded.patches[p];
-        const std::uint32_t* slide = slot_slide + std::size_t(p) * 16;
-        for (std::size_t s = 0; lambda != 0.0 && s < 16; ++s) {
-            if (slide[s] != PointGroups::kNoGroup) out.points[s] += l * direction[slide[s]];
-        }
+        copy_and_slide_patch(g.folded.patches[p], g.network.patches[p], slot_slide + std::size_t(p) * 16, direction, lambda);
         if (lambda != 0.0 && !g.area.twin_start.empty()) carry_open_twins(g, g.area.twin_start[p], g.area.twin_start[p + 1]);
     }
 }
