@@ -576,6 +576,24 @@ PatchNetwork sleeve_far_from_the_origin(int around, int along, unsigned seed) {
     return net;
 }
 
+// connect_all on each instruction set's kernels this CPU has (baseline,
+// AVX2, AVX-512), each expected to count connect_g1's `least_squares`
+// edges; the networks of the sets that ran.
+std::vector<PatchNetwork> connect_on_every_isa_counting(const PatchNetwork& net, const ConnectPlan& plan, int least_squares) {
+    std::vector<PatchNetwork> results;
+    for (int isa : {1, 3, 4}) {
+        const int used = detail::set_kernel_isa(isa);
+        PatchNetwork copy = net;
+        Result<ConnectReport> got = connect_all(copy, plan);
+        EXPECT_TRUE(got) << (got ? std::string() : got.error().message);
+        if (!got || used != isa) continue;
+        EXPECT_EQ(got.value().least_squares_edges, least_squares) << "instruction set " << isa;
+        results.push_back(std::move(copy));
+    }
+    detail::set_kernel_isa(4);
+    return results;
+}
+
 } // namespace
 
 TEST(Network, EdgesNearTheLeastSquaresThresholdAreCountedAsConnectG1CountsThem) {
@@ -588,17 +606,7 @@ TEST(Network, EdgesNearTheLeastSquaresThresholdAreCountedAsConnectG1CountsThem) 
     EXPECT_GT(near, 0) << "no edge near the threshold: the test does not reach the kernel's exact test";
     EXPECT_GT(want.least_squares_edges, 0);
     EXPECT_LT(want.least_squares_edges, int(net.edges.size()));
-    std::vector<PatchNetwork> results;
-    for (int isa : {1, 3, 4}) {
-        const int used = detail::set_kernel_isa(isa);
-        PatchNetwork copy = net;
-        Result<ConnectReport> got = connect_all(copy, plan);
-        ASSERT_TRUE(got) << got.error().message;
-        if (used != isa) continue;
-        EXPECT_EQ(got.value().least_squares_edges, want.least_squares_edges) << "instruction set " << isa;
-        results.push_back(std::move(copy));
-    }
-    detail::set_kernel_isa(4);
+    const std::vector<PatchNetwork> results = connect_on_every_isa_counting(net, plan, want.least_squares_edges);
     for (const PatchNetwork& r : results) EXPECT_EQ(difference(r, results.front()).floats, 0u);
     std::printf("  %zu edges, %d near the threshold, %d least squares, %zu instruction sets\n", net.edges.size(), near,
                 want.least_squares_edges, results.size());
@@ -694,15 +702,7 @@ TEST(Network, EdgesTheFloatLengthsCannotDecideAreCountedByConnectG1sOwnTest) {
     const ConnectReport want = reference_connect_all(reference, plan);
     const int left = edges_left_to_the_exact_test(reference);
     EXPECT_GT(left, 0) << "no edge left to the exact test: the test does not reach it";
-    for (int isa : {1, 3, 4}) {
-        const int used = detail::set_kernel_isa(isa);
-        PatchNetwork copy = net;
-        Result<ConnectReport> got = connect_all(copy, plan);
-        ASSERT_TRUE(got) << got.error().message;
-        if (used != isa) continue;
-        EXPECT_EQ(got.value().least_squares_edges, want.least_squares_edges) << "instruction set " << isa;
-    }
-    detail::set_kernel_isa(4);
+    EXPECT_FALSE(connect_on_every_isa_counting(net, plan, want.least_squares_edges).empty());
     std::printf("  %zu edges, %d left to the exact test, %d least squares\n", net.edges.size(), left,
                 want.least_squares_edges);
 }
