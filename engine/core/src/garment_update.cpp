@@ -1132,10 +1132,21 @@ bool sample_patch(Garment& g, bool raise, std::size_t c, std::size_t p, double l
 bool raise_held_margins(Garment& g) {
     const std::size_t capsules = g.posed_body.size();
     double nearest = std::numeric_limits<double>::infinity();
-    for (std::uint32_t p : g.area.held_patches) {
-        detail::surface_bounds(&g.network.patches[p], 1, g.posed_body, g.body.clearance, &g.surface_bounds[std::size_t(p) * capsules],
-                               &g.point_bounds[p]);
-        if (!sample_patch(g, true, 0, p, double(g.body.clearance), nearest)) break;
+    const std::vector<std::uint32_t>& held = g.area.held_patches;
+    // Bounded a run of consecutive patches at a time, 16 to a call (one
+    // patch a call padded its 16 lanes with copies of itself: a third of the
+    // frame's bounds on the 10,000-patch sleeve). A bound reads only the
+    // patch's points, so bounding the run before sampling any of it gives
+    // the same bounds.
+    for (std::size_t run = 0; run < held.size();) {
+        std::size_t end = run + 1;
+        while (end < held.size() && held[end] == held[end - 1] + 1) ++end;
+        const std::uint32_t first = held[run];
+        detail::surface_bounds(&g.network.patches[first], end - run, g.posed_body, g.body.clearance,
+                               &g.surface_bounds[std::size_t(first) * capsules], &g.point_bounds[first]);
+        for (; run < end; ++run) {
+            if (!sample_patch(g, true, 0, held[run], double(g.body.clearance), nearest)) return nearest < double(g.body.clearance);
+        }
     }
     return nearest < double(g.body.clearance);
 }
