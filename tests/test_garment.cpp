@@ -1256,6 +1256,27 @@ TEST(Garment, ReRunsFirstTrialMeasuresOnlyTheHeldPatchesItChangedAndKeepsTheFram
     EXPECT_GT(reruns, 0) << "the surface check re-ran";
 }
 
+TEST(Garment, FirstTrialAgainWithTheHeldPatchesMarginsMeasuresOnlyThePatchesTheyMovedAndKeepsTheFrames) {
+    // Where the held patches sampled first raise margins, the first trial
+    // runs again at the same slide: only the held patches the margins moved
+    // are measured again. The frames must be those of measuring every held
+    // patch (the region's scratch emptied), and some frames must raise.
+    Garment some = long_sleeve_garment(), all = long_sleeve_garment();
+    all.region.held_points.clear();
+    ASSERT_TRUE(some.body.sample_held_first);
+    int raising = 0;
+    for (double deg : motion()) {
+        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(deg));
+        Result<GarmentFrame> a = update_garment(some, joints), b = update_garment(all, joints);
+        ASSERT_TRUE(a && b);
+        EXPECT_TRUE(same_bits(a.value(), b.value())) << "at " << deg << " deg";
+        EXPECT_EQ(std::memcmp(some.network.patches.data(), all.network.patches.data(), some.network.patches.size() * sizeof(Patch)), 0)
+            << "control points at " << deg << " deg";
+        raising += some.margins_raised ? 1 : 0;
+    }
+    EXPECT_GT(raising, 0) << "the held patches raised margins";
+}
+
 TEST(Garment, HeldPatchesSampledFirstSpareTheFramesTheirReRuns) {
     // The margins a re-run raises lie on the held patches' region at the
     // shoulder: raised from the area step's first trial, before the step,

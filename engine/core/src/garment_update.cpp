@@ -699,7 +699,8 @@ double held_area_of_changed_patches(Garment& g) {
 }
 
 // again: the network's held patches are those whose areas g.patch_areas
-// holds, at this lambda (a surface re-run's first trial).
+// holds, at this lambda (a surface re-run's first trial, and the first
+// trial again with the margins its held patches raised).
 Result<double> region_trial(Garment& g, double lambda, bool& whole, bool again = false) {
     TrialRegion& region = g.region;
     whole = false;
@@ -767,7 +768,7 @@ Result<AreaSolve> hold_area(Garment& g, double start, bool again) {
     const bool sample_held = g.body.sample_held_first && g.body.surface_iterations > 0 && !g.posed_body.empty() && !g.area.hold_all;
     if (!again && sample_held && raise_held_margins(g)) {
         g.margins_raised = true;
-        e0 = region_trial(g, l0, whole);
+        e0 = region_trial(g, l0, whole, true); // only the held patches the margins moved measured again
         if (!e0) return e0.error();
         first = 2;
         first_on_region += whole ? 0 : 1;
