@@ -80,12 +80,15 @@ TEST(Allocations, GarmentUpdateOnAJobSystemAllocatesNothing) {
     ArmPose pose;
     pose.angle = 0.3f;
     ASSERT_TRUE(update_garment(g, sleeve_joint_matrices(pose))); // not counted
+    std::vector<Patch> upload(g.network.patches.size()); // written by the frame itself, in chunks
+    GarmentUpdateOptions o;
+    o.upload = upload;
     const int runs_before = pool.runs.load();
     const std::size_t before = g_allocations.load();
     for (int f = 0; f < 20; ++f) {
         pose.angle = 3.0f * float(f) / 20.0f;
         const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(pose);
-        ASSERT_TRUE(update_garment(g, joints).ok());
+        ASSERT_TRUE(update_garment(g, joints, o).ok());
     }
     EXPECT_EQ(g_allocations.load() - before, 0u) << "heap allocations in 20 frames";
     EXPECT_GT(pool.runs.load(), runs_before) << "the frames went through the job system";

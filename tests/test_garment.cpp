@@ -1277,6 +1277,59 @@ TEST(Garment, FirstTrialAgainWithTheHeldPatchesMarginsMeasuresOnlyThePatchesThey
     EXPECT_GT(raising, 0) << "the held patches raised margins";
 }
 
+TEST(Garment, UploadHoldsEveryFramesControlPointsOnABodyThroughItsReRuns) {
+    // GarmentUpdateOptions::upload is written by the surface check's bound
+    // pass, which runs again after each re-run: after every frame it must
+    // be bitwise the network, every patch of it (it starts as NaNs).
+    for (bool held_first : {true, false}) {
+        Garment g = sleeve_garment();
+        g.body.sample_held_first = held_first; // without: some frames re-run
+        std::vector<Patch> upload(g.network.patches.size());
+        GarmentUpdateOptions o;
+        o.upload = upload;
+        int re_runs = 0;
+        for (double deg : motion()) {
+            Patch nan;
+            nan.points.fill(glm::vec3(std::numeric_limits<float>::quiet_NaN()));
+            std::fill(upload.begin(), upload.end(), nan);
+            Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(deg)), o);
+            ASSERT_TRUE(f) << f.error().message;
+            re_runs += f.value().surface_iterations;
+            EXPECT_EQ(std::memcmp(upload.data(), g.network.patches.data(), upload.size() * sizeof(Patch)), 0) << deg << " deg";
+        }
+        if (!held_first) EXPECT_GT(re_runs, 0) << "the re-runs' checks were exercised";
+    }
+}
+
+TEST(Garment, UploadHoldsTheFramesControlPointsWithoutABody) {
+    // No surface check: the frame copies its network there at the end.
+    Garment g = sleeve_garment(BodyConstraintDesc{});
+    std::vector<Patch> upload(g.network.patches.size());
+    GarmentUpdateOptions o;
+    o.upload = upload;
+    for (double deg : {0.0, 90.0, 180.0}) {
+        ASSERT_TRUE(update_garment(g, sleeve_joint_matrices(raised(deg)), o));
+        EXPECT_EQ(std::memcmp(upload.data(), g.network.patches.data(), upload.size() * sizeof(Patch)), 0) << deg << " deg";
+    }
+}
+
+TEST(Garment, UploadOfTheWrongSizeIsRefusedAndMovesNothing) {
+    Garment g = sleeve_garment();
+    ASSERT_TRUE(update_garment(g, sleeve_joint_matrices(raised(30.0))));
+    const std::vector<Patch> before = g.network.patches;
+    std::vector<Patch> upload(g.network.patches.size() - 1);
+    GarmentUpdateOptions o;
+    o.upload = upload;
+    Result<GarmentFrame> f = update_garment(g, sleeve_joint_matrices(raised(120.0)), o);
+    ASSERT_FALSE(f);
+    EXPECT_EQ(f.error().code, ErrorCode::invalid_argument);
+    EXPECT_NE(f.error().message.find("upload of " + std::to_string(upload.size()) + " patches for a network of " +
+                                     std::to_string(before.size())),
+              std::string::npos)
+        << f.error().message;
+    EXPECT_EQ(std::memcmp(before.data(), g.network.patches.data(), before.size() * sizeof(Patch)), 0);
+}
+
 TEST(Garment, HeldPatchesSampledFirstSpareTheFramesTheirReRuns) {
     // The margins a re-run raises lie on the held patches' region at the
     // shoulder: raised from the area step's first trial, before the step,

@@ -10,7 +10,8 @@
 // fold, body constraint, area step, connect_all, surface check, the frame's
 // figures) runs on the same 10,000-patch sleeve as a Garment, on an arm
 // capsule along the whole sleeve and a shoulder sphere, on one thread and two,
-// with its figures and without them (GarmentUpdateOptions); its rows time a
+// with its figures and without them (GarmentUpdateOptions), writing each
+// frame into an upload buffer itself (GarmentUpdateOptions::upload); its rows time a
 // cycle of 8 frames over the raise (the summary divides by 8), and its
 // Consecutive rows the same raise as 120 consecutive frames at 60 a second.
 //
@@ -475,17 +476,22 @@ void garment_path(benchmark::State& state, int threads, const GarmentUpdateOptio
     Garment g = garment_10k();
     SpinPool pool(threads - 1);
     if (threads > 1) g.plan.parallel_for = pool.parallel_for();
+    // Stands in for the mapped GPU region: update_garment writes the frame's
+    // control points there itself, in its last pass over them
+    // (GarmentUpdateOptions::upload), instead of the host copying the
+    // network after it (sessions up to 7 timed that copy, 6-7% of the frame).
     std::vector<Patch> upload(g.network.patches.size());
+    GarmentUpdateOptions with_upload = options;
+    with_upload.upload = upload;
     double evaluations = 0.0, region_trials = 0.0;
     const int cycle = cycle_of(motion);
     for (auto _ : state) {
         for (int f = 0; f < cycle; ++f) {
             const std::array<glm::mat4, 2> joints = joints_of_frame(motion, f);
-            Result<GarmentFrame> u = update_garment(g, joints, options);
+            Result<GarmentFrame> u = update_garment(g, joints, with_upload);
             if (!u) state.SkipWithError(u.error().message.c_str());
             evaluations += u ? double(u.value().area_evaluations) : 0.0;
             region_trials += u ? double(u.value().region_trials) : 0.0;
-            std::memcpy(upload.data(), g.network.patches.data(), upload.size() * sizeof(Patch));
             benchmark::DoNotOptimize(upload.data());
             benchmark::ClobberMemory();
         }

@@ -18,9 +18,11 @@ namespace gregfold::detail {
 // patch's surface as evaluate_grid samples it. With point_bounds, also per
 // patch a lower bound on every control point's signed distance to the body
 // (the surface's bound, or the ball's where the pair is not looked at).
-// Returns the first patch with a non-finite point (its bounds are not to be
-// used), or `count`.
+// With copy_to, each block of patches is also copied there while it is at
+// hand (GarmentUpdateOptions::upload). Returns the first patch with a
+// non-finite point (its bounds are not to be used; the copy stops before
+// its block), or `count`.
 std::size_t surface_bounds(const Patch* patches, std::size_t count, std::span<const PosedCapsule> body, float clearance,
-                           double* bounds, double* point_bounds = nullptr);
+                           double* bounds, double* point_bounds = nullptr, Patch* copy_to = nullptr);
 
 } // namespace gregfold::detail

@@ -93,6 +93,10 @@ Status check_input(const Garment& g, std::span<const glm::mat4> joints, const Ga
         }
     }
     if (o.g1_samples < 0 || o.g1_samples == 1) return bad(ErrorCode::invalid_argument, "g1_samples must be 0 or at least 2");
+    if (!o.upload.empty() && o.upload.size() != g.network.patches.size()) {
+        return bad(ErrorCode::invalid_argument, "an upload of " + std::to_string(o.upload.size()) + " patches for a network of " +
+                                                    std::to_string(g.network.patches.size()));
+    }
     return {};
 }
 
@@ -1044,7 +1048,7 @@ void bound_lanes(const BoundLanes& lanes, const PosedCapsule& c, float aim, floa
 } // namespace
 
 std::size_t detail::surface_bounds(const Patch* patches, std::size_t count, std::span<const PosedCapsule> body, float clearance,
-                                   double* bounds, double* point_bounds) {
+                                   double* bounds, double* point_bounds, Patch* copy_to) {
     const std::size_t capsules = body.size();
     float cx[kBoundLanes], cy[kBoundLanes], cz[kBoundLanes], reach[kBoundLanes], scale[kBoundLanes];
     Patch short_block[kBoundLanes]; // the last patches, then the last one again
@@ -1073,6 +1077,7 @@ std::size_t detail::surface_bounds(const Patch* patches, std::size_t count, std:
         for (std::size_t l = 0; l < n; ++l) { // a non-finite point leaves the centre non-finite
             if (!std::isfinite(cx[l] + cy[l] + cz[l]) && !finite_patch(patches[block + l])) return block + l;
         }
+        if (copy_to != nullptr) std::memcpy(copy_to + block, patches + block, n * sizeof(Patch)); // its reads hit the cache
     }
     return count;
 }
@@ -1082,10 +1087,11 @@ namespace {
 // Patches [first, last)'s bounds against each capsule (detail::surface_bounds),
 // into g.surface_bounds. The first patch with a non-finite point fails the
 // chunk, as evaluate_grid would have.
-void bound_surface_chunk(Garment& g, std::size_t first, std::size_t last, SurfaceChunk& out) {
+void bound_surface_chunk(Garment& g, std::size_t first, std::size_t last, Patch* upload, SurfaceChunk& out) {
     const std::size_t capsules = g.posed_body.size();
-    const std::size_t bad_patch = detail::surface_bounds(g.network.patches.data() + first, last - first, g.posed_body, g.body.clearance,
-                                                         g.surface_bounds.data() + first * capsules, g.point_bounds.data() + first);
+    const std::size_t bad_patch =
+        detail::surface_bounds(g.network.patches.data() + first, last - first, g.posed_body, g.body.clearance,
+                               g.surface_bounds.data() + first * capsules, g.point_bounds.data() + first, upload ? upload + first : nullptr);
     if (bad_patch < last - first) out.failed = std::uint32_t(first + bad_patch);
 }
 
@@ -1194,13 +1200,13 @@ Error surface_error(Garment& g, std::uint32_t p) {
 // the nearest sample so far; then every pair whose bound is below it. A
 // pair left out has no sample below the nearest taken, so the minimum is
 // that of sampling every pair. Returns it.
-Result<double> check_surface(Garment& g, bool raise) {
+Result<double> check_surface(Garment& g, bool raise, Patch* upload) {
     SurfaceChunk chunks[detail::kGarmentMaxChunks];
     const std::size_t count = detail::garment_patch_chunks(g.network.patches.size());
     const double aim = g.body.clearance;
     for_chunks(g, g.network.patches.size(), detail::kGarmentPatchGrain, [&](std::size_t c, std::size_t lo, std::size_t hi) {
         chunks[c] = SurfaceChunk{};
-        bound_surface_chunk(g, lo, hi, chunks[c]);
+        bound_surface_chunk(g, lo, hi, upload, chunks[c]);
         if (chunks[c].failed == PointGroups::kNoGroup) sample_surface_chunk(g, raise, c, lo, hi, aim, false, chunks[c]);
     });
     for (int pass = 0;; ++pass) {
@@ -1457,6 +1463,8 @@ Result<GarmentFrame> update_garment(Garment& g, std::span<const glm::mat4> joint
     if (g.margins_raised) std::fill(g.margins.begin(), g.margins.end(), 0.0f);
     g.margins_raised = false;
     GarmentFrame f;
+    // The network itself as the upload: nothing to copy.
+    Patch* upload = o.upload.empty() || o.upload.data() == g.network.patches.data() ? nullptr : o.upload.data();
     double slide = 0.0, deficit_before = std::numeric_limits<double>::infinity();
     bool raised = false;
     for (int it = 0;; ++it) {
@@ -1468,11 +1476,18 @@ Result<GarmentFrame> update_garment(Garment& g, std::span<const glm::mat4> joint
         f.held_area_drift_percent = 100.0 * solved.value().drift;
         f.area_evaluations += solved.value().evaluations;
         f.region_trials += solved.value().region_trials;
-        if (g.posed_body.empty()) break;
+        if (g.posed_body.empty()) {
+            if (upload != nullptr) { // no surface check to write it
+                for_chunks(g, g.network.patches.size(), detail::kGarmentPatchGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
+                    std::copy(g.network.patches.data() + lo, g.network.patches.data() + hi, upload + lo);
+                });
+            }
+            break;
+        }
         const bool last = it >= g.body.surface_iterations;
         if (!last && it > 0) std::copy(g.margins.begin(), g.margins.end(), g.margins_before.begin());
         g.margins_raised = raised || !last; // until the check shows otherwise
-        Result<double> nearest = check_surface(g, !last);
+        Result<double> nearest = check_surface(g, !last, upload);
         if (!nearest) return nearest.error();
         f.min_surface_clearance = nearest.value();
         // Only a sample nearer than the clearance raises a margin, and it is

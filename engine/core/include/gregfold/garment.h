@@ -269,6 +269,16 @@ struct GarmentUpdateOptions {
     int g1_samples = 3;                      // points an edge (ends and middle) for the G1 figure (0: not measured)
     bool measure_area = true;                // the whole garment's area drift (false: area_drift_percent is NaN)
     bool measure_point_clearance = true;     // min_point_clearance (false: NaN)
+    // Empty, or one patch for each of the network's: the frame's control
+    // points are also written there (the host's mapped upload region, say),
+    // by the last pass that reads them (the surface check's bounds, on the
+    // host's threads; without a body, a copy at the end), so the host need
+    // not read the 2.4 MB of a 10,000-patch network again to upload it.
+    // Bitwise garment.network's after a frame that succeeds; unspecified
+    // after one that fails (docs/fold.md#garment-runtime). A size other
+    // than the network's is an error; the network's own patches, nothing
+    // to copy.
+    std::span<Patch> upload;
 };
 
 struct GarmentFrame {
