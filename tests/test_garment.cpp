@@ -342,6 +342,7 @@ TEST(Garment, OnAJobSystemEveryFrameIsBitwiseTheOneThreadFrame) {
     for (SkinMethod method : {SkinMethod::dual_quaternion, SkinMethod::linear_blend}) {
         Garment one = long_sleeve_garment(method), two = long_sleeve_garment(method);
         ASSERT_GT(two.rest.patches.size(), 512u) << "more than one chunk";
+        ASSERT_GT(two.region.edges.size(), 192u) << "more than one chunk of the region trials' edges";
         test::TestPool pool(1);
         two.plan.parallel_for = pool.parallel_for();
         MotionCounts counts;

@@ -405,7 +405,7 @@ double sum_of_areas(Garment& g, double start, std::span<const std::uint32_t> pat
 // region is a few hundred patches, 400 on the 10,000-patch sleeve, so its
 // chunks are smaller than the whole garment's); each chunk writes points no
 // other touches, so the bits are those of one thread.
-constexpr std::size_t kRegionPatchGrain = 128, kRegionGroupGrain = 576, kRegionVertexGrain = 128;
+constexpr std::size_t kRegionPatchGrain = 128, kRegionGroupGrain = 576, kRegionVertexGrain = 128, kRegionEdgeGrain = 192;
 
 // As push_each, on the trial region's groups [lo, hi) and their copies in
 // it, a block at a time: those points_to_move finds are pushed
@@ -725,9 +725,18 @@ Result<double> region_trial(Garment& g, double lambda, bool& whole, bool again =
         for_chunks(g, region.plan.vertex_start.size() - 1, kRegionVertexGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
             detail::plane_vertices(g.network.patches.data(), region.plan, lo, hi); // each vertex writes its own corners' points
         });
-        const detail::EdgeRunResult r = detail::connect_edges(g.network.patches.data(), g.network.patches.size(), g.network.edges.data(),
-                                                              g.region.edges.data(), g.region.edges.size());
-        if (r.failed == detail::kNoEdge) {
+        // The edges in chunks on the host's threads: with every copy of a
+        // shared point bitwise the same (region_exact), an edge writes only
+        // its own twins and reads none (TrialRegion), so any order gives the
+        // same bits; one an edge refuses sends the trial to the whole garment.
+        const std::size_t chunks = detail::chunk_count(region.edges.size(), kRegionEdgeGrain, detail::kGarmentMaxChunks);
+        bool refused[detail::kGarmentMaxChunks] = {};
+        for_chunks(g, region.edges.size(), kRegionEdgeGrain, [&](std::size_t c, std::size_t lo, std::size_t hi) {
+            refused[c] = detail::connect_edges(g.network.patches.data(), g.network.patches.size(), g.network.edges.data(),
+                                               region.edges.data() + lo, hi - lo)
+                             .failed != detail::kNoEdge;
+        });
+        if (std::none_of(refused, refused + chunks, [](bool r) { return r; })) {
             g.held_area = reuse ? held_area_of_changed_patches(g) : sum_of_areas(g, 0.0, g.area.held_patches);
             return (g.held_area - g.area.rest_area) / g.area.rest_area;
         }
