@@ -11,7 +11,9 @@
 // figures) runs on the same 10,000-patch sleeve as a Garment, on an arm
 // capsule along the whole sleeve and a shoulder sphere, on one thread and two,
 // with its figures and without them (GarmentUpdateOptions), writing each
-// frame into an upload buffer itself (GarmentUpdateOptions::upload); its rows time a
+// frame into an upload buffer itself (GarmentUpdateOptions::upload; the
+// HostCopy rows copy the network there after the frame instead, as the rows
+// did up to session 7); its rows time a
 // cycle of 8 frames over the raise (the summary divides by 8), and its
 // Consecutive rows the same raise as 120 consecutive frames at 60 a second.
 //
@@ -472,17 +474,20 @@ std::array<glm::mat4, 2> joints_of_frame(Motion m, int f) {
     return sleeve_joint_matrices(pose);
 }
 
-void garment_path(benchmark::State& state, int threads, const GarmentUpdateOptions& options = {}, Motion motion = Motion::far_apart) {
+enum class Upload { by_the_frame, host_copy };
+
+void garment_path(benchmark::State& state, int threads, const GarmentUpdateOptions& options = {}, Motion motion = Motion::far_apart,
+                  Upload how = Upload::by_the_frame) {
     Garment g = garment_10k();
     SpinPool pool(threads - 1);
     if (threads > 1) g.plan.parallel_for = pool.parallel_for();
     // Stands in for the mapped GPU region: update_garment writes the frame's
     // control points there itself, in its last pass over them
-    // (GarmentUpdateOptions::upload), instead of the host copying the
-    // network after it (sessions up to 7 timed that copy, 6-7% of the frame).
+    // (GarmentUpdateOptions::upload), or (host_copy, as sessions up to 7
+    // timed it) the host copies the network there after the frame.
     std::vector<Patch> upload(g.network.patches.size());
     GarmentUpdateOptions with_upload = options;
-    with_upload.upload = upload;
+    if (how == Upload::by_the_frame) with_upload.upload = upload;
     double evaluations = 0.0, region_trials = 0.0;
     const int cycle = cycle_of(motion);
     for (auto _ : state) {
@@ -492,6 +497,7 @@ void garment_path(benchmark::State& state, int threads, const GarmentUpdateOptio
             if (!u) state.SkipWithError(u.error().message.c_str());
             evaluations += u ? double(u.value().area_evaluations) : 0.0;
             region_trials += u ? double(u.value().region_trials) : 0.0;
+            if (how == Upload::host_copy) std::memcpy(upload.data(), g.network.patches.data(), upload.size() * sizeof(Patch));
             benchmark::DoNotOptimize(upload.data());
             benchmark::ClobberMemory();
         }
@@ -525,6 +531,13 @@ void BM_GarmentConsecutive_1Thread(benchmark::State& s) { garment_path(s, 1, {},
 void BM_GarmentConsecutive_2Threads(benchmark::State& s) { garment_path(s, 2, {}, Motion::consecutive); }
 void BM_GarmentConsecutiveNoFigures_1Thread(benchmark::State& s) { garment_path(s, 1, without_figures(), Motion::consecutive); }
 void BM_GarmentConsecutiveNoFigures_2Threads(benchmark::State& s) { garment_path(s, 2, without_figures(), Motion::consecutive); }
+// As sessions up to 7 timed it: the host copies the network after the frame.
+void BM_GarmentConsecutiveNoFiguresHostCopy_1Thread(benchmark::State& s) {
+    garment_path(s, 1, without_figures(), Motion::consecutive, Upload::host_copy);
+}
+void BM_GarmentConsecutiveNoFiguresHostCopy_2Threads(benchmark::State& s) {
+    garment_path(s, 2, without_figures(), Motion::consecutive, Upload::host_copy);
+}
 void BM_ConnectAll_Today(benchmark::State& s) { connect_path(s, Path::today, 1); }
 void BM_ConnectAll_Library_1Thread(benchmark::State& s) { connect_path(s, Path::library, 1); }
 void BM_ConnectAll_Library_2Threads(benchmark::State& s) { connect_path(s, Path::library, 2); }
@@ -541,6 +554,8 @@ BENCHMARK(BM_GarmentConsecutive_1Thread)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GarmentConsecutive_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_GarmentConsecutiveNoFigures_1Thread)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GarmentConsecutiveNoFigures_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_GarmentConsecutiveNoFiguresHostCopy_1Thread)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GarmentConsecutiveNoFiguresHostCopy_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_ConnectAll_Today)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ConnectAll_Library_1Thread)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ConnectAll_Library_2Threads)->Unit(benchmark::kMicrosecond)->UseRealTime();
@@ -718,16 +733,18 @@ void print_summary(TimeReporter& rep) {
                     std::strcmp(what, "Frame") == 0 ? "whole frame" : "connect_all", today_cpu, one_cpu,
                     today_cpu / one_cpu, one_wall, two_wall, one_wall / two_wall);
     }
-    for (const char* what : {"Garment", "GarmentNoFigures", "GarmentConsecutive", "GarmentConsecutiveNoFigures"}) {
+    for (const char* what : {"Garment", "GarmentNoFigures", "GarmentConsecutive", "GarmentConsecutiveNoFigures", "GarmentConsecutiveNoFiguresHostCopy"}) {
         const std::string b = std::string("BM_") + what;
         const bool consecutive = b.find("Consecutive") != std::string::npos, figures = b.find("NoFigures") == std::string::npos;
+        const bool host_copy = b.find("HostCopy") != std::string::npos;
         const double cycle = consecutive ? kConsecutiveCycle : kGarmentCycle;
         const double one_cpu = cpu((b + "_1Thread").c_str()) / cycle, one_wall = wall((b + "_1Thread").c_str()) / cycle;
         const double two_wall = wall((b + "_2Threads").c_str()) / cycle;
-        std::printf("  garment runtime (update_garment, 10,000 patches, arm capsule and shoulder sphere%s, %s), a frame: "
+        std::printf("  garment runtime (update_garment, 10,000 patches, arm capsule and shoulder sphere%s, %s, %s), a frame: "
                     "1 thread %8.1f us CPU, %8.1f us wall | 2 threads %8.1f us wall (%.2fx the 1-thread wall)\n",
-                    figures ? ", with its figures" : ", figures off", consecutive ? "120 consecutive frames" : "8 far-apart frames", one_cpu,
-                    one_wall, two_wall, one_wall / two_wall);
+                    figures ? ", with its figures" : ", figures off", consecutive ? "120 consecutive frames" : "8 far-apart frames",
+                    host_copy ? "the host copying the network to upload after it" : "writing the upload itself", one_cpu, one_wall, two_wall,
+                    one_wall / two_wall);
     }
     std::printf("  the sample's sleeve (24 patches): today %.1f us CPU | library, 1 thread %.1f us CPU (%.2fx)\n",
                 cpu("BM_SampleFrame_Today"), cpu("BM_SampleFrame_Library_1Thread"),
