@@ -60,7 +60,9 @@ TEST(Allocations, GarmentUpdateAllocatesNothingPerFrame) {
                 re_runs += u.value().surface_iterations;
             }
             EXPECT_EQ(g_allocations.load() - before, 0u) << "heap allocations in 50 frames" << (held_first ? ", held first" : "");
-            if (!held_first) EXPECT_GT(re_runs, 0) << "the surface check's re-runs were exercised";
+            if (!held_first) {
+                EXPECT_GT(re_runs, 0) << "the surface check's re-runs were exercised";
+            }
         }
     }
 }

@@ -1298,7 +1298,9 @@ TEST(Garment, UploadHoldsEveryFramesControlPointsOnABodyThroughItsReRuns) {
             re_runs += f.value().surface_iterations;
             EXPECT_EQ(std::memcmp(upload.data(), g.network.patches.data(), upload.size() * sizeof(Patch)), 0) << deg << " deg";
         }
-        if (!held_first) EXPECT_GT(re_runs, 0) << "the re-runs' checks were exercised";
+        if (!held_first) {
+            EXPECT_GT(re_runs, 0) << "the re-runs' checks were exercised";
+        }
     }
 }
 
