@@ -343,6 +343,7 @@ TEST(Garment, OnAJobSystemEveryFrameIsBitwiseTheOneThreadFrame) {
         Garment one = long_sleeve_garment(method), two = long_sleeve_garment(method);
         ASSERT_GT(two.rest.patches.size(), 512u) << "more than one chunk";
         ASSERT_GT(two.region.edges.size(), 192u) << "more than one chunk of the region trials' edges";
+        ASSERT_GT(two.area.held_patches.size(), 64u) << "more than one chunk of the held patches sampled first";
         test::TestPool pool(1);
         two.plan.parallel_for = pool.parallel_for();
         MotionCounts counts;

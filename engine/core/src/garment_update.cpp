@@ -406,6 +406,9 @@ double sum_of_areas(Garment& g, double start, std::span<const std::uint32_t> pat
 // chunks are smaller than the whole garment's); each chunk writes points no
 // other touches, so the bits are those of one thread.
 constexpr std::size_t kRegionPatchGrain = 128, kRegionGroupGrain = 576, kRegionVertexGrain = 128, kRegionEdgeGrain = 192;
+// Held patches a chunk of their sampling before the area step (a patch's
+// bound is about 0.1 us, its samples, where taken, about 1 us).
+constexpr std::size_t kHeldSampleGrain = 64;
 
 // As push_each, on the trial region's groups [lo, hi) and their copies in
 // it, a block at a time: those points_to_move finds are pushed
@@ -1147,24 +1150,33 @@ bool sample_patch(Garment& g, bool raise, std::size_t c, std::size_t p, double l
 // refuses ends the sampling; the surface check reports it.
 bool raise_held_margins(Garment& g) {
     const std::size_t capsules = g.posed_body.size();
-    double nearest = std::numeric_limits<double>::infinity();
     const std::vector<std::uint32_t>& held = g.area.held_patches;
-    // Bounded a run of consecutive patches at a time, 16 to a call (one
-    // patch a call padded its 16 lanes with copies of itself: a third of the
-    // frame's bounds on the 10,000-patch sleeve). A bound reads only the
-    // patch's points, so bounding the run before sampling any of it gives
-    // the same bounds.
-    for (std::size_t run = 0; run < held.size();) {
-        std::size_t end = run + 1;
-        while (end < held.size() && held[end] == held[end - 1] + 1) ++end;
-        const std::uint32_t first = held[run];
-        detail::surface_bounds(&g.network.patches[first], end - run, g.posed_body, g.body.clearance,
-                               &g.surface_bounds[std::size_t(first) * capsules], &g.point_bounds[first]);
-        for (; run < end; ++run) {
-            if (!sample_patch(g, true, 0, held[run], double(g.body.clearance), nearest)) return nearest < double(g.body.clearance);
+    // In chunks on the host's threads, each with its own sample buffers:
+    // margins are raised to the largest value whatever the order (raise_to),
+    // and the nearest is the least of the chunks'.
+    const std::size_t chunks = detail::chunk_count(held.size(), kHeldSampleGrain, detail::garment_patch_chunks(g.network.patches.size()));
+    double nearest[detail::kGarmentMaxChunks];
+    auto task = [&](std::size_t c) {
+        nearest[c] = std::numeric_limits<double>::infinity();
+        const std::size_t lo = chunk_begin(held.size(), chunks, c), hi = chunk_begin(held.size(), chunks, c + 1);
+        // Bounded a run of consecutive patches at a time, 16 to a call (one
+        // patch a call padded its 16 lanes with copies of itself: a third of
+        // the frame's bounds on the 10,000-patch sleeve). A bound reads only
+        // the patch's points, so bounding the run before sampling any of it
+        // gives the same bounds.
+        for (std::size_t run = lo; run < hi;) {
+            std::size_t end = run + 1;
+            while (end < hi && held[end] == held[end - 1] + 1) ++end;
+            const std::uint32_t first = held[run];
+            detail::surface_bounds(&g.network.patches[first], end - run, g.posed_body, g.body.clearance,
+                                   &g.surface_bounds[std::size_t(first) * capsules], &g.point_bounds[first]);
+            for (; run < end; ++run) {
+                if (!sample_patch(g, true, c, held[run], double(g.body.clearance), nearest[c])) return;
+            }
         }
-    }
-    return nearest < double(g.body.clearance);
+    };
+    detail::run_chunks(g.plan.parallel_for, chunks, task);
+    return std::any_of(nearest, nearest + chunks, [&](double n) { return n < double(g.body.clearance); });
 }
 
 // Patches [first, last): every pair with a bound below `limit` (and below
