@@ -1481,7 +1481,12 @@ Result<GarmentFrame> update_garment(Garment& g, std::span<const glm::mat4> joint
     if (Status s = fold_seams(g, joints, o); !s) return s.error();
     // Margins start at 0 each frame; a frame whose checks raised none left
     // them so (400 KB on the 10,000-patch sleeve, most frames).
-    if (g.margins_raised) std::fill(g.margins.begin(), g.margins.end(), 0.0f);
+    if (g.margins_raised) {
+        for_chunks(g, g.groups.size(), detail::kGarmentGroupGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
+            const std::size_t k = g.posed_body.size();
+            std::fill(g.margins.begin() + std::ptrdiff_t(lo * k), g.margins.begin() + std::ptrdiff_t(hi * k), 0.0f);
+        });
+    }
     g.margins_raised = false;
     GarmentFrame f;
     // The network itself as the upload: nothing to copy.
