@@ -1237,45 +1237,47 @@ TEST(Garment, MarginsAFrameDoesNotClearAreAllZero) {
     EXPECT_GT(quiet, 0) << "and some raise none";
 }
 
-TEST(Garment, ReRunsFirstTrialMeasuresOnlyTheHeldPatchesItChangedAndKeepsTheFrames) {
-    // A surface re-run's first trial is at the slide the last solve ended
-    // on: only the held patches whose points its raised margins changed are
-    // measured again. The frames must be those of measuring every held
-    // patch (the region's scratch emptied), and some frames must re-run.
+// The motion on two long sleeves, the second measuring every held patch's
+// area at every trial (its region's scratch emptied): every frame must be
+// the same, bit for bit. Returns count(frame, first garment) summed over
+// the motion.
+template <class Count>
+int frames_measuring_every_held_patch_agree(bool held_first, Count count) {
     Garment some = long_sleeve_garment(), all = long_sleeve_garment();
     all.region.held_points.clear();
-    some.body.sample_held_first = all.body.sample_held_first = false; // else no frame re-runs
-    int reruns = 0;
+    some.body.sample_held_first = all.body.sample_held_first = held_first;
+    int counted = 0;
     for (double deg : motion()) {
         const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(deg));
         Result<GarmentFrame> a = update_garment(some, joints), b = update_garment(all, joints);
-        ASSERT_TRUE(a && b);
+        if (!a || !b) {
+            ADD_FAILURE() << "a frame failed at " << deg << " deg";
+            continue;
+        }
         EXPECT_TRUE(same_bits(a.value(), b.value())) << "at " << deg << " deg";
         EXPECT_EQ(std::memcmp(some.network.patches.data(), all.network.patches.data(), some.network.patches.size() * sizeof(Patch)), 0)
             << "control points at " << deg << " deg";
-        reruns += a.value().surface_iterations;
+        counted += count(a.value(), some);
     }
-    EXPECT_GT(reruns, 0) << "the surface check re-ran";
+    return counted;
+}
+
+TEST(Garment, ReRunsFirstTrialMeasuresOnlyTheHeldPatchesItChangedAndKeepsTheFrames) {
+    // A surface re-run's first trial is at the slide the last solve ended
+    // on: only the held patches whose points its raised margins changed are
+    // measured again. Without the held patches sampled first some frames
+    // must re-run.
+    const int re_runs =
+        frames_measuring_every_held_patch_agree(false, [](const GarmentFrame& f, const Garment&) { return f.surface_iterations; });
+    EXPECT_GT(re_runs, 0) << "the surface check re-ran";
 }
 
 TEST(Garment, FirstTrialAgainWithTheHeldPatchesMarginsMeasuresOnlyThePatchesTheyMovedAndKeepsTheFrames) {
     // Where the held patches sampled first raise margins, the first trial
     // runs again at the same slide: only the held patches the margins moved
-    // are measured again. The frames must be those of measuring every held
-    // patch (the region's scratch emptied), and some frames must raise.
-    Garment some = long_sleeve_garment(), all = long_sleeve_garment();
-    all.region.held_points.clear();
-    ASSERT_TRUE(some.body.sample_held_first);
-    int raising = 0;
-    for (double deg : motion()) {
-        const std::array<glm::mat4, 2> joints = sleeve_joint_matrices(raised(deg));
-        Result<GarmentFrame> a = update_garment(some, joints), b = update_garment(all, joints);
-        ASSERT_TRUE(a && b);
-        EXPECT_TRUE(same_bits(a.value(), b.value())) << "at " << deg << " deg";
-        EXPECT_EQ(std::memcmp(some.network.patches.data(), all.network.patches.data(), some.network.patches.size() * sizeof(Patch)), 0)
-            << "control points at " << deg << " deg";
-        raising += some.margins_raised ? 1 : 0;
-    }
+    // are measured again. Some frames must raise.
+    const int raising =
+        frames_measuring_every_held_patch_agree(true, [](const GarmentFrame&, const Garment& g) { return g.margins_raised ? 1 : 0; });
     EXPECT_GT(raising, 0) << "the held patches raised margins";
 }
 
