@@ -1147,7 +1147,7 @@ bool sample_patch(Garment& g, bool raise, std::size_t c, std::size_t p, double l
 // True where one was. The margins a re-run raised all lay on the shoulder's
 // trial region, so raised before the area step they spare the frame the
 // re-run (docs/fold.md#held-patches-sampled-first). A patch evaluate_grid
-// refuses ends the sampling; the surface check reports it.
+// refuses ends its chunk's sampling; the surface check reports it.
 bool raise_held_margins(Garment& g) {
     const std::size_t capsules = g.posed_body.size();
     const std::vector<std::uint32_t>& held = g.area.held_patches;
