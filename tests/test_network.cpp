@@ -11,6 +11,7 @@
 #include <gregfold/network.h>
 #include <gregfold/sleeve.h>
 
+#include "../engine/core/src/connect_kernels.h"
 #include "test_pool.h"
 #include "test_util.h"
 
@@ -487,6 +488,31 @@ TEST(Network, BoundaryPointsSharedOnlyToRoundingAreCopiedAsConnectG1Does) {
     EXPECT_TRUE(boundaries_bitwise_shared(net));
     EXPECT_LT(difference(net, reference).largest, 1e-5);
     EXPECT_LT(max_g1(net), 0.01);
+}
+
+TEST(Network, EdgesWithoutTheFallBackStopAtTheFirstEdgeTheKernelsCannotTake) {
+    // A copy of a boundary point one ulp off makes the edge connect_g1's
+    // (it copies a's onto b's). Without the fall-back the run reports that
+    // edge as refused and leaves its points; with it, the run connects it.
+    std::mt19937 rng(70);
+    PatchNetwork net = jittered_network(cylinder(12, 6, 1.0f, 3.0f), rng, 0.1f);
+    const std::uint32_t nudged = std::uint32_t(net.edges.size() / 2);
+    const SharedEdge& e = net.edges[nudged];
+    glm::vec3& q = net.patches[e.b].points[edge_indices(e.eb).boundary[2]];
+    q.x = std::nextafter(q.x, q.x + 1.0f);
+    std::vector<std::uint32_t> order(net.edges.size());
+    for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+    PatchNetwork without = net, with = net;
+    const detail::EdgeRunResult stopped =
+        detail::connect_edges(without.patches.data(), without.patches.size(), without.edges.data(), order.data(), order.size(), false);
+    EXPECT_EQ(stopped.failed, nudged);
+    const int point = edge_indices(e.eb).boundary[2];
+    EXPECT_EQ(std::memcmp(&without.patches[e.b].points[point], &q, sizeof(glm::vec3)), 0) << "the refused edge's copy is not copied over";
+    EXPECT_FALSE(boundaries_bitwise_shared(without));
+    const detail::EdgeRunResult ran =
+        detail::connect_edges(with.patches.data(), with.patches.size(), with.edges.data(), order.data(), order.size(), true);
+    EXPECT_EQ(ran.failed, detail::kNoEdge);
+    EXPECT_TRUE(boundaries_bitwise_shared(with)) << "connect_g1 copied a's point onto b's";
 }
 
 TEST(Network, EveryInstructionSetsKernelsGiveTheSameBits) {

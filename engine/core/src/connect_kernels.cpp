@@ -133,16 +133,16 @@ VertexChunkResult plane_vertices(Patch* patches, const ConnectPlan& plan, std::s
 }
 
 EdgeRunResult connect_edges(Patch* patches, std::size_t patch_count, const SharedEdge* edges, const std::uint32_t* order,
-                            std::size_t count) {
+                            std::size_t count, bool fall_back) {
 #if defined(GREGFOLD_X86_LEVELS)
     switch (best_isa(patch_count)) {
-    case Isa::v4: return isa_v4::connect_edges(patches, edges, order, count);
-    case Isa::v3: return isa_v3::connect_edges(patches, edges, order, count);
+    case Isa::v4: return isa_v4::connect_edges(patches, edges, order, count, fall_back);
+    case Isa::v3: return isa_v3::connect_edges(patches, edges, order, count, fall_back);
     case Isa::baseline: break;
     }
 #endif
     (void)patch_count;
-    return isa_baseline::connect_edges(patches, edges, order, count);
+    return isa_baseline::connect_edges(patches, edges, order, count, fall_back);
 }
 
 } // namespace gregfold::detail

@@ -51,9 +51,13 @@ struct EdgeRunResult {
 // itself, and the edges after it are loaded again. An edge whose end
 // residual is within 1% of its tolerance (too close for the tolerance from
 // float lengths to decide) is decided by connect_g1's own test, in lanes
-// (it only counts the edge as least squares).
+// (it only counts the edge as least squares). Without `fall_back`, an
+// edge the kernels cannot take is not given to connect_g1 but reported as
+// refused (failed) and the run stops there: then only boundary points are
+// read and only the edges' own twins written, so runs of edges that share
+// no twin may go at once (the garment's region trials).
 EdgeRunResult connect_edges(Patch* patches, std::size_t patch_count, const SharedEdge* edges, const std::uint32_t* order,
-                            std::size_t count);
+                            std::size_t count, bool fall_back = true);
 
 // g1_error_degrees' largest angle in radians, at least `floor`: samples
 // whose angle is surely below floor (tan_floor = tan(floor)) skip their

@@ -682,7 +682,7 @@ VertexChunkResult plane_vertices(Patch* patches, const ConnectPlan& plan, std::s
     return out;
 }
 
-EdgeRunResult connect_edges(Patch* patches, const SharedEdge* edges, const std::uint32_t* order, std::size_t count) {
+EdgeRunResult connect_edges(Patch* patches, const SharedEdge* edges, const std::uint32_t* order, std::size_t count, bool fall_back) {
     G1Options keep_points; // as the reference: the vertex pass has made the ends coplanar
     keep_points.project_end_points = false;
     EdgeRunResult out;
@@ -694,6 +694,10 @@ EdgeRunResult connect_edges(Patch* patches, const SharedEdge* edges, const std::
         const int stored = store_edges(patches, k, solve_edges(k), n, out.least_squares);
         i += std::size_t(stored);
         if (stored == n) continue;
+        if (!fall_back) {
+            out.failed = order[i];
+            return out;
+        }
         // connect_g1 for this one, as the reference would. It may copy a's
         // boundary points onto b's, which the edges after it read: they are
         // loaded again, so the run gives what edge-by-edge connection gives.

@@ -728,15 +728,17 @@ Result<double> region_trial(Garment& g, double lambda, bool& whole, bool again =
         for_chunks(g, region.plan.vertex_start.size() - 1, kRegionVertexGrain, [&](std::size_t, std::size_t lo, std::size_t hi) {
             detail::plane_vertices(g.network.patches.data(), region.plan, lo, hi); // each vertex writes its own corners' points
         });
-        // The edges in chunks on the host's threads: with every copy of a
-        // shared point bitwise the same (region_exact), an edge writes only
-        // its own twins and reads none (TrialRegion), so any order gives the
-        // same bits; one an edge refuses sends the trial to the whole garment.
+        // The edges in chunks on the host's threads: an edge the kernels
+        // take reads only boundary points and writes only its own twins, so
+        // any order gives the same bits. One they cannot take (connect_g1
+        // would read its whole patches, and may copy boundary points) is not
+        // given to connect_g1 here: it sends the trial to the whole garment,
+        // whose held area is the same (TrialRegion).
         const std::size_t chunks = detail::chunk_count(region.edges.size(), kRegionEdgeGrain, detail::kGarmentMaxChunks);
         bool refused[detail::kGarmentMaxChunks] = {};
         for_chunks(g, region.edges.size(), kRegionEdgeGrain, [&](std::size_t c, std::size_t lo, std::size_t hi) {
             refused[c] = detail::connect_edges(g.network.patches.data(), g.network.patches.size(), g.network.edges.data(),
-                                               region.edges.data() + lo, hi - lo)
+                                               region.edges.data() + lo, hi - lo, false)
                              .failed != detail::kNoEdge;
         });
         if (std::none_of(refused, refused + chunks, [](bool r) { return r; })) {
